@@ -14,6 +14,7 @@ $(STAMP): pyproject.toml
 
 # The tests run against the installed package (a regular, non-editable install of this tree).
 install: $(STAMP)
+	rm -rf build  # setuptools' build folder would carry modules that no longer exist
 	$(BIN)/python -m pip install --quiet --no-deps --force-reinstall .
 
 demo: install

@@ -30,13 +30,14 @@ import numpy as np
 from scipy.interpolate import make_interp_spline
 from scipy.spatial import cKDTree
 
-from subtraj.core.curve import SubdividedCurve, build_curve
-from subtraj.core.interpolate import drop_repeats
-from subtraj.core.nonuniform import breakpoints, evaluate, fit, refine
-from subtraj.core.pipeline import generate
-from subtraj.core.sampler import StepSampler, sample_fixed_chord
-from subtraj.core.settings import Settings
+from subtraj.core.curves import SubdividedCurve, build_curve
+from subtraj.core.curves.nonuniform import fit, refine
+from subtraj.core.curves.spline import breakpoints, evaluate
+from subtraj.core.geometry import drop_repeats
+from subtraj.core.job import make_job
+from subtraj.core.pipeline import Recorder, convert
 from subtraj.core.toolpath import Run
+from subtraj.core.walk.sampler import StepSampler, sample_fixed_chord
 
 ROOT = Path(__file__).resolve().parents[1]
 Curve = Callable[[np.ndarray], np.ndarray]
@@ -121,7 +122,8 @@ def deviations(q: np.ndarray, closed: bool, true: TrueCurve) -> dict[str, float]
     """Max distance (µm) of each scheme's curve from the true curve, 64 points per interval."""
     out: dict[str, float] = {}
     for scheme in ("uniform", "nonuniform"):
-        curve = build_curve(q, closed, min_chord_mm=1.0, tolerance_mm=1.0, level=6, scheme=scheme)
+        curve = build_curve(q, closed, min_chord_mm=1.0, tolerance_mm=1.0, level=6,
+                            scheme=scheme)
         out[scheme] = float(true.distance(curve.vertices_mm).max()) * 1e3
     p = q[drop_repeats(q, closed)]
     spline = fit(p, closed, alpha=0.5)
@@ -139,9 +141,11 @@ def deviations(q: np.ndarray, closed: bool, true: TrueCurve) -> dict[str, float]
 
 def output_deviation(q: np.ndarray, closed: bool, true: TrueCurve, feed_mm_min: float) -> float:
     """Max distance (µm) of the default conversion's output points from the true curve."""
-    run = Run.from_points(q, closed=closed, feed_mm_min=feed_mm_min)
-    stream = generate(run, Settings())
-    return float(true.distance(stream.points_mm).max()) * 1e3
+    recorder = Recorder()
+    convert([Run.from_points(q, closed=closed)], make_job("points", feed_mm_min=feed_mm_min),
+            recorder)
+    points = np.vstack([stream.points_mm for stream in recorder.streams])
+    return float(true.distance(points).max()) * 1e3
 
 
 def time_per_step(
@@ -208,7 +212,7 @@ def main() -> None:
     for name in ("gears", "flower", "figure8", "spiral", "slot"):
         q, closed = load_sample(name)
         for chord, tol in ((0.01, 1e-3), (0.05, 1e-4), (0.1, 1e-5), (0.2, 1e-6)):
-            uni = build_curve(q, closed, min_chord_mm=chord, tolerance_mm=tol)
+            uni = build_curve(q, closed, min_chord_mm=chord, tolerance_mm=tol, scheme="uniform")
             fixed = build_curve(q, closed, min_chord_mm=chord, tolerance_mm=tol,
                                 scheme="nonuniform")
             adapt = build_curve(q, closed, min_chord_mm=chord, tolerance_mm=tol,

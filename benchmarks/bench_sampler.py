@@ -21,9 +21,9 @@ import time
 
 import numpy as np
 
-from subtraj.core.curve import polyline_from_vertices
-from subtraj.core.jit import compiled_walk
-from subtraj.core.walk_kernel import empty_offsets, walk
+from subtraj.core.curves.polyline import polyline_from_vertices
+from subtraj.core.walk import jit
+from subtraj.core.walk.kernel import empty_offsets, walk
 
 
 def wavy_polyline(count: int) -> np.ndarray:
@@ -65,7 +65,7 @@ def main() -> None:
     x, s = polyline_from_vertices(wavy_polyline(opts.vertices), closed=False)
     chord = 10.0 * float(np.mean(np.diff(s)))
     results: dict[str, float] = {}
-    compiled = compiled_walk()
+    compiled = jit.compiled(walk)
     if compiled is not None:
         time_walk(compiled, x[:1000], s[:1000], chord, 1)  # compile / load from cache
         seconds, steps = time_walk(compiled, x, s, chord, 5)

@@ -23,11 +23,11 @@ from subtraj.gcode.points import read_points
 if TYPE_CHECKING:  # the bench's modules load when it runs, not with every subtraj command
     from rich.table import Table
 
-    from subtraj.core.bench import BenchRow
+    from subtraj.core.baseline.bench import BenchRow
 
 __all__ = ["bench", "default_curves", "write_plot", "SAMPLE_NAMES"]
 
-#: Method names, as in :data:`subtraj.core.bench.METHODS` (the JSON keys).
+#: Method names, as in :data:`subtraj.core.baseline.bench.METHODS` (the JSON keys).
 METHODS = ("subdivision", "nurbs_newton", "nurbs_taylor1", "nurbs_taylor2")
 
 SAMPLE_NAMES = ("gears", "flower", "figure8", "spiral")
@@ -57,8 +57,7 @@ def _load(path: Path) -> tuple[str, FloatArray, bool]:
         text = path.read_text(encoding="latin-1")
     except OSError as err:
         raise InputError(f"cannot read: {err.strerror}", file=str(path)) from err
-    toolpath = read_points(text.splitlines(), name=str(path))
-    run = next(toolpath.runs())
+    run = read_points(text.splitlines(), name=str(path))[0]
     return path.stem, np.asarray(run.points_mm[:, : run.dims]), run.closed
 
 
@@ -141,7 +140,7 @@ def write_plot(rows: list[BenchRow], path: str) -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from subtraj.core.bench import SWEEP_FEED_MM_S, SWEEP_PERIOD_S
+    from subtraj.core.baseline.bench import SWEEP_FEED_MM_S, SWEEP_PERIOD_S
 
     curves = list(dict.fromkeys(row.curve for row in rows))
     fig, axes = plt.subplots(2, len(curves), figsize=(3.6 * len(curves), 6.4), squeeze=False)
@@ -225,7 +224,7 @@ def bench(
         _need_matplotlib()  # fail before the run, not after it
     from rich.console import Console
 
-    from subtraj.core.bench import run_bench
+    from subtraj.core.baseline.bench import run_bench
 
     files = [Path(c) for c in curves] if curves else default_curves()
     loaded = [_load(f) for f in files]

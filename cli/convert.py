@@ -1,153 +1,69 @@
-"""``subtraj convert``: a toolpath in, a fixed-chord servo stream out."""
+"""``subtraj convert``: a toolpath in, a fixed-chord stream out.
+
+The command line becomes a :class:`~subtraj.cli.options.CommandLine`; each input is converted
+by :func:`~subtraj.cli.conversion.convert_input`, which builds its
+:class:`~subtraj.core.job.Job`, reads it (:mod:`subtraj.gcode.reader` or
+:mod:`subtraj.gcode.points`), runs the pipeline (:mod:`subtraj.core.pipeline`) and writes the
+result (:mod:`subtraj.gcode.gcode_writer`, :mod:`subtraj.gcode.csv_writer`).  Several inputs
+go into a directory (:mod:`subtraj.cli.batch`).
+"""
 
 from __future__ import annotations
 
 import os
+from typing import Any
 
 import click
 
-from subtraj.cli.feed_options import feed_options, settings_fields
-from subtraj.cli.gcode_convert import (
-    GcodeRequest,
-    convert_batch,
-    convert_gcode,
-    convert_gcode_path,
-    is_gcode_file,
-)
-from subtraj.cli.inputs import open_source
-from subtraj.cli.params import DURATION, LENGTH, SPEED
-from subtraj.cli.points_convert import convert_points
+from subtraj.cli.conversion import convert_input, output_kind, summary_line, warn_gouges
+from subtraj.cli.options import CommandLine, job_options
 from subtraj.cli.version import package_version
-from subtraj.core.corners import POINTS_CORNER_ANGLE_DEG
 from subtraj.core.errors import UsageError
-from subtraj.core.settings import DEFAULT_PERIOD_S, DEFAULT_TOLERANCE_MM, Settings
-from subtraj.gcode.runs import DEFAULT_CORNER_ANGLE_DEG
+from subtraj.core.pipeline import Recorder
 
-__all__ = ["convert", "output_kind"]
-
-
-def output_kind(to: str | None, output: str) -> str:
-    """``--to`` if given, else from OUTPUT's suffix (.csv = table), else gcode."""
-    if to:
-        return to
-    if output != "-" and os.path.splitext(output)[1].lower() == ".csv":
-        return "csv"
-    return "gcode"
+__all__ = ["convert"]
 
 
 @click.command()
 @click.argument(
     "input_paths", metavar="INPUT...", nargs=-1, required=True, type=click.Path(allow_dash=True)
 )
-@click.option("-o", "--output", default="-", metavar="OUTPUT", help="Output file ('-' = stdout).")
-@click.option(
-    "--period", type=DURATION, default=DEFAULT_PERIOD_S, show_default="1ms",
-    help="Servo sampling period Ts: 1ms, 250us, 0.001s.",
-)
-@click.option("--feed", type=SPEED, help="Feed, overriding the programmed one: 600mm/min, 10mm/s.")
-@click.option(
-    "--tolerance", type=LENGTH, default=None, show_default="0.25um points, 5um G-code",
-    help="The output stays within this distance of the input path.",
-)
-@click.option("--to", "to", type=click.Choice(["gcode", "csv"]), help="Output kind.")
-@click.option("--from", "from_", type=click.Choice(["points", "gcode"]), help="Input kind.")
-@click.option("--decimals", type=int, help="Digits after the point (default: enough for L).")
-@click.option(
-    "--interp", type=click.Choice(["exact", "paper"]), default="exact", show_default=True,
-    help="exact: circle-segment intersection; paper: Eq. (5)-(6) as printed.",
-)
-@click.option("--closed/--open", "closed", default=None, help="Point lists: force the topology.")
-@click.option("--level", type=click.IntRange(0, 16), help="Force the subdivision level.")
-@click.option(
-    "--scheme", type=click.Choice(["nonuniform", "uniform"]), default="nonuniform",
-    show_default=True,
-    help="nonuniform: chord-length knots (follows uneven spacing); uniform: the paper's curve.",
-)
-@click.option(
-    "--adaptive", is_flag=True, help="Per-span subdivision levels (flat spans stay coarse).",
-)
-@click.option(
-    "--curve", "curve_kind",
-    type=click.Choice(["subdivision", "nurbs", "nurbs-taylor1", "nurbs-taylor2"]),
-    default="subdivision", show_default=True,
-    help="The baseline instead: NURBS (A9.1) walked by Newton (exact chord) or a Taylor step.",
-)
-@click.option(
-    "--corner-angle", type=click.FloatRange(0, 180, min_open=True, max_open=False),
-    default=None, show_default=f"{DEFAULT_CORNER_ANGLE_DEG:g} G-code, none for point lists",
-    help="Turns sharper than this (degrees) are corners, reached exactly (180: none).",
-)
-@click.option(
-    "--profile", default="linuxcnc", show_default=True, metavar="NAME|FILE.yaml",
-    help="G-code: machine profile (linuxcnc, grbl, generic or a YAML file).",
-)
+@click.option("-o", "--output", default="-", metavar="OUTPUT",
+              help="Output file ('-' = stdout; DIR/ for several inputs).")
+@click.option("--to", "to", type=click.Choice(["gcode", "csv"]),
+              help="Output kind (default: from OUTPUT's suffix, else gcode).")
+@click.option("--decimals", type=click.IntRange(0, 12),
+              help="Digits after the point (default: enough for the chord and the band).")
+@job_options
+@click.option("--metrics", "metrics_path", metavar="FILE.json",
+              help="Write the metrics report (JSON) to this file.")
 @click.option("--jobs", type=click.IntRange(1), help="Several inputs: parallel processes.")
-@feed_options
-def convert(
-    input_paths: tuple[str, ...],
-    output: str,
-    period: float,
-    feed: float | None,
-    tolerance: float,
-    to: str | None,
-    from_: str | None,
-    decimals: int | None,
-    interp: str,
-    closed: bool | None,
-    level: int | None,
-    scheme: str,
-    adaptive: bool,
-    curve_kind: str,
-    corner_angle: float | None,
-    profile: str,
-    jobs: int | None,
-) -> None:
+def convert(input_paths: tuple[str, ...], output: str, to: str | None,
+            metrics_path: str | None, jobs: int | None, **values: Any) -> None:
     """Convert INPUT (point list or G-code; '-' = stdin) into a fixed-chord stream.
 
-    Several G-code inputs convert into a directory: ``-o DIR/`` (in parallel with --jobs).
+    Several inputs convert into a directory: ``-o DIR/`` (in parallel with --jobs).
     """
-    settings = Settings(
-        period_s=period,
-        **settings_fields(),
-        feed_mm_min=feed,
-        tolerance_mm=tolerance if tolerance is not None else DEFAULT_TOLERANCE_MM,
-        interp="paper" if interp == "paper" else "exact",
-        level=level,
-        scheme="uniform" if scheme == "uniform" else "nonuniform",
-        adaptive=adaptive,
-        curve="subdivision" if curve_kind == "subdivision" else "nurbs",
-        nurbs_method="taylor1" if curve_kind == "nurbs-taylor1"
-        else "taylor2" if curve_kind == "nurbs-taylor2" else "newton",
-    )
+    line = CommandLine.take(values)
     kind = output_kind(to, output)
-    request = GcodeRequest(
-        settings=settings,
-        tolerance_mm=tolerance,
-        corner_angle_deg=corner_angle if corner_angle is not None else DEFAULT_CORNER_ANGLE_DEG,
-        profile=profile,
-        period_given=click.get_current_context().get_parameter_source("period")
-        != click.core.ParameterSource.DEFAULT,
-        decimals=decimals,
-        version=package_version(),
-    )
     if len(input_paths) > 1 or output.endswith(("/", os.sep)):
-        convert_batch(input_paths, output, request, jobs)
+        if metrics_path is not None:
+            raise UsageError("the metrics report takes one INPUT at a time")
+        from subtraj.cli.batch import convert_batch
+
+        convert_batch(input_paths, output, line, to=to, jobs=jobs)
         return
-    input_path = input_paths[0]
+    if jobs is not None:
+        raise UsageError("--jobs converts several inputs in parallel: give several INPUTs "
+                         "and -o DIR/")
     if output != "-" and os.path.isdir(output):
         raise UsageError(f"{output} is a directory; give a file name (or DIR/ for a batch)")
-    if is_gcode_file(input_path, from_):  # streamed line by line
-        if kind == "csv":
-            raise UsageError("G-code input converts to G-code (--to csv takes point lists)")
-        convert_gcode_path(input_path, output, request)
-        return
-    source = open_source(input_path, from_)
-    if source.kind != "points":
-        if kind == "csv":
-            raise UsageError("G-code input converts to G-code (--to csv takes point lists)")
-        convert_gcode(source, output, request)
-        return
-    convert_points(
-        source, output, kind=kind, settings=settings, decimals=decimals, closed=closed,
-        corner_angle_deg=corner_angle if corner_angle is not None else POINTS_CORNER_ANGLE_DEG,
-    )
+    recorder = Recorder() if metrics_path is not None else None
+    outcome = convert_input(input_paths[0], output, line, kind=kind, version=package_version(),
+                            recorder=recorder)
+    warn_gouges(outcome)
+    click.echo(summary_line(outcome), err=True)
+    if recorder is not None:
+        from subtraj.cli.report import deliver
+
+        deliver(recorder.streams, outcome.job, outcome.name, metrics_path=metrics_path)

@@ -2,63 +2,102 @@
 
 from __future__ import annotations
 
+import contextlib
+import io
 import os
 import sys
+from collections.abc import Iterator
 from dataclasses import dataclass
-from typing import IO, Any
+from typing import IO
 
 from subtraj.core.errors import InputError, UsageError
+from subtraj.core.job import Source
 from subtraj.gcode.points import POINT_SUFFIXES, looks_like_points
 
-__all__ = ["Source", "open_input", "open_source"]
+__all__ = ["Input", "open_input", "kind_by_name"]
+
+#: Bytes of a file's head read to decide its kind by content.
+_SNIFF_BYTES = 4096
+#: The input buffer (its first fill is peeked to decide the kind and the line ending).
+_BUFFER_BYTES = 1 << 16
 
 
-@dataclass(frozen=True)
-class Source:
-    """An input read whole as text (latin-1, so every byte round-trips)."""
+@dataclass
+class Input:
+    """An opened input: its name, kind, size in bytes (0 = unknown), line ending, and a text
+    stream of its lines (latin-1, so every byte round-trips; line endings kept)."""
 
     name: str
-    text: str
-    kind: str  # "points" or "gcode"
+    kind: Source
+    size: int
+    newline: str
+    stream: IO[str]
 
 
-def open_input(path: str, *, text: bool = False) -> IO[Any]:
-    """Open an input file for reading (latin-1 text, newlines kept, or bytes).
+def kind_by_name(path: str, kind: str | None) -> Source | None:
+    """``--from`` if given, else the suffix's kind, else None (the content decides)."""
+    if kind in ("points", "gcode"):
+        return kind  # type: ignore[return-value]
+    suffix = os.path.splitext(path)[1].lower() if path != "-" else ""
+    if suffix in POINT_SUFFIXES:
+        return "points"
+    return "gcode" if suffix else None
 
-    The ways opening fails are usage errors that name the file.
-    """
+
+def _open(path: str) -> io.BufferedReader:
     try:
-        if text:
-            return open(path, encoding="latin-1", newline="")
-        return open(path, "rb")
+        handle = open(path, "rb", buffering=0)  # closed by open_input
     except FileNotFoundError:
         raise UsageError(f"no such file: {path}") from None
     except IsADirectoryError:
         raise UsageError(f"{path} is a directory, not a file") from None
     except PermissionError:
         raise UsageError(f"cannot read {path}: permission denied") from None
+    return io.BufferedReader(handle, buffer_size=_BUFFER_BYTES)
 
 
-def _read_bytes(path: str) -> tuple[str, bytes]:
+def _stdin() -> io.BufferedReader:
+    """stdin as a buffered byte stream that can be peeked (read whole when it has no file
+    descriptor, as under a test runner)."""
+    try:
+        fd = sys.stdin.fileno()
+    except (AttributeError, OSError, ValueError):
+        data = sys.stdin.buffer.read() if hasattr(sys.stdin, "buffer") else sys.stdin.read()
+        raw = io.BytesIO(data if isinstance(data, bytes) else data.encode("latin-1"))
+        return io.BufferedReader(raw, buffer_size=_BUFFER_BYTES)
+    return io.BufferedReader(io.FileIO(fd, closefd=False), buffer_size=_BUFFER_BYTES)
+
+
+@contextlib.contextmanager
+def open_input(path: str, kind: str | None = None) -> Iterator[Input]:
+    """Open ``path`` ('-' = stdin) and decide its kind: ``kind`` if given, else the suffix,
+    else the content (rows of numbers are a point list, anything else is G-code).
+
+    Nothing is read ahead but the first buffer (peeked, not consumed), so pipes, FIFOs and
+    stdin stream like files.
+    """
     if path == "-":
-        return "<stdin>", sys.stdin.buffer.read()
-    with open_input(path) as handle:
-        return path, handle.read()
-
-
-def open_source(path: str, kind: str | None = None) -> Source:
-    """Read ``path`` ('-' = stdin) and decide its kind: ``kind`` if given, else the suffix,
-    else the content (rows of numbers are a point list, anything else is G-code)."""
-    name, data = _read_bytes(path)
-    if not data.strip():
-        raise InputError("the input is empty", file=name)
-    text = data.decode("latin-1")
-    if kind is None:
-        suffix = os.path.splitext(path)[1].lower() if path != "-" else ""
-        if suffix in POINT_SUFFIXES:
-            kind = "points"
-        elif suffix:
-            kind = "gcode"
-        else:
-            kind = "points" if looks_like_points(text[:4096]) else "gcode"
-    return Source(name=name, text=text, kind=kind)
+        raw = _stdin()
+        name = "<stdin>"
+    else:
+        raw = _open(path)
+        name = path
+    with raw:
+        try:
+            size = os.fstat(raw.fileno()).st_size
+        except OSError:
+            size = 0
+        head = raw.peek(_BUFFER_BYTES)[:_BUFFER_BYTES]
+        if not head.strip() and len(head) < _BUFFER_BYTES:
+            raise InputError("the input is empty", file=name)
+        text = head[:_SNIFF_BYTES].decode("latin-1")
+        decided = kind_by_name(path, kind)
+        if decided is None:
+            decided = "points" if looks_like_points(text) else "gcode"
+        end = text.find("\n")
+        newline = "\r\n" if end > 0 and text[end - 1] == "\r" else "\n"
+        stream = io.TextIOWrapper(raw, encoding="latin-1", newline="")
+        try:
+            yield Input(name=name, kind=decided, size=size, newline=newline, stream=stream)
+        finally:
+            stream.detach()

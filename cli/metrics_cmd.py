@@ -1,25 +1,25 @@
 """``subtraj metrics``: the metrics report of a conversion, without its output.
 
-It takes the same options as ``convert`` (the parameters are convert's own, so options added
-there appear here too) and runs it with the output sent to a temporary file; the report goes
-to stderr as a table, or to stdout as JSON with ``--json``, and ``--plot`` draws the figures.
+It takes the options of ``convert`` that describe the conversion (:mod:`subtraj.cli.options`)
+and runs the pipeline into a collecting sink; the report goes to stderr as a table, or to
+stdout as JSON with ``--json``, and ``--plot`` draws the figures.
 """
 
 from __future__ import annotations
 
 import os
-import tempfile
 from typing import Any
 
 import click
 
-from subtraj.cli.convert import convert
-from subtraj.cli.feed_options import ReportRequest, request_report
+from subtraj.cli.conversion import convert_input, warn_gouges
+from subtraj.cli.options import CommandLine, job_options
+from subtraj.cli.version import package_version
 from subtraj.core.errors import UsageError
+from subtraj.core.pipeline import Recorder
 
-__all__ = ["metrics"]
+__all__ = ["metrics", "PLOT_SUFFIXES"]
 
-_NOT_HERE = {"output", "to", "decimals", "metrics_path"}
 PLOT_SUFFIXES = (".png", ".svg", ".pdf")
 
 
@@ -33,24 +33,23 @@ def _check_plot(path: str | None) -> None:
     require_matplotlib()
 
 
-@click.pass_context
-def _run(ctx: click.Context, json_stdout: bool, plot_path: str | None, **kwargs: Any) -> None:
+@click.command()
+@click.argument("input_path", metavar="INPUT", type=click.Path(allow_dash=True))
+@job_options
+@click.option("--json", "json_stdout", is_flag=True,
+              help="Print the JSON report on stdout instead of the table.")
+@click.option("--plot", "plot_path", metavar="FILE.png|.svg",
+              help="Draw the figures (needs matplotlib: pip install 'subtraj[plot]').")
+def metrics(input_path: str, json_stdout: bool, plot_path: str | None, **values: Any) -> None:
+    """Report eps1..eps5, the chord error and gouge warnings for INPUT (the options of convert;
+    the program itself is not written)."""
     _check_plot(plot_path)
-    request_report(ReportRequest(json_stdout=json_stdout, plot_path=plot_path))
-    with tempfile.TemporaryDirectory(prefix="subtraj-metrics-") as folder:
-        ctx.invoke(convert, output=os.path.join(folder, "discarded.ngc"), **kwargs)
+    line = CommandLine.take(values)
+    recorder = Recorder()
+    outcome = convert_input(input_path, None, line, kind="gcode", version=package_version(),
+                            recorder=recorder)
+    warn_gouges(outcome)
+    from subtraj.cli.report import deliver
 
-
-metrics = click.Command(
-    "metrics",
-    callback=_run,
-    params=[
-        *[p for p in convert.params if p.name not in _NOT_HERE],
-        click.Option(["--json", "json_stdout"], is_flag=True,
-                     help="Print the JSON report on stdout instead of the table."),
-        click.Option(["--plot", "plot_path"], metavar="FILE.png|.svg",
-                     help="Draw the figures (needs matplotlib: pip install 'subtraj[plot]')."),
-    ],
-    help="Report eps1..eps5, the chord error and gouge warnings for INPUT (same options as "
-    "convert; the program itself is not written).",
-)
+    deliver(recorder.streams, outcome.job, outcome.name, json_stdout=json_stdout,
+            table=not json_stdout, plot_path=plot_path)

@@ -9,13 +9,14 @@ import click
 
 from subtraj.core.errors import UsageError
 from subtraj.core.units import (
+    parse_accel_mm_s2,
     parse_duration_s,
     parse_fraction,
     parse_length_mm,
     parse_speed_mm_min,
 )
 
-__all__ = ["DURATION", "SPEED", "LENGTH", "FRACTION"]
+__all__ = ["DURATION", "SPEED", "LENGTH", "LENGTH_OR_ZERO", "FRACTION", "ACCEL"]
 
 
 class _Quantity(click.ParamType):
@@ -35,4 +36,6 @@ class _Quantity(click.ParamType):
 DURATION = _Quantity("DURATION", parse_duration_s)
 SPEED = _Quantity("SPEED", parse_speed_mm_min)
 LENGTH = _Quantity("LENGTH", parse_length_mm)
+LENGTH_OR_ZERO = _Quantity("LENGTH", lambda text: parse_length_mm(text, allow_zero=True))
+ACCEL = _Quantity("ACCEL", parse_accel_mm_s2)
 FRACTION = _Quantity("FRACTION", parse_fraction)

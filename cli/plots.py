@@ -9,16 +9,15 @@ several bubble sizes (Figs. 7, 8); (e) eps1, eps2, eps3 against feed for the cho
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import replace
 from typing import Any
 
 import numpy as np
 
-from subtraj.cli.feed_options import FeedOptions
 from subtraj.core.errors import UsageError
-from subtraj.core.metrics import RunMetrics, feed_sweep, level_sweep
-from subtraj.core.pipeline import Stream
-from subtraj.core.settings import Settings
+from subtraj.core.job import Job
+from subtraj.core.paper.metrics import RunMetrics
+from subtraj.core.paper.sweeps import feed_sweep, level_sweep
+from subtraj.core.stream import Stream
 
 __all__ = ["require_matplotlib", "plot_report", "SWEEP_BUBBLES", "SWEEP_FEED_SHARES"]
 
@@ -78,8 +77,7 @@ def plot_report(
     path: str,
     streams: Sequence[Stream],
     runs: Sequence[RunMetrics],
-    settings: Settings,
-    options: FeedOptions,
+    job: Job,
 ) -> None:
     """Draw the six panels for the first run and save them to ``path`` (.png, .svg, .pdf)."""
     plt = require_matplotlib()
@@ -90,10 +88,10 @@ def plot_report(
     stream, metrics = streams[0], runs[0]
     feed = float(metrics.programmed_feed_mm_min)
     feeds = [feed * share for share in SWEEP_FEED_SHARES]
-    run_settings = replace(settings, feed_mm_min=feed)
-    sweep = feed_sweep(stream.run, run_settings, feeds, SWEEP_BUBBLES, seed=options.seed)
-    bubble = options.simulate_error if options.simulate_error is not None else 0.10
-    chosen = feed_sweep(stream.run, run_settings, feeds, [bubble], seed=options.seed)
+    seed = job.simulation.seed
+    sweep = feed_sweep(stream, job, feeds, SWEEP_BUBBLES, seed=seed)
+    bubble = job.simulation.bubble if job.simulation.bubble is not None else 0.10
+    chosen = feed_sweep(stream, job, feeds, [bubble], seed=seed)
     first = stream.curve.choice.paper_level
     levels = [first]
     vertices = len(stream.curve.vertices_mm) * 2.0 ** (first - stream.curve.level)
@@ -103,9 +101,9 @@ def plot_report(
             break
         levels.append(levels[-1] + 1)
     # Fig. 10 holds everything else fixed: the feed limiter would change the feed per level
-    by_level = level_sweep(stream.run, replace(run_settings, chord_error_mm=None), levels)
+    by_level = level_sweep(stream, job, levels)
     feed_label = (
-        "programmed feed [mm/min]" if settings.chord_error_mm is not None else "feed [mm/min]"
+        "programmed feed [mm/min]" if job.feed.chord_error_mm is not None else "feed [mm/min]"
     )
 
     fig, axes = plt.subplots(2, 3, figsize=(16, 9.5))
@@ -117,7 +115,7 @@ def plot_report(
     ax.set_xlabel(feed_label)
     ax.set_ylabel("eps1 RMS [% of step]")
     ax.set_ylim(bottom=0)
-    ax.set_title(f"(c) eps1 against feed, Ts = {1000 * settings.period_s:.3g} ms (Fig. 7)")
+    ax.set_title(f"(c) eps1 against feed, Ts = {1000 * job.period_s:.3g} ms (Fig. 7)")
     ax.legend(loc="center right")
     ax = axes[1, 0]
     for i, b in enumerate(sweep.bubbles):

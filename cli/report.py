@@ -9,19 +9,18 @@ from __future__ import annotations
 
 import json
 from collections.abc import Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import click
-from rich.console import Console
-from rich.table import Table
 
-from subtraj.cli.feed_options import FeedOptions, ReportRequest
 from subtraj.cli.output import atomic_text_output
-from subtraj.cli.version import package_version
-from subtraj.core.metrics import RunMetrics, run_metrics, summary
-from subtraj.core.pipeline import Stream
-from subtraj.core.settings import Settings
-from subtraj.core.simulate import simulate
+from subtraj.core.job import Job
+from subtraj.core.paper.machine import simulate
+from subtraj.core.paper.metrics import RunMetrics, run_metrics, summary
+from subtraj.core.stream import Stream
+
+if TYPE_CHECKING:  # rich is imported when a table is drawn
+    from rich.console import Console
 
 __all__ = ["build_report", "render_table", "deliver", "NOTES"]
 
@@ -54,46 +53,42 @@ def _ball(dims: int) -> str:
 
 
 def build_report(
-    streams: Sequence[Stream], settings: Settings, options: FeedOptions, source_name: str
+    streams: Sequence[Stream], job: Job, source_name: str
 ) -> tuple[dict[str, Any], list[RunMetrics]]:
-    """Compute every run's metrics (simulated if asked) and the JSON-ready report."""
+    """Compute every stream's metrics (simulated if the job asks) and the JSON-ready report."""
     runs: list[RunMetrics] = []
-    for index, stream in enumerate(streams):
-        if getattr(stream, "nurbs", None) is not None:
-            continue  # the NURBS baseline has no subdivided curve to measure against
+    bubble = job.simulation.bubble
+    measured = [stream for stream in streams if stream.nurbs is None]  # the NURBS baseline
+    for index, stream in enumerate(measured):  # has no subdivided curve to measure against
         simulation = None
-        if options.simulate_error is not None:
+        if bubble is not None:
             profile = stream.profile
             chord = profile.chord_mm if profile is not None else stream.samples.chord_mm[0]
-            simulation = simulate(
-                stream.curve,
-                chord,
-                bubble=options.simulate_error,
-                seed=options.seed + index,
-                interp=settings.interp,
-            )
-        runs.append(run_metrics(stream, settings, simulation=simulation, run_index=index))
-    dims = streams[0].run.dims if streams else 2
+            simulation = simulate(stream.curve, chord, bubble=bubble,
+                                  seed=job.simulation.seed + index, interp=job.curve.interp)
+        runs.append(run_metrics(stream, job, simulation=simulation, run_index=index))
+    dims = measured[0].run.dims if measured else 2
+    limit = job.feed
     report: dict[str, Any] = {
-        "subtraj": package_version(),
+        "subtraj": job.output.version,
         "input": source_name,
         "settings": {
-            "period_s": settings.period_s,
-            "feed_mm_min": settings.feed_mm_min,
-            "tolerance_mm": settings.tolerance_mm,
-            "chord_error_mm": settings.chord_error_mm,
-            "tool_radius_mm": settings.tool_radius_mm,
-            "tool_side": settings.tool_side,
-            "max_accel_mm_s2": settings.max_accel_mm_s2,
-            "interp": settings.interp,
-            "simulate_error_pct": (
-                None if options.simulate_error is None else 100.0 * options.simulate_error
-            ),
-            "simulate_ball": None if options.simulate_error is None else _ball(dims),
-            "seed": options.seed,
+            "period_s": job.period_s,
+            "feed_mm_min": job.feed_mm_min,
+            "tolerance_mm": job.curve.tolerance_mm,
+            "chord_error_mm": limit.chord_error_mm,
+            "tool_radius_mm": limit.tool_radius_mm,
+            "tool_side": limit.tool_side,
+            "max_accel_mm_s2": limit.max_accel_mm_s2,
+            "interp": job.curve.interp,
+            "scheme": job.curve.scheme,
+            "adaptive": job.curve.adaptive,
+            "simulate_error_pct": None if bubble is None else 100.0 * bubble,
+            "simulate_ball": None if bubble is None else _ball(dims),
+            "seed": job.simulation.seed,
         },
         "metrics": summary(runs),
-        "runs": [_run_entry(r, s) for r, s in zip(runs, streams, strict=False)],
+        "runs": [_run_entry(r, s) for r, s in zip(runs, measured, strict=True)],
         "warnings": [
             {
                 "kind": w.kind,
@@ -118,6 +113,7 @@ def _run_entry(metrics: RunMetrics, stream: Stream) -> dict[str, Any]:
     entry.pop("subdivision_levels", None)
     entry.pop("reference_levels", None)
     entry["label"] = stream.run.label
+    entry["first_line"] = int(stream.lines[0]) if len(stream.lines) else 0
     entry["programmed_feed_mm_min"] = metrics.programmed_feed_mm_min
     entry["reference_level"] = metrics.reference_level
     return entry
@@ -129,6 +125,8 @@ def _um(value: float) -> str:
 
 def render_table(report: dict[str, Any], console: Console) -> None:
     """The report as a rich table (and a few lines) on ``console``."""
+    from rich.table import Table
+
     m = report["metrics"]
     table = Table(title=f"subtraj metrics: {report['input']}", title_justify="left")
     table.add_column("metric")
@@ -175,27 +173,30 @@ def render_table(report: dict[str, Any], console: Console) -> None:
 
 def deliver(
     streams: Sequence[Stream],
-    settings: Settings,
-    options: FeedOptions,
-    request: ReportRequest | None,
+    job: Job,
     source_name: str,
+    *,
+    metrics_path: str | None = None,
+    json_stdout: bool = False,
+    table: bool = False,
+    plot_path: str | None = None,
 ) -> None:
     """Compute the report and send it where it was asked for (file, stdout, table, plot)."""
-    report, runs = build_report(streams, settings, options, source_name)
+    report, runs = build_report(streams, job, source_name)
     text = json.dumps(report, indent=2, allow_nan=False, default=_jsonable) + "\n"
-    if options.metrics_path is not None:
-        with atomic_text_output(options.metrics_path, encoding="utf-8") as out:
+    if metrics_path is not None:
+        with atomic_text_output(metrics_path, encoding="utf-8") as out:
             out.write(text)
-    if request is None:
-        return
-    if request.json_stdout:
+    if json_stdout:
         click.echo(text, nl=False)
-    else:
+    elif table:
+        from rich.console import Console
+
         render_table(report, Console(stderr=True))
-    if request.plot_path is not None:
+    if plot_path is not None:
         from subtraj.cli.plots import plot_report
 
-        plot_report(request.plot_path, streams, runs, settings, options)
+        plot_report(plot_path, streams, runs, job)
 
 
 def _jsonable(value: Any) -> Any:

@@ -1,127 +1,239 @@
-"""A run in, a fixed-chord stream out: fit, subdivide, (limit the feed,) sample."""
+"""The pipeline: a reader's items in, certified pieces out to a sink, one window at a time.
+
+::
+
+    items (runs, verbatim blocks)          from a reader: subtraj.gcode.reader / .points
+      └─ prepare   arcs sampled, corners pinned, spacing graded, cut into windows  core/prepare
+           └─ fit + subdivide   the spline through the window's points, to a level  core/curves
+           └─ feed              Eq. (1) limit and acceleration look-ahead           core/feed
+           └─ walk              one point per servo period, one chord apart         core/walk
+           └─ certify           proven inside the band, or refined and redone      core/certify
+      └─ sink      G-code blocks or a CSV table (subtraj.gcode.writers), or a collector
+
+Verbatim blocks go straight to the sink, in their place.  Memory is one window (and the
+reader's bounded part of a long run), whatever the size of the input.
+"""
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from collections.abc import Iterable, Iterator
+from dataclasses import dataclass, field
+from typing import Protocol
 
 import numpy as np
 
-from subtraj.core.curve import SubdividedCurve, build_curve
-from subtraj.core.errors import UsageError
-from subtraj.core.feedlimit import FeedProfile, limited_curve
-from subtraj.core.sampler import Samples, sample_fixed_chord
+from subtraj.core.budget import Budget, budget_for
+from subtraj.core.certify import certify, refine
+from subtraj.core.curves import build_curve
+from subtraj.core.errors import SubtrajError, UsageError
+from subtraj.core.feed import limited_curve
+from subtraj.core.feed.gouge import Gouge, gouges
+from subtraj.core.job import Job
+from subtraj.core.prepare import Preparer, RunEnd, Window
+from subtraj.core.stream import Piece, Stream
+from subtraj.core.toolpath import FloatArray, IntArray, Item, Run, Verbatim, frozen
+from subtraj.core.walk import sample_fixed_chord
 
-if TYPE_CHECKING:  # the NURBS baseline (scipy.interpolate) is imported only when used
-    from subtraj.core.nurbs_fit import NurbsCurve
-from subtraj.core.settings import Settings
-from subtraj.core.toolpath import FloatArray, Run
-
-__all__ = ["Stream", "generate", "run_feed_mm_min"]
-
-
-@dataclass(frozen=True)
-class Stream:
-    """The servo stream of one run.
-
-    points_mm : (M, D) float64 one point per servo period, p_0 = the run's start.
-    feed_mm_min : (M - 1,) float64 commanded feed of each step (chord_i / Ts).
-    profile : the per-vertex feed profile of Eq. (1) when the feed limiter is on, else None.
-    nurbs : with ``Settings.curve == 'nurbs'`` the baseline curve the points were walked on
-        (``curve`` is then the subdivision curve through the same points, for reference).
-    """
-
-    run: Run
-    curve: SubdividedCurve
-    samples: Samples
-    feed_mm_min: FloatArray
-    period_s: float
-    profile: FeedProfile | None = None
-    nurbs: NurbsCurve | None = None
-
-    @property
-    def points_mm(self) -> FloatArray:
-        return self.samples.points_mm
-
-    @property
-    def steps(self) -> int:
-        return self.samples.steps
+__all__ = ["Sink", "Recorder", "Summary", "convert", "walk_points"]
 
 
-def run_feed_mm_min(run: Run, settings: Settings) -> float:
-    """The feed a run is cut at: the override, else the programmed feed."""
-    feed = settings.feed_mm_min if settings.feed_mm_min is not None else run.feed_mm_min
-    if feed is None:
-        raise UsageError("the input has no feed: give one with --feed (e.g. --feed 600mm/min)")
-    if settings.max_feed_mm_min is not None:
-        feed = min(feed, settings.max_feed_mm_min)
-    return feed
+class Sink(Protocol):
+    """Where the pipeline's output goes (the writers, or a collector for the metrics)."""
+
+    def verbatim(self, block: Verbatim) -> None:
+        """A block written back as it came, in its place."""
+
+    def run_start(self, run: Run) -> None:
+        """Before the first piece of a run."""
+
+    def piece(self, piece: Piece) -> None:
+        """A certified piece of the current run (pieces of a run join end to start)."""
+
+    def run_end(self, run: Run) -> None:
+        """After the last piece of a run."""
 
 
-def generate(run: Run, settings: Settings) -> Stream:
-    """Fit, subdivide and sample one run at its feed and the servo period."""
-    feed = run_feed_mm_min(run, settings)
-    chord = settings.chord_mm(feed)
-    points = run.points_mm[:, : run.dims]
-    if settings.chord_error_mm is not None:
-        return _limited(run, settings, feed, points)
-    curve = build_curve(
-        points,
-        run.closed,
-        min_chord_mm=chord,
-        tolerance_mm=settings.tolerance_mm,
-        level=settings.level,
-        limit=settings.limit,
-        scheme=settings.scheme,
-        adaptive=settings.adaptive,
+class Recorder:
+    """A sink that keeps the stream of every piece (for the metrics report), passing the
+    pieces on to ``inner`` (a writer) if given.  Pieces cut from one stream record it once."""
+
+    def __init__(self, inner: Sink | None = None) -> None:
+        self.inner = inner
+        self.streams: list[Stream] = []
+        self._seen: set[int] = set()
+
+    def tee(self, inner: Sink) -> Recorder:
+        """This recorder, passing everything on to ``inner``."""
+        self.inner = inner
+        return self
+
+    def verbatim(self, block: Verbatim) -> None:
+        if self.inner is not None:
+            self.inner.verbatim(block)
+
+    def run_start(self, run: Run) -> None:
+        if self.inner is not None:
+            self.inner.run_start(run)
+
+    def piece(self, piece: Piece) -> None:
+        if id(piece.stream) not in self._seen:
+            self._seen.add(id(piece.stream))
+            self.streams.append(piece.stream)
+        if self.inner is not None:
+            self.inner.piece(piece)
+
+    def run_end(self, run: Run) -> None:
+        if self.inner is not None:
+            self.inner.run_end(run)
+
+
+@dataclass
+class Summary:
+    """What a conversion did.  lines : the last input line that reached the output;
+    max_bound_mm : the largest proven distance of a piece to the input (rounding included);
+    levels : the lowest and highest subdivision level used; gouges : where the tool would
+    gouge (warnings)."""
+
+    lines: int = 0
+    verbatim: int = 0
+    runs: int = 0
+    pieces: int = 0
+    steps: int = 0
+    max_bound_mm: float = 0.0
+    levels: tuple[int, int] = (0, 0)
+    gouges: list[Gouge] = field(default_factory=list)
+
+    def add(self, piece: Piece, bound_mm: float) -> None:
+        """Count a piece that was written, ``bound_mm`` its proven distance (rounding in)."""
+        choice = piece.stream.curve.choice
+        low, high = (choice.min_level, choice.max_level)
+        self.levels = (low, high) if self.pieces == 0 else (
+            min(self.levels[0], low), max(self.levels[1], high))
+        self.pieces += 1
+        self.steps += piece.steps
+        self.max_bound_mm = max(self.max_bound_mm, bound_mm)
+
+
+def convert(items: Iterable[Item], job: Job, sink: Sink) -> Summary:
+    """Convert a reader's items into ``sink``; raises SubtrajError (located) on bad input."""
+    summary = Summary()
+    for event in Preparer(job).windows(items):
+        if isinstance(event, Verbatim):
+            sink.verbatim(event)
+            summary.verbatim += 1
+            summary.lines = max(summary.lines, event.line)
+        elif isinstance(event, RunEnd):
+            sink.run_end(event.run)
+            summary.runs += 1
+        else:
+            if event.starts_run:
+                sink.run_start(event.run)
+            try:
+                for piece in _certified(event, job, summary):
+                    sink.piece(piece)
+            except SubtrajError as err:
+                first = event.own[0] + (1 if event.own[0] + 1 < len(event.lines) else 0)
+                raise err.located(line=int(event.lines[first])) from None
+            summary.lines = max(summary.lines, int(event.lines[event.own[1]]))
+    return summary
+
+
+def _certified(window: Window, job: Job, summary: Summary) -> Iterator[Piece]:
+    """The certified pieces of one window: walked, checked, refined until inside the band."""
+    run = window.run
+    feed = job.run_feed_mm_min(run.feed_mm_min)
+    budget = _budget(window, job, feed) if job.source == "gcode" else None
+    work = [(window, 0)]
+    while work:
+        piece_window, rounds = work.pop()
+        fit_mm = budget.fit_mm if budget is not None else job.curve.tolerance_mm
+        stream = walk_points(piece_window.points_mm, piece_window.closed, job, feed_mm_min=feed,
+                             fit_mm=fit_mm, lines=piece_window.lines, run=run)
+        used = budget if budget is not None else _points_budget(stream, job)
+        verdict = certify(piece_window, stream, used)
+        if verdict.piece is not None:
+            bound = verdict.piece.bound_mm + piece_window.reference_error_mm + used.rounding_mm
+            summary.add(verdict.piece, bound)
+            _gouges(stream, job, summary)
+            yield verdict.piece
+            continue
+        assert budget is not None  # point lists are certified by construction
+        pieces = refine(piece_window, verdict, budget, rounds)
+        work.extend((w, rounds + 1) for w in reversed(pieces))
+
+
+def _budget(window: Window, job: Job, feed: float) -> Budget:
+    """A G-code window's share of the tolerance, and its output digits."""
+    run = window.run
+    inch = run.unit_mm != 1.0
+    feed_text = f" F{feed / run.unit_mm:.{3 if inch else 1}f}"
+    return budget_for(
+        job, chord_mm=job.chord_mm(feed), max_abs_mm=float(np.abs(window.points_mm).max()),
+        dims=run.dims, unit_mm=run.unit_mm, reference_error_mm=window.reference_error_mm,
+        feed_text=feed_text,
     )
-    nurbs = None
-    if settings.curve == "nurbs":
-        from subtraj.core.nurbs_fit import fit_nurbs
-        from subtraj.core.nurbs_sampler import sample_nurbs
 
-        nurbs = fit_nurbs(points, run.closed)
-        samples = sample_nurbs(nurbs, chord, settings.nurbs_method)
-    else:
-        samples = sample_fixed_chord(
-            curve, chord, interp=settings.interp, total_steps=settings.expected_steps
+
+def _points_budget(stream: Stream, job: Job) -> Budget:
+    """A point list's budget: digits for the shortest chord the walk asked for."""
+    chords = stream.samples.chord_mm
+    shortest = float(chords.min()) if len(chords) else 1.0
+    return budget_for(job, chord_mm=shortest, max_abs_mm=0.0, dims=stream.run.dims,
+                      unit_mm=1.0, reference_error_mm=0.0, feed_text="")
+
+
+def walk_points(
+    points_mm: FloatArray,
+    closed: bool,
+    job: Job,
+    *,
+    feed_mm_min: float,
+    fit_mm: float,
+    lines: IntArray,
+    run: Run,
+) -> Stream:
+    """Fit, subdivide, limit the feed and walk one curve through ``points_mm`` (M, D)."""
+    chord = job.chord_mm(feed_mm_min)
+    curve_options, limit = job.curve, job.feed
+    if limit.chord_error_mm is not None:
+        curve, profile = limited_curve(
+            points_mm, closed, feed_mm_min, period_s=job.period_s,
+            chord_error_mm=limit.chord_error_mm, tolerance_mm=fit_mm, level=curve_options.level,
+            tool_radius_mm=limit.tool_radius_mm, tool_side=limit.tool_side,
+            max_accel_mm_s2=limit.max_accel_mm_s2, scheme=curve_options.scheme,
+            adaptive=curve_options.adaptive,
         )
-    feeds = np.full(samples.steps, feed)
-    feeds.setflags(write=False)
-    return Stream(
-        run=run, curve=curve, samples=samples, feed_mm_min=feeds, period_s=settings.period_s,
-        nurbs=nurbs,
-    )
+        samples = sample_fixed_chord(curve, profile.chord_mm, interp=curve_options.interp)
+        feeds = frozen(samples.chord_mm / job.period_s * 60.0)
+        return Stream(data_mm=points_mm, closed=closed, curve=curve, samples=samples,
+                      feed_mm_min=feeds, period_s=job.period_s, lines=lines, run=run,
+                      profile=profile)
+    curve = build_curve(points_mm, closed, min_chord_mm=chord, tolerance_mm=fit_mm,
+                        scheme=curve_options.scheme, adaptive=curve_options.adaptive,
+                        level=curve_options.level)
+    nurbs = None
+    if curve_options.nurbs:
+        from subtraj.core.baseline.nurbs_fit import fit_nurbs
+        from subtraj.core.baseline.nurbs_sampler import sample_nurbs
+
+        nurbs = fit_nurbs(points_mm, closed)
+        samples = sample_nurbs(nurbs, chord, curve_options.method)
+    else:
+        samples = sample_fixed_chord(curve, chord, interp=curve_options.interp)
+    feeds = frozen(np.full(samples.steps, feed_mm_min))
+    return Stream(data_mm=points_mm, closed=closed, curve=curve, samples=samples,
+                  feed_mm_min=feeds, period_s=job.period_s, lines=lines, run=run, nurbs=nurbs)
 
 
-def _limited(run: Run, settings: Settings, feed: float, points: FloatArray) -> Stream:
-    """The feed-limited stream: Eq. (1) profile, chord_i = f_i * Ts (see core.feedlimit)."""
-    assert settings.chord_error_mm is not None
-    curve, profile = limited_curve(
-        points,
-        run.closed,
-        feed,
-        period_s=settings.period_s,
-        chord_error_mm=settings.chord_error_mm,
-        tolerance_mm=settings.tolerance_mm,
-        level=settings.level,
-        limit=settings.limit,
-        tool_radius_mm=settings.tool_radius_mm,
-        tool_side=settings.tool_side,
-        max_accel_mm_s2=settings.max_accel_mm_s2,
-        scheme=settings.scheme,
-        adaptive=settings.adaptive,
-    )
-    samples = sample_fixed_chord(
-        curve, profile.chord_mm, interp=settings.interp, total_steps=settings.expected_steps
-    )
-    feeds = samples.chord_mm / settings.period_s * 60.0
-    feeds.setflags(write=False)
-    return Stream(
-        run=run,
-        curve=curve,
-        samples=samples,
-        feed_mm_min=feeds,
-        period_s=settings.period_s,
-        profile=profile,
-    )
+def _gouges(stream: Stream, job: Job, summary: Summary) -> None:
+    """Where the tool would gouge: a warning in the summary, or with ``strict`` an error."""
+    if stream.profile is None:
+        return
+    for gouge in gouges(stream.curve, stream.profile, stream.lines):
+        if job.feed.strict:
+            raise UsageError(
+                f"the tool radius {job.feed.tool_radius_mm:.4f} mm is larger than the radius "
+                f"of curvature {gouge.radius_mm:.5f} mm on the {job.feed.tool_side}: the "
+                "tool would gouge", line=gouge.line or None,
+            )
+        summary.gouges.append(gouge)

@@ -1,13 +1,14 @@
-"""The toolpath type that flows from readers through the core to the writers.
+"""The items that flow from the readers through the pipeline to the writers.
 
-A :class:`Toolpath` is an ordered sequence of items, each either a :class:`Run` (feed moves
-that may be joined into one smooth curve) or a :class:`Passthrough` (a block written back
-verbatim).  Arrays are float64 and read-only once a run is built.
+A reader yields, in program order, :class:`Run` items (feed moves that may be joined into one
+smooth curve) and :class:`Verbatim` items (blocks written back exactly as they came).  The
+pipeline (:mod:`subtraj.core.pipeline`) turns every run into certified :class:`Piece` objects
+for the writer.  Arrays are float64 (int64 for line numbers) and read-only once built.
 """
 
 from __future__ import annotations
 
-from collections.abc import Iterator, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import TypeVar
 
@@ -16,35 +17,76 @@ from numpy.typing import NDArray
 
 from subtraj.core.errors import GeometryError
 
+__all__ = ["FloatArray", "IntArray", "Verbatim", "Arcs", "Run", "Item", "frozen"]
+
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
 _T = TypeVar("_T", bound=np.generic)
 
 
-def _frozen(array: NDArray[_T]) -> NDArray[_T]:
+def frozen(array: NDArray[_T]) -> NDArray[_T]:
+    """``array``, made read-only (returned for chaining)."""
     array.setflags(write=False)
     return array
 
 
 @dataclass(frozen=True)
-class Run:
-    """One smooth run of feed moves.
+class Verbatim:
+    """A block written back verbatim: its original text (no line ending) and input line."""
 
-    points_mm : (N, 3) float64, the programmed points in order (z = 0 for 2-D data).
+    text: str
+    line: int = 0
+
+
+@dataclass(frozen=True)
+class Arcs:
+    """The circular and helical moves of a run, one entry per move.
+
+    Move i goes from ``points_mm[i]`` to ``points_mm[i + 1]`` of its run.
+    direction : (N - 1,) int8, 0 a straight move, +1 counter-clockwise (G3), -1 clockwise (G2).
+    centre_mm : (N - 1, 3) float64 arc centres (any value for straight moves); the coordinate
+        along the plane's normal is the start's.
+    turns : (N - 1,) int64 full turns (the P word; 1 = an ordinary arc).
+    plane : (u, v, normal) axis indices of the arc plane (G17 (0, 1, 2), G18 (2, 0, 1),
+        G19 (1, 2, 0)).
+    """
+
+    direction: NDArray[np.int8]
+    centre_mm: FloatArray
+    turns: IntArray
+    plane: tuple[int, int, int] = (0, 1, 2)
+
+
+@dataclass(frozen=True)
+class Run:
+    """One run of feed moves that may be joined into one smooth curve.
+
+    points_mm : (N, 3) float64: where the run starts, then the end of every move (program
+        coordinates, mm; z = 0 for 2-D data).  Point lists: the points in order.
+    lines : (N,) int64 input line of each point (0 where unknown).
+    arcs : the arc moves, or None when every move is straight.
     closed : the last point joins the first (it is not repeated in ``points_mm``).
-    feed_mm_min : programmed feed, or None when the input has none (point lists).
-    dims : 2 or 3, how many axes the input gave (writers emit that many).
-    source_lines : (N,) int64 input line of each point (0 where unknown).
-    start_mm : (3,) where the tool is before the run (the G-code position), or None.
-    sharp_start, sharp_end : the run's ends are programmed corners (reached exactly).
+    feed_mm_min : programmed feed, or None (point lists have none).
+    dims : 2 or 3, how many axes the input gave (a point list's width; 3 for G-code).
+    skip_axes : axes (0 X, 1 Y, 2 Z) whose position is unknown all along the run (a 2-D
+        program that never programs Z): they are 0 here and never written.
+    unit_mm : mm per unit of the program the run came from (25.4 after G20): output units.
+    incremental : the program is in G91 (the writer wraps the run's absolute blocks).
+    continues : the run goes on in the next item (a long run arrives in bounded parts; the
+        next part starts where this one ends).
+    label : where the run comes from (``FILE:LINE``), for messages.
     """
 
     points_mm: FloatArray
+    lines: IntArray = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
+    arcs: Arcs | None = None
     closed: bool = False
     feed_mm_min: float | None = None
     dims: int = 3
-    source_lines: IntArray = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
-    start_mm: FloatArray | None = None
+    skip_axes: tuple[int, ...] = ()
+    unit_mm: float = 1.0
+    incremental: bool = False
+    continues: bool = False
     label: str = ""
 
     @staticmethod
@@ -53,11 +95,10 @@ class Run:
         *,
         closed: bool = False,
         feed_mm_min: float | None = None,
-        source_lines: NDArray[np.integer] | Sequence[int] | None = None,
-        start_mm: NDArray[np.floating] | Sequence[float] | None = None,
+        lines: NDArray[np.integer] | Sequence[int] | None = None,
         label: str = "",
     ) -> Run:
-        """Checked factory: (N, 2) or (N, 3) points, finite; a repeated closing point is dropped."""
+        """Checked factory: (N, 2) or (N, 3) finite points; a repeated closing point is dropped."""
         xyz = np.asarray(points, dtype=np.float64)
         if xyz.ndim != 2 or xyz.shape[1] not in (2, 3):
             raise GeometryError(f"points must be (N, 2) or (N, 3), got shape {xyz.shape}")
@@ -66,23 +107,18 @@ class Run:
         dims = xyz.shape[1]
         if dims == 2:
             xyz = np.column_stack([xyz, np.zeros(len(xyz))])
-        lines = (
-            np.zeros(len(xyz), dtype=np.int64)
-            if source_lines is None
-            else np.asarray(source_lines, dtype=np.int64)
-        )
-        if lines.shape != (len(xyz),):
-            raise GeometryError("source_lines must have one entry per point")
+        rows = np.zeros(len(xyz), dtype=np.int64) if lines is None else np.asarray(
+            lines, dtype=np.int64)
+        if rows.shape != (len(xyz),):
+            raise GeometryError("lines must have one entry per point")
         if closed and len(xyz) > 1 and np.array_equal(xyz[0], xyz[-1]):
-            xyz, lines = xyz[:-1], lines[:-1]
-        start = None if start_mm is None else _frozen(np.asarray(start_mm, dtype=np.float64))
+            xyz, rows = xyz[:-1], rows[:-1]
         return Run(
-            points_mm=_frozen(np.ascontiguousarray(xyz)),
+            points_mm=frozen(np.ascontiguousarray(xyz)),
+            lines=frozen(np.ascontiguousarray(rows)),
             closed=closed,
             feed_mm_min=feed_mm_min,
             dims=dims,
-            source_lines=_frozen(np.ascontiguousarray(lines)),
-            start_mm=start,
             label=label,
         )
 
@@ -90,25 +126,4 @@ class Run:
         return len(self.points_mm)
 
 
-@dataclass(frozen=True)
-class Passthrough:
-    """A block that is written back verbatim (its original text, without line ending)."""
-
-    text: str
-    line: int = 0
-
-
-Item = Run | Passthrough
-
-
-@dataclass(frozen=True)
-class Toolpath:
-    """An ordered sequence of runs and passthrough blocks."""
-
-    items: tuple[Item, ...]
-
-    def runs(self) -> Iterator[Run]:
-        return (item for item in self.items if isinstance(item, Run))
-
-    def __iter__(self) -> Iterator[Item]:
-        return iter(self.items)
+Item = Run | Verbatim

@@ -74,6 +74,27 @@ def parse_length_mm(text: str, *, allow_zero: bool = False) -> float:
     return value
 
 
+_ACCEL_MM_S2 = {"mm/s^2": 1.0, "mm/s2": 1.0, "m/s^2": 1000.0, "m/s2": 1000.0,
+                "in/s^2": 25.4, "in/s2": 25.4}
+_ACCEL = re.compile(rf"^\s*({_NUMBER})\s*([a-z/^0-9]*)\s*$")
+
+
+def parse_accel_mm_s2(text: str) -> float:
+    """``'500mm/s^2'`` -> 500.0, ``'0.5m/s^2'`` -> 500.0; a bare number is mm/s^2.  > 0."""
+    match = _ACCEL.match(text)
+    if match is None:
+        raise UsageError(f"acceleration {text!r} is not a number with a unit (e.g. 500mm/s^2)")
+    value, unit = float(match.group(1)), match.group(2) or "mm/s^2"
+    if unit not in _ACCEL_MM_S2:
+        raise UsageError(
+            f"acceleration {text!r}: unknown unit {unit!r}; use one of {', '.join(_ACCEL_MM_S2)}"
+        )
+    result = value * _ACCEL_MM_S2[unit]
+    if not (result > 0 and math.isfinite(result)):
+        raise UsageError(f"acceleration {text!r} must be greater than zero and finite")
+    return result
+
+
 def parse_fraction(text: str) -> float:
     """``'10%'`` -> 0.1, ``'0.1'`` -> 0.1."""
     match = _QUANTITY.match(text)

@@ -11,6 +11,7 @@ a coordinate-system change, ...).
 
 from __future__ import annotations
 
+import struct
 from collections.abc import Iterator
 from dataclasses import dataclass
 from typing import Literal
@@ -20,6 +21,13 @@ from numpy.typing import NDArray
 
 Vec3 = NDArray[np.float64]
 Plane = Literal["G17", "G18", "G19"]
+_PACK3 = struct.Struct("=3d").pack
+
+
+def vec(x: float, y: float, z: float) -> Vec3:
+    """A read-only (3,) float64 array: events share them (one move's end is the next's start),
+    so nobody may change one in place.  (A view of immutable bytes: as fast as np.array.)"""
+    return np.frombuffer(_PACK3(x, y, z), dtype=np.float64)
 
 
 @dataclass(frozen=True)

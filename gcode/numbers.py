@@ -2,9 +2,10 @@
 
 from __future__ import annotations
 
-import math
+__all__ = ["fixed", "feed_text", "FEED_RELATIVE"]
 
-__all__ = ["fixed", "decimals_for_chord"]
+#: Generated F words are exact to this share of the feed.
+FEED_RELATIVE = 1e-6
 
 
 def fixed(value: float, decimals: int) -> str:
@@ -19,13 +20,18 @@ def fixed(value: float, decimals: int) -> str:
     return text
 
 
-def decimals_for_chord(chord_mm: float, dims: int, unit_mm: float = 1.0) -> int:
-    """Digits needed so rounding changes a chord by less than 0.1 % of it.
+def feed_text(feed: float, max_digits: int | None = None) -> str:
+    """An F value: the fewest decimals (at least one) that keep it within 1e-6 of itself
+    relative, or as many as ``max_digits`` digits allow.
 
-    Rounding both ends of a step to 10^-d (in output units of ``unit_mm`` mm) moves its length
-    by at most sqrt(dims) * 10^-d; that must stay below 0.001 * chord.
+    >>> feed_text(250.342326), feed_text(333.33), feed_text(600.0)
+    ('250.3423', '333.33', '600.0')
     """
-    if chord_mm <= 0:
-        raise ValueError("chord must be positive")
-    need = math.sqrt(dims) * unit_mm / (1e-3 * chord_mm)
-    return max(3, math.ceil(math.log10(need) + 1e-12))
+    integer = len(str(int(abs(feed))))
+    most = 9 if max_digits is None else max(0, min(9, max_digits - integer))
+    text = fixed(feed, min(1, most))
+    for decimals in range(1, most + 1):
+        text = fixed(feed, decimals)
+        if abs(float(text) - feed) <= FEED_RELATIVE * abs(feed):
+            break
+    return text

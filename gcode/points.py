@@ -13,7 +13,7 @@ from collections.abc import Iterable
 import numpy as np
 
 from subtraj.core.errors import InputError
-from subtraj.core.toolpath import Run, Toolpath
+from subtraj.core.toolpath import Run
 
 __all__ = ["read_points", "looks_like_points", "POINT_SUFFIXES"]
 
@@ -40,8 +40,8 @@ def _is_header(cells: list[tuple[str, int]]) -> bool:
 
 def read_points(
     lines: Iterable[str], *, name: str = "<stdin>", closed: bool | None = None
-) -> Toolpath:
-    """Read a point list into a one-run toolpath (no feed: point lists have none).
+) -> list[Run]:
+    """Read a point list: its items, one run (no feed: point lists have none).
 
     ``closed`` None: closed when the last point equals the first.  Raises InputError with
     file:line:col for a bad cell, a row of the wrong width, or fewer than two distinct points.
@@ -57,10 +57,10 @@ def read_points(
             "need at least two distinct points, got 1", file=name, line=numbers[-1]
         )
     is_closed = bool(np.array_equal(points[0], points[-1])) if closed is None else closed
-    run = Run.from_points(points, closed=is_closed, source_lines=numbers, label=name)
+    run = Run.from_points(points, closed=is_closed, lines=numbers, label=name)
     if is_closed and len(run) < 3:
         raise InputError("a closed contour needs at least 3 distinct points", file=name)
-    return Toolpath(items=(run,))
+    return [run]
 
 
 def _read_fast(lines: list[str]) -> tuple[np.ndarray, list[int]] | None:

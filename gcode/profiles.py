@@ -1,27 +1,28 @@
 """Machine profiles: what a controller accepts, loaded from YAML with ``yaml.safe_load``.
 
-A profile holds the servo (block) period, the maximum feed, the decimals of generated numbers,
-the longest line and the most digits per number the controller reads, and the G/M codes it
-accepts.  The shipped ones (``linuxcnc``, ``grbl``, ``generic``) live in
-``subtraj/gcode/profiles/*.yaml`` (copies in ``samples/profiles/``); ``--profile FILE.yaml``
-loads a user's own.  Every error names the file and the key (and its line).
+A profile (:class:`subtraj.core.job.Profile`) holds the servo (block) period, the maximum
+feed, the decimals of generated numbers, the longest line and the most digits per number the
+controller reads, and the G/M codes it accepts.  The shipped ones (``linuxcnc``, ``grbl``,
+``generic``) live in ``subtraj/gcode/builtin_profiles/*.yaml`` (copies in ``samples/profiles/``);
+``--profile FILE.yaml`` loads a user's own.  Every error names the file and the key (and its line).
 """
 
 from __future__ import annotations
 
-import math
 import os
-from dataclasses import dataclass
 from typing import Any
 
 import yaml
 
 from subtraj.core.errors import InputError, SubtrajError, UsageError
+from subtraj.core.job import Profile, code_name, normal_code
 from subtraj.core.units import parse_duration_s, parse_speed_mm_min
-from subtraj.gcode.tokenizer import tokenize
+from subtraj.gcode.lexer import tokenize
 
 __all__ = [
     "Profile",
+    "check_line",
+    "normal_code",
     "load_profile",
     "parse_profile",
     "builtin_profiles",
@@ -31,7 +32,7 @@ __all__ = [
 ]
 
 #: Where the shipped profiles are (package data beside this module).
-PROFILE_DIR = os.path.join(os.path.dirname(os.path.abspath(__file__)), "profiles")
+PROFILE_DIR = os.path.join(os.path.dirname(os.path.abspath(__file__)), "builtin_profiles")
 
 #: key -> what it holds (for error messages).
 PROFILE_KEYS: dict[str, str] = {
@@ -47,76 +48,27 @@ PROFILE_KEYS: dict[str, str] = {
 }
 
 
-def code_name(letter: str, tenths: int) -> str:
-    """('G', 901) -> 'G90.1'; ('M', 30) -> 'M3'."""
-    whole, tenth = divmod(tenths, 10)
-    return f"{letter}{whole}.{tenth}" if tenth else f"{letter}{whole}"
-
-
-def _normal_code(text: str) -> str | None:
-    """'g01' -> 'G1', 'G90.10' -> 'G90.1'; None if not a G or M code."""
-    text = str(text).strip().upper()
-    if len(text) < 2 or text[0] not in "GM":
-        return None
-    try:
-        value = float(text[1:])
-    except ValueError:
-        return None
-    tenths = round(value * 10)
-    if not math.isfinite(value) or value < 0 or abs(value * 10 - tenths) > 1e-6:
-        return None
-    return code_name(text[0], tenths)
-
-
-@dataclass(frozen=True)
-class Profile:
-    """A controller's limits.  None means 'no limit' (or 'choose', for decimals).
-
-    period_s : default servo period.  max_feed_mm_min : feed cap.  decimals : generated
-    coordinates' digits after the point (None = enough for the chord).  max_line_length :
-    characters per line after stripping.  max_digits : digits per number.  codes : accepted
-    G/M codes (None = all); refuse : codes refused anyway.  source : where it came from.
-    """
-
-    name: str
-    period_s: float | None = None
-    max_feed_mm_min: float | None = None
-    decimals: int | None = None
-    max_line_length: int | None = None
-    max_digits: int | None = None
-    codes: frozenset[str] | None = None
-    refuse: frozenset[str] = frozenset()
-    source: str = ""
-
-    def accepts(self, code: str) -> bool:
-        """Whether the controller takes ``code`` ('G64', 'M3')."""
-        name = _normal_code(code) or code
-        if name in self.refuse:
-            return False
-        return self.codes is None or name in self.codes
-
-    def check_line(self, text: str, *, file: str, line: int) -> None:
-        """Raise InputError if a verbatim line breaks the profile (length or a refused code)."""
-        stripped = text.strip()
-        if self.max_line_length is not None and len(stripped) > self.max_line_length:
-            raise InputError(
-                f"line is {len(stripped)} characters long; profile {self.name!r} allows "
-                f"{self.max_line_length}",
-                file=file, line=line, col=self.max_line_length + 1,
-            )
-        if self.codes is None and not self.refuse:
-            return
-        block = tokenize(text, name=file, line=line)
-        for letter, codes in (("G", block.g), ("M", block.m)):
-            for tenths in codes:
-                name = code_name(letter, tenths)
-                if not self.accepts(name):
-                    col, written = block.where(f"{letter}{tenths}")
-                    raise InputError(
-                        f"{written!r}: profile {self.name!r} does not accept {name}",
-                        file=file, line=line, col=col,
-                    )
-
+def check_line(profile: Profile, text: str, *, file: str, line: int) -> None:
+    """Raise InputError if a verbatim line breaks the profile (length or a refused code)."""
+    stripped = text.strip()
+    if profile.max_line_length is not None and len(stripped) > profile.max_line_length:
+        raise InputError(
+            f"line is {len(stripped)} characters long; profile {profile.name!r} allows "
+            f"{profile.max_line_length}",
+            file=file, line=line, col=profile.max_line_length + 1,
+        )
+    if profile.codes is None and not profile.refuse:
+        return
+    block = tokenize(text, name=file, line=line)
+    for letter, codes in (("G", block.g), ("M", block.m)):
+        for tenths in codes:
+            name = code_name(letter, tenths)
+            if not profile.accepts(name):
+                col, written = block.where(f"{letter}{tenths}")
+                raise InputError(
+                    f"{written!r}: profile {profile.name!r} does not accept {name}",
+                    file=file, line=line, col=col,
+                )
 
 def builtin_profiles() -> list[str]:
     """Names of the profiles shipped with subtraj."""
@@ -223,7 +175,7 @@ def _codes(value: Any, key: str, fail: Any, *, allow_all: bool) -> frozenset[str
         raise fail(key, f"must be {what}, got {value!r}")
     out = set()
     for item in value:
-        code = _normal_code(item)
+        code = normal_code(item)
         if code is None:
             raise fail(key, f"{item!r} is not a G or M code (like G64 or M3)")
         out.add(code)

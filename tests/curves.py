@@ -5,6 +5,8 @@ from __future__ import annotations
 from collections.abc import Callable
 
 import numpy as np
+from hypothesis import assume
+from hypothesis import strategies as st
 from scipy.interpolate import BSpline
 from scipy.spatial import cKDTree
 
@@ -80,3 +82,97 @@ def uniform_bspline(control: np.ndarray, closed: bool) -> tuple[BSpline, float, 
     m = len(control)
     knots = np.arange(-3, m + 3, dtype=float)
     return BSpline(knots, c, 3), 0.0, float(m - 1)
+
+
+def pipeline_stream(points: np.ndarray, *, closed: bool = False, feed_mm_min: float = 600.0,
+                    **job: object):  # type: ignore[no-untyped-def]
+    """The stream the pipeline walks for a point list (one window), as the CLI does."""
+    from subtraj.core.toolpath import Run
+
+    return stream_of(Run.from_points(points, closed=closed), feed_mm_min=feed_mm_min, **job)
+
+
+def stream_of(run, source: str = "points", **job: object):  # type: ignore[no-untyped-def]
+    """The one stream the pipeline walks for a run that fits in one window."""
+    return stream_and_job(run, source, **job)[0]
+
+
+def stream_and_job(run, source: str = "points", **options: object):  # type: ignore[no-untyped-def]
+    """(stream, job): the one stream the pipeline walks for a run, and the job it used."""
+    from subtraj.core.job import make_job
+    from subtraj.core.pipeline import Recorder, convert
+
+    recorder = Recorder()
+    job = make_job(source, **options)  # type: ignore[arg-type]
+    convert([run], job, recorder)
+    assert len(recorder.streams) == 1
+    return recorder.streams[0], job
+
+
+_COEFF = st.floats(min_value=-0.4, max_value=0.4, allow_nan=False)
+
+
+@st.composite
+def smooth_points(draw: st.DrawFn, closed: bool | None = None) -> tuple[np.ndarray, bool]:
+    """(points (N, 2), closed): a smooth curve (an ellipse-like base plus up to three drawn
+    harmonics) sampled at drawn, unevenly spaced parameters.  Everything is drawn by
+    hypothesis, so a failure shrinks to a simple curve."""
+    is_closed = draw(st.booleans()) if closed is None else closed
+    a = draw(st.floats(min_value=0.5, max_value=3.0))
+    b = draw(st.floats(min_value=0.5, max_value=3.0))
+    harmonics = draw(st.lists(st.tuples(st.integers(2, 5), _COEFF, _COEFF), max_size=3))
+    count = draw(st.integers(min_value=6, max_value=60))
+    jitter = draw(st.lists(st.floats(min_value=-0.3, max_value=0.3), min_size=count,
+                           max_size=count))
+    span = 2.0 * np.pi if is_closed else draw(st.floats(min_value=1.0, max_value=5.0))
+    steps = count if is_closed else count - 1
+    t = (np.arange(count) + np.asarray(jitter) * (np.arange(count) > 0)) * span / steps
+    if not is_closed:
+        t[-1] = span
+    x, y = a * np.cos(t), b * np.sin(t)
+    for k, cx, cy in harmonics:
+        x = x + cx * np.cos(k * t)
+        y = y + cy * np.sin(k * t)
+    points = np.column_stack([x, y])
+    ring = np.vstack([points, points[:1]]) if is_closed else points
+    assume(np.linalg.norm(np.diff(ring, axis=0), axis=1).min() > 1e-3)
+    return points, is_closed
+
+
+class PieceCollector:
+    """A pipeline sink that keeps the pieces (tests look at what a writer would get)."""
+
+    def __init__(self) -> None:
+        self.pieces: list = []
+        self.runs = 0
+
+    def verbatim(self, block) -> None:  # type: ignore[no-untyped-def]
+        pass
+
+    def run_start(self, run) -> None:  # type: ignore[no-untyped-def]
+        self.runs += 1
+
+    def piece(self, piece) -> None:  # type: ignore[no-untyped-def]
+        self.pieces.append(piece)
+
+    def run_end(self, run) -> None:  # type: ignore[no-untyped-def]
+        pass
+
+
+def pieces_of(run, source: str = "gcode", **job: object) -> list:  # type: ignore[no-untyped-def]
+    """The certified pieces the pipeline gives for one run."""
+    from subtraj.core.job import make_job
+    from subtraj.core.pipeline import convert
+
+    sink = PieceCollector()
+    convert([run], make_job(source, **job), sink)  # type: ignore[arg-type]
+    return sink.pieces
+
+
+def windows_of(run, source: str = "points", **job: object) -> list:  # type: ignore[no-untyped-def]
+    """The windows the prepare stage cuts one run into."""
+    from subtraj.core.job import make_job
+    from subtraj.core.prepare import Preparer, Window
+
+    found = Preparer(make_job(source, **job)).windows([run])  # type: ignore[arg-type]
+    return [w for w in found if isinstance(w, Window)]

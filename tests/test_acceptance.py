@@ -1,5 +1,5 @@
-"""Issue 2's done-when check, through the CLI: uneven point lists of known curves in,
-fixed-chord streams out, at 60 mm/min x 2.5 ms and 600 mm/min x 1 ms."""
+"""End to end through the CLI: uneven point lists of known curves in, fixed-chord streams
+out, at 60 mm/min x 2.5 ms and 600 mm/min x 1 ms."""
 
 from __future__ import annotations
 
@@ -10,9 +10,16 @@ import pytest
 from click.testing import CliRunner
 
 from subtraj.cli.main import cli
-from subtraj.core import Run, Settings, generate
 
-from curves import dense, distance_to, ellipse, open_wave, trefoil_like, uneven_samples
+from curves import (
+    dense,
+    distance_to,
+    ellipse,
+    open_wave,
+    pipeline_stream,
+    trefoil_like,
+    uneven_samples,
+)
 
 
 def narrow_hairpin(t: np.ndarray) -> np.ndarray:
@@ -37,7 +44,7 @@ CASES = {
 
 @pytest.mark.parametrize("feed_mm_min,period_s", [(60.0, 0.0025), (600.0, 0.001)])
 @pytest.mark.parametrize("case", sorted(CASES))
-def test_convert_meets_the_done_when(case: str, feed_mm_min: float, period_s: float,
+def test_convert_follows_the_true_curve(case: str, feed_mm_min: float, period_s: float,
                                      tmp_path) -> None:  # type: ignore[no-untyped-def]
     curve, t0, t1, closed = CASES[case]
     q = uneven_samples(curve, t0, t1, spacing_mm=0.1, jitter=0.15, seed=11)
@@ -62,8 +69,7 @@ def test_convert_meets_the_done_when(case: str, feed_mm_min: float, period_s: fl
     assert distance_to(reference, pts).max() < 0.010  # within 10 µm of the true curve
     # whole path covered, no backtracking or branch jumps: the CLI's points are the core
     # walk's, and the walk advances along the fitted curve by about one chord per step
-    stream = generate(Run.from_points(q, closed=closed, feed_mm_min=feed_mm_min),
-                      Settings(period_s=period_s))
+    stream = pipeline_stream(q, closed=closed, feed_mm_min=feed_mm_min, period_s=period_s)
     assert np.abs(stream.points_mm - pts).max() <= 0.5e-9 + 1e-12
     # (a chord across a turn tighter than L covers up to about pi/2 L of arc, and the fitted
     # tip of the 8 µm hairpin is tighter than that; a jump to the other leg would cover mm)

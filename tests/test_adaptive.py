@@ -11,14 +11,15 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from subtraj.cli.main import cli
-from subtraj.core.adaptive import refine_adaptive
-from subtraj.core.curve import build_curve
+from subtraj.core.curves import build_curve
+from subtraj.core.curves.adaptive import refine_adaptive
+from subtraj.core.curves.nonuniform import fit
+from subtraj.core.curves.spline import breakpoints, evaluate, limit_points
 from subtraj.core.errors import UsageError
-from subtraj.core.nonuniform import breakpoints, evaluate, fit, limit_points
-from subtraj.core.sampler import StepSampler, sample_fixed_chord
-from subtraj.core.settings import Settings
+from subtraj.core.job import make_job
+from subtraj.core.walk.sampler import StepSampler, sample_fixed_chord
 
-from curves import ellipse, open_wave, uneven_samples
+from curves import ellipse, smooth_points, uneven_samples
 
 
 def spiral(t: np.ndarray) -> np.ndarray:
@@ -85,17 +86,13 @@ def test_short_chord_decides_everywhere() -> None:
 
 @settings(max_examples=20, deadline=None)
 @given(
-    seed=st.integers(min_value=0, max_value=10_000),
+    data=smooth_points(),
     chord=st.floats(min_value=0.02, max_value=0.3),
     tolerance=st.sampled_from([1e-4, 1e-5, 1e-6]),
-    closed=st.booleans(),
 )
-def test_mixed_level_walk_is_seamless(seed: int, chord: float, tolerance: float,
-                                      closed: bool) -> None:
-    if closed:
-        q = ellipse_points(seed)
-    else:
-        q = uneven_samples(open_wave, 0.0, 1.0, 0.1, 0.15, seed)
+def test_mixed_level_walk_is_seamless(data: tuple[np.ndarray, bool], chord: float,
+                                      tolerance: float) -> None:
+    q, closed = data
     spline0 = fit(q, closed)
     result = refine_adaptive(spline0, min_chord_mm=chord, tolerance_mm=tolerance)
     curve = build_curve(q, closed, min_chord_mm=chord, tolerance_mm=tolerance,
@@ -131,9 +128,10 @@ def test_step_sampler_walks_the_adaptive_curve_like_the_whole_run_walk() -> None
 def test_checks_and_cli(tmp_path: Path) -> None:
     q = spiral_points()
     with pytest.raises(UsageError):
-        Settings(scheme="uniform", adaptive=True)
+        make_job("points", scheme="uniform", adaptive=True)
     with pytest.raises(UsageError):
-        build_curve(q, False, min_chord_mm=0.05, tolerance_mm=1e-3, adaptive=True)
+        build_curve(q, False, min_chord_mm=0.05, tolerance_mm=1e-3, scheme="uniform",
+                    adaptive=True)
     forced = build_curve(q, False, min_chord_mm=0.05, tolerance_mm=1e-3, scheme="nonuniform",
                          adaptive=True, level=2)
     assert not forced.choice.adaptive and forced.level == 2
@@ -144,7 +142,7 @@ def test_checks_and_cli(tmp_path: Path) -> None:
               "--adaptive", "-o", str(tmp_path / "out.ngc")]
     )
     assert result.exit_code == 0, result.output
-    assert "(scheme: nonuniform adaptive)" in (tmp_path / "out.ngc").read_text()
+    assert "(curve: subdivision nonuniform adaptive)" in (tmp_path / "out.ngc").read_text()
     bad = CliRunner().invoke(cli, ["convert", str(source), "--feed", "600mm/min",
                                    "--adaptive", "--scheme", "uniform"])
     assert bad.exit_code == 2

@@ -10,13 +10,15 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.spatial import cKDTree
 
-from subtraj.core.arcs import arc_sweep, sample_arc
-from subtraj.core.band import band_bound, point_segment_distance
-from subtraj.core.banded import WINDOW_POINTS, streams_in_band
-from subtraj.core.errors import GeometryError
-from subtraj.core.settings import Settings
-from subtraj.core.spacing import GROWTH, graded_points
+from subtraj.core.certify.frechet import band_bound
+from subtraj.core.errors import GeometryError, UsageError
+from subtraj.core.geometry import point_segment_distance
+from subtraj.core.prepare import WINDOW_POINTS
+from subtraj.core.prepare.arcs import arc_sweep, sample_arc
+from subtraj.core.prepare.spacing import GROWTH, graded_points
 from subtraj.core.toolpath import Run
+
+from curves import pieces_of
 
 
 def dense(polyline: np.ndarray, step: float) -> np.ndarray:
@@ -86,20 +88,26 @@ def _hints(a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return np.searchsorted(sb, sa, "right") - 1, np.searchsorted(sa, sb, "right") - 1
 
 
-@settings(max_examples=40, deadline=None)
-@given(
-    st.integers(3, 30),
-    st.integers(3, 60),
-    st.floats(0.0, 0.05),
-    st.integers(0, 2**31 - 1),
-)
-def test_band_bound_is_an_upper_bound(n: int, m: int, noise: float, seed: int) -> None:
-    rng = np.random.default_rng(seed)
-    t = np.linspace(0, 1, n)
-    ref = np.column_stack([10 * t, np.sin(3 * t), np.zeros(n)])
+@st.composite
+def _noisy(draw: st.DrawFn) -> tuple[int, np.ndarray]:
+    """(n, out): n reference points and an output polyline of m points near the same curve,
+    every offset drawn by hypothesis (failures shrink to small offsets)."""
+    n = draw(st.integers(3, 30))
+    m = draw(st.integers(3, 60))
+    offsets = draw(st.lists(st.tuples(*[st.floats(-0.05, 0.05)] * 3), min_size=m - 2,
+                            max_size=m - 2))
     s = np.linspace(0, 1, m)
     out = np.column_stack([10 * s, np.sin(3 * s), np.zeros(m)])
-    out[1:-1] += rng.normal(0, noise, (m - 2, 3))
+    out[1:-1] += np.asarray(offsets).reshape(m - 2, 3)
+    return n, out
+
+
+@settings(max_examples=40, deadline=None)
+@given(_noisy())
+def test_band_bound_is_an_upper_bound(case: tuple[int, np.ndarray]) -> None:
+    n, out = case
+    t = np.linspace(0, 1, n)
+    ref = np.column_stack([10 * t, np.sin(3 * t), np.zeros(n)])
     out[0], out[-1] = ref[0], ref[-1]
     ho, hr = _hints(out, ref)
     check = band_bound(out, ref, ho, hr)
@@ -158,7 +166,7 @@ def test_streams_in_band_hold_a_hard_case(budget: float) -> None:
          [12.1, 0.52, 0], [12.2, 0.56, 0], [12.3, 0.62, 0]], float
     )
     run = Run.from_points(pts, feed_mm_min=1200.0)
-    result = list(streams_in_band(run, Settings(period_s=0.001), budget_mm=budget))
+    result = pieces_of(run, tolerance_mm=budget, period_s=0.001)
     assert all(b.bound_mm <= budget for b in result)
     assert _band_of(result, pts) <= budget + 2e-4
     assert np.array_equal(result[-1].points_mm[-1], pts[-1, :3])
@@ -167,7 +175,7 @@ def test_streams_in_band_hold_a_hard_case(budget: float) -> None:
 def test_two_point_run_is_straight_fixed_chord_steps() -> None:
     pts = np.array([[0.0, 0, 0], [1.0, 1.0, 0.5]])
     run = Run.from_points(pts, feed_mm_min=600.0)
-    result = list(streams_in_band(run, Settings(), budget_mm=1e-3))
+    result = pieces_of(run, tolerance_mm=1e-3)
     assert len(result) == 1
     p = result[0].points_mm
     steps = np.linalg.norm(np.diff(p, axis=0), axis=1)
@@ -181,15 +189,15 @@ def test_two_point_run_is_straight_fixed_chord_steps() -> None:
 
 def test_no_budget_left_is_an_error() -> None:
     run = Run.from_points([[0, 0, 0], [1, 0, 0]], feed_mm_min=600.0)
-    with pytest.raises(GeometryError, match="tolerance is too small"):
-        list(streams_in_band(run, Settings(), budget_mm=0.0))
+    with pytest.raises(UsageError, match="is too small for the arc sampling"):
+        pieces_of(run, tolerance_mm=1e-7)
 
 
 def test_long_runs_are_fitted_in_windows_that_join_exactly() -> None:
     t = np.linspace(0, 40 * np.pi, 3 * WINDOW_POINTS)
     pts = np.column_stack([t, np.sin(t), 0.1 * np.cos(0.5 * t)])
     run = Run.from_points(pts, feed_mm_min=6000.0)
-    pieces = list(streams_in_band(run, Settings(), budget_mm=0.002))
+    pieces = pieces_of(run, tolerance_mm=0.002)
     assert len(pieces) == 3
     for left, right in zip(pieces[:-1], pieces[1:], strict=True):
         assert np.array_equal(left.points_mm[-1], right.points_mm[0])

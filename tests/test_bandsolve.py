@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 import scipy.linalg
 
-from subtraj.core.bandsolve import SMALL_MAX, solve_banded
+from subtraj.core.curves.banded_solve import SMALL_MAX, solve_banded
 
 
 @pytest.mark.parametrize(

@@ -12,7 +12,13 @@ from click.testing import CliRunner
 
 from subtraj.cli.bench import default_curves
 from subtraj.cli.main import cli
-from subtraj.core.bench import METHODS, CurveBench, bubble_offsets, polyline_distance, sweep_points
+from subtraj.core.baseline.bench import (
+    METHODS,
+    CurveBench,
+    bubble_offsets,
+    polyline_distance,
+    sweep_points,
+)
 
 ROW_KEYS = {"curve", "sweep", "period_s", "feed_mm_s", "level", "ns_per_step", "ratio_vs",
             "chord_err_max"}

@@ -1,22 +1,25 @@
-"""Interpolation, subdivision, the tensor M, limit points and the level rules."""
+"""The paper's uniform curve: interpolation, subdivision, the tensor M, limit points and the
+level rules."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
-from subtraj.core.curve import build_curve
-from subtraj.core.errors import GeometryError
-from subtraj.core.interpolate import control_points, drop_repeats
-from subtraj.core.levels import polyline_bound, second_difference_max
-from subtraj.core.subdivide import (
+from subtraj.core.curves import build_curve
+from subtraj.core.curves.uniform import (
+    control_points,
     limit_points,
+    polyline_bound,
     refined_count,
+    second_difference_max,
     subdivide,
     subdivide_once,
-    subdivision_matrix,
-    tensor,
 )
+from subtraj.core.errors import GeometryError
+from subtraj.core.geometry import drop_repeats
+from subtraj.core.paper.tensor import subdivision_matrix
+from subtraj.core.paper.tensor import uniform_tensor as tensor
 
 from curves import uniform_bspline
 
@@ -40,7 +43,7 @@ def test_open_interpolation_pins_the_end_points() -> None:
 
 def test_two_points_give_the_straight_segment() -> None:
     q = np.array([[0.0, 0.0], [1.0, 2.0]])
-    curve = build_curve(q, False, min_chord_mm=0.1, tolerance_mm=1e-3)
+    curve = build_curve(q, False, min_chord_mm=0.1, tolerance_mm=1e-3, scheme="uniform")
     direction = curve.vertices_mm - q[0]
     cross = direction[:, 0] * 2.0 - direction[:, 1] * 1.0
     assert np.abs(cross).max() < 1e-12
@@ -52,7 +55,7 @@ def test_consecutive_duplicates_are_dropped() -> None:
     assert drop_repeats(q, closed=False).tolist() == [0, 1, 3, 6]
     closing = np.vstack([q[:4], q[:1]])
     assert drop_repeats(closing, closed=True).tolist() == [0, 1, 3]
-    curve = build_curve(q, False, min_chord_mm=0.05, tolerance_mm=1e-3)
+    curve = build_curve(q, False, min_chord_mm=0.05, tolerance_mm=1e-3, scheme="uniform")
     assert np.isfinite(curve.vertices_mm).all()
     assert (np.diff(curve.arc_mm) > 0).all()
 
@@ -89,7 +92,7 @@ def test_tensor_equals_repeated_subdivision(closed: bool, level: int) -> None:
     m_limit = tensor(11, level, closed, limit=True)
     expected = limit_points(subdivide(c, closed, level), closed)
     assert np.abs(m_limit @ c - expected).max() < 1e-13
-    assert tensor(11, level, closed) is m  # cached
+    assert tensor(11, level, closed) is m  # cached, and not to be changed by its users
     assert not m.data.flags.writeable
 
 
@@ -119,7 +122,7 @@ def test_bound_holds_and_falls_fourfold(closed: bool) -> None:
     previous = None
     for level in range(1, 6):
         ck = subdivide(c, closed, level)
-        bound = polyline_bound(ck, closed, limit=True)
+        bound = polyline_bound(ck, closed)
         x = limit_points(ck, closed)
         per = 2**level
         t = np.linspace(t0, t1, len(q) * per * 20 + 1)
@@ -139,20 +142,20 @@ def test_level_choice_meets_both_rules() -> None:
     t = np.linspace(0, 2 * np.pi, 120, endpoint=False)
     q = np.column_stack([2 * np.cos(t), 2 * np.sin(t)])
     for chord, tol in [(0.01, 1e-3), (0.2, 1e-7), (0.002, 1e-2)]:
-        curve = build_curve(q, True, min_chord_mm=chord, tolerance_mm=tol)
+        curve = build_curve(q, True, min_chord_mm=chord, tolerance_mm=tol, scheme="uniform")
         choice = curve.choice
         assert choice.level == max(choice.paper_level, choice.tolerance_level)
         assert choice.max_segment_mm < chord
         assert choice.bound_mm <= tol
         if choice.level > 0:
             coarser = build_curve(q, True, min_chord_mm=chord, tolerance_mm=tol,
-                                  level=choice.level - 1)
+                                  level=choice.level - 1, scheme="uniform")
             assert coarser.choice.max_segment_mm >= chord or coarser.choice.bound_mm > tol
 
 
 def test_closed_polyline_repeats_its_start() -> None:
     t = np.linspace(0, 2 * np.pi, 30, endpoint=False)
     q = np.column_stack([np.cos(t), np.sin(t)])
-    curve = build_curve(q, True, min_chord_mm=0.05, tolerance_mm=1e-3)
+    curve = build_curve(q, True, min_chord_mm=0.05, tolerance_mm=1e-3, scheme="uniform")
     assert np.array_equal(curve.vertices_mm[0], curve.vertices_mm[-1])
     assert np.abs(curve.vertices_mm[curve.data_index] - q).max() < 1e-12

@@ -1,4 +1,4 @@
-"""Sharp corners in point lists are pinned: runs meet exactly there, nothing is rounded off."""
+"""Sharp corners are pinned: the pieces meet exactly there, nothing is rounded off."""
 
 from __future__ import annotations
 
@@ -10,14 +10,12 @@ import pytest
 from click.testing import CliRunner
 
 from subtraj.cli.main import cli
-from subtraj.core.corners import (
-    POINTS_CORNER_ANGLE_DEG,
-    POLYGON_CORNER_ANGLE_DEG,
-    corner_mask,
-    split_at_corners,
-)
 from subtraj.core.errors import UsageError
+from subtraj.core.job import POLYGON_CORNER_ANGLE_DEG, make_job
+from subtraj.core.prepare.corners import corner_mask
 from subtraj.core.toolpath import Run
+
+from curves import windows_of
 
 SAMPLES = Path(__file__).resolve().parent.parent / "samples"
 
@@ -28,32 +26,36 @@ def test_corner_mask_finds_turns_sharper_than_the_angle() -> None:
     assert corner_mask(pts, ones, 30.0).tolist() == [2, 3]
     assert corner_mask(pts, ones, 20.0).tolist() == [1, 2, 3]
     assert corner_mask(pts, ones, 100.0).tolist() == []
+    assert corner_mask(pts, ones, 180.0).tolist() == []
+    assert corner_mask(pts, np.zeros(len(pts), dtype=np.int64), 20.0).tolist() == []
 
 
-def test_closed_square_becomes_four_runs_meeting_at_the_corners() -> None:
+def test_closed_square_becomes_four_windows_meeting_at_the_corners() -> None:
     square = Run.from_points([[0.5, 0], [1, 0], [1, 1], [0, 1], [0, 0], [0.5, 0]], closed=True,
-                             source_lines=[1, 2, 3, 4, 5, 6])
-    pieces = split_at_corners(square, POLYGON_CORNER_ANGLE_DEG)
-    assert split_at_corners(square, POINTS_CORNER_ANGLE_DEG) == [square]
-    assert [p.points_mm[:, :2].tolist() for p in pieces] == [
+                             lines=[1, 2, 3, 4, 5, 6])
+    windows = windows_of(square, corner_angle_deg=POLYGON_CORNER_ANGLE_DEG)
+    whole = windows_of(square)
+    assert len(whole) == 1 and whole[0].closed
+    assert [w.points_mm.tolist() for w in windows] == [
         [[1, 0], [1, 1]], [[1, 1], [0, 1]], [[0, 1], [0, 0]], [[0, 0], [0.5, 0], [1, 0]]]
-    assert [p.source_lines.tolist() for p in pieces] == [[2, 3], [3, 4], [4, 5], [5, 1, 2]]
-    assert all(not p.closed and p.dims == 2 for p in pieces)
+    assert [w.lines.tolist() for w in windows] == [[2, 3], [3, 4], [4, 5], [5, 1, 2]]
+    assert all(not w.closed and w.own == (0, len(w.points_mm) - 1) for w in windows)
 
 
 def test_smooth_runs_are_not_cut() -> None:
     t = np.linspace(0, 2 * np.pi, 40, endpoint=False)
     ring = Run.from_points(np.column_stack([np.cos(t), np.sin(t)]), closed=True)
-    assert split_at_corners(ring, POLYGON_CORNER_ANGLE_DEG) == [ring]
-    with pytest.raises(UsageError):
-        split_at_corners(ring, 0.0)
+    windows = windows_of(ring, corner_angle_deg=POLYGON_CORNER_ANGLE_DEG)
+    assert len(windows) == 1 and windows[0].closed
+    with pytest.raises(UsageError, match="corner angle"):
+        make_job("points", corner_angle_deg=0.0)
 
 
 @pytest.mark.parametrize("name", ["gears", "flower", "figure8", "spiral"])
 def test_the_sample_curves_have_no_polygon_corners(name: str) -> None:
     q = np.loadtxt(SAMPLES / f"{name}.csv", delimiter=",", skiprows=3)
     run = Run.from_points(q, closed=bool(np.array_equal(q[0], q[-1])))
-    assert len(split_at_corners(run, POLYGON_CORNER_ANGLE_DEG)) == 1
+    assert len(windows_of(run, corner_angle_deg=POLYGON_CORNER_ANGLE_DEG)) == 1
 
 
 def test_a_square_point_list_stays_square(tmp_path: Path) -> None:
@@ -80,4 +82,4 @@ def test_point_lists_are_one_smooth_run_by_default(tmp_path: Path) -> None:
     for extra in ([], ["--corner-angle", "180"]):
         result = CliRunner().invoke(cli, ["convert", str(source), "--feed", "600", *extra])
         assert result.exit_code == 0, result.output
-        assert result.stderr.count("steps, level") == 1
+        assert "1 runs (1 pieces)" in result.stderr

@@ -3,8 +3,6 @@ continuous feed within the acceleration limit, the level rule, tool sides, bad i
 
 from __future__ import annotations
 
-from dataclasses import replace
-
 import numpy as np
 import pytest
 from click.testing import CliRunner
@@ -13,15 +11,16 @@ from hypothesis import strategies as st
 from scipy.spatial import cKDTree
 
 from subtraj.cli.main import cli
-from subtraj.core.curvature import vertex_curvature, window_max
-from subtraj.core.feedlimit import accel_passes, chord_limit_mm
-from subtraj.core.interpolate import control_points, drop_repeats
-from subtraj.core.nonuniform import evaluate, fit
-from subtraj.core.pipeline import Stream, generate
-from subtraj.core.settings import Settings
+from subtraj.core.curves.nonuniform import fit
+from subtraj.core.curves.spline import evaluate
+from subtraj.core.curves.uniform import control_points
+from subtraj.core.feed.curvature import vertex_curvature, window_max
+from subtraj.core.feed.limit import accel_passes, chord_limit_mm
+from subtraj.core.geometry import drop_repeats
+from subtraj.core.stream import Stream
 from subtraj.core.toolpath import Run
 
-from curves import distance_to, open_wave, uneven_samples, uniform_bspline
+from curves import distance_to, open_wave, stream_of, uneven_samples, uniform_bspline
 
 PERIOD_S = 0.001
 FEED = 6000.0
@@ -99,8 +98,10 @@ def make_run(name: str) -> Run:
 
 
 def limited(run: Run, **extra: object) -> Stream:
-    base = Settings(period_s=PERIOD_S, feed_mm_min=FEED, chord_error_mm=DELTA)
-    return generate(run, replace(base, **extra))  # type: ignore[arg-type]
+    """The run's stream with the feed limit on (delta DELTA) at FEED and PERIOD_S."""
+    options: dict[str, object] = {"period_s": PERIOD_S, "feed_mm_min": FEED,
+                                  "chord_error_mm": DELTA, **extra}
+    return stream_of(run, **options)
 
 
 @pytest.mark.parametrize("scheme", ["uniform", "nonuniform"])
@@ -114,7 +115,7 @@ def test_every_chord_within_delta_of_the_true_curve(name: str, scheme: str) -> N
     assert deviation.max() <= DELTA, f"{name}: {deviation.max():.3e} mm"
     # the limiter acts here (the programmed feed would stray more), and not everywhere
     assert stream.feed_mm_min.min() < 0.8 * FEED
-    unlimited = generate(run, Settings(period_s=PERIOD_S, feed_mm_min=FEED, scheme=scheme))
+    unlimited = stream_of(run, period_s=PERIOD_S, feed_mm_min=FEED, scheme=scheme)
     assert chord_deviation(unlimited.points_mm, dense, run.closed).max() > DELTA
     # and the budget is used: the worst chord is not far below delta
     assert deviation.max() > 0.5 * DELTA
@@ -208,16 +209,27 @@ def test_curvature_of_a_circle_and_its_sign() -> None:
     assert np.allclose(vertex_curvature(walked[::-1], True, signed=True), -0.5, rtol=1e-4)
 
 
-@given(st.integers(0, 10_000), st.booleans())
+@st.composite
+def _profile(draw: st.DrawFn) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(values, arc, half widths) of a profile along a polyline, all drawn."""
+    n = draw(st.integers(2, 60))
+    unit = st.floats(0.0, 1.0)
+    values = np.array(draw(st.lists(unit, min_size=n, max_size=n)))
+    gaps = np.array(draw(st.lists(unit, min_size=n - 1, max_size=n - 1))) + 0.01
+    arc = np.concatenate([[0.0], np.cumsum(gaps)])
+    half = np.array(draw(st.lists(unit, min_size=n, max_size=n))) * arc[-1] * 0.7
+    return values, arc, half
+
+
+@given(_profile(), st.booleans())
 @settings(max_examples=40, deadline=None)
-def test_window_max_matches_brute_force(seed: int, closed: bool) -> None:
-    rng = np.random.default_rng(seed)
-    n = int(rng.integers(2, 60))
-    values = rng.random(n)
-    arc = np.concatenate([[0.0], np.cumsum(rng.random(n - 1) + 0.01)])
+def test_window_max_matches_brute_force(
+    profile: tuple[np.ndarray, np.ndarray, np.ndarray], closed: bool
+) -> None:
+    values, arc, half = profile
+    n = len(values)
     if closed:
         values[-1] = values[0]
-    half = rng.random(n) * arc[-1] * 0.7
     got = window_max(values, arc, half, closed)
     total = arc[-1]
     for i in range(n):

@@ -1,4 +1,4 @@
-"""The batch path (``interpret_batched`` + ``split_runs``) gives exactly what the line-by-line
+"""The batch path (``interpret_batched`` + the reader) gives exactly what the line-by-line
 path gives: the same events (a FeedLines batch expands to the Feed events it stands for), the
 same errors at the same line and column, the same runs."""
 
@@ -13,10 +13,10 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from subtraj.core.errors import SubtrajError
-from subtraj.gcode import interpreter, runs
+from subtraj.core.toolpath import Run
+from subtraj.gcode import fastpath, reader
 from subtraj.gcode.events import Feed, FeedLines, Verbatim
 from subtraj.gcode.interpreter import interpret, interpret_batched
-from subtraj.gcode.runs import GcodeRun, split_runs
 
 SAMPLES = Path(__file__).resolve().parent.parent / "samples"
 PROGRAMS = sorted(p for p in SAMPLES.iterdir() if p.suffix in (".nc", ".ngc", ".tap"))
@@ -38,7 +38,7 @@ def _same_value(a: object, b: object) -> bool:
 
 def _assert_same_events(lines: list[str], min_lines: int = 1) -> None:
     with pytest.MonkeyPatch.context() as patch:  # batches of any length (default: 8 and more)
-        patch.setattr(interpreter, "BATCH_MIN_LINES", min_lines)
+        patch.setattr(fastpath, "BATCH_MIN_LINES", min_lines)
         _compare_events(lines)
 
 
@@ -60,10 +60,13 @@ def _compare_events(lines: list[str]) -> None:
 
 def _runs(events: object) -> list[tuple[object, ...]]:
     out: list[tuple[object, ...]] = []
-    for item in split_runs(events, arc_error_mm=0.001, name="b.nc"):  # type: ignore[arg-type]
-        if isinstance(item, GcodeRun):
-            out.append((item.run.points_mm.tobytes(), item.run.source_lines.tobytes(),
-                        item.own, item.first_line, item.last_line, item.modal))
+    for item in reader.runs_of(events, name="b.nc"):  # type: ignore[arg-type]
+        if isinstance(item, Run):
+            arcs = item.arcs
+            out.append((item.points_mm.tobytes(), item.lines.tobytes(), item.continues,
+                         item.feed_mm_min, item.unit_mm, item.incremental, item.skip_axes,
+                         None if arcs is None else (arcs.direction.tobytes(),
+                                                    arcs.centre_mm.tobytes(), arcs.plane)))
         else:
             out.append((item.text, item.line))
     return out
@@ -72,11 +75,11 @@ def _runs(events: object) -> list[tuple[object, ...]]:
 @pytest.mark.parametrize("path", PROGRAMS, ids=lambda p: p.name)
 def test_samples_same_events_and_runs(path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     lines = path.read_text(encoding="latin-1").splitlines()
-    _assert_same_events(lines, interpreter.BATCH_MIN_LINES)
+    _assert_same_events(lines, fastpath.BATCH_MIN_LINES)
     assert _runs(interpret_batched(lines, name="b.nc")) == _runs(interpret(lines, name="b.nc"))
-    monkeypatch.setattr(interpreter, "BATCH_LINES", 7)  # batches cut at chunk ends too
-    monkeypatch.setattr(interpreter, "BATCH_MIN_LINES", 1)
-    monkeypatch.setattr(interpreter, "BATCH_PAUSE_CHUNKS", 2)  # and paused after poor chunks
+    monkeypatch.setattr(fastpath, "BATCH_LINES", 7)  # batches cut at chunk ends too
+    monkeypatch.setattr(fastpath, "BATCH_MIN_LINES", 1)
+    monkeypatch.setattr(fastpath, "BATCH_PAUSE_CHUNKS", 2)  # and paused after poor chunks
     _assert_same_events(lines)
     assert _runs(interpret_batched(lines, name="b.nc")) == _runs(interpret(lines, name="b.nc"))
 
@@ -86,19 +89,19 @@ def test_batches_do_form_on_cam_style_lines() -> None:
              *[f"X{i * 0.1:.3f} Y{(i % 3) * 0.01:.3f}" for i in range(1, 50)], "M2"]
     events = list(interpret_batched(lines, name="b.nc"))
     assert any(isinstance(e, FeedLines) and len(e.texts) == 49 for e in events)
-    _assert_same_events(lines, interpreter.BATCH_MIN_LINES)
+    _assert_same_events(lines, fastpath.BATCH_MIN_LINES)
     short = [*lines[:6], "F450", *lines[6:9], "M5"]  # 3 plain lines: line by line
     assert not any(isinstance(e, FeedLines) for e in interpret_batched(short, name="b.nc"))
 
 
 def test_long_chain_emits_at_the_same_points(monkeypatch: pytest.MonkeyPatch) -> None:
-    monkeypatch.setattr(runs, "CHUNK_POINTS", 300)  # cut a long chain into chunks, as 32768
+    monkeypatch.setattr(reader, "PART_MOVES", 300)  # cut a long chain into parts, as 32768
     lines = ["G21 G90", "G0 X0 Y0 Z0", "G1 F600"]
     for i in range(1, 1500):  # a gentle wave with a few repeated (zero-length) moves
         lines.append(f"X{i * 0.05:.3f} Y{np.sin(i * 0.01):.4f}" if i % 97 else "Y" +
                      f"{np.sin((i - 1) * 0.01):.4f}")
     with pytest.MonkeyPatch.context() as patch:
-        patch.setattr(interpreter, "BATCH_MIN_LINES", 1)
+        patch.setattr(fastpath, "BATCH_MIN_LINES", 1)
         batched = _runs(interpret_batched(lines, name="b.nc"))
     assert batched == _runs(interpret(lines, name="b.nc"))
     assert batched == _runs(interpret_batched(lines, name="b.nc"))
@@ -135,7 +138,7 @@ def test_random_programs_same_events(lines: list[str]) -> None:
        st.integers(1, 9))
 def test_random_programs_same_events_small_chunks(lines: list[str], chunk: int) -> None:
     with pytest.MonkeyPatch.context() as patch:
-        patch.setattr(interpreter, "BATCH_LINES", chunk)
+        patch.setattr(fastpath, "BATCH_LINES", chunk)
         _assert_same_events(lines, min(chunk, 3))
 
 
@@ -152,7 +155,7 @@ def test_unknown_axes_same_events_and_runs(lines: list[str]) -> None:
     except SubtrajError:
         return
     with pytest.MonkeyPatch.context() as patch:
-        patch.setattr(interpreter, "BATCH_MIN_LINES", 1)
+        patch.setattr(fastpath, "BATCH_MIN_LINES", 1)
         assert _runs(interpret_batched(program, name="b.nc")) == expected
 
 
@@ -160,11 +163,11 @@ def test_two_d_program_is_smoothed_without_z() -> None:
     lines = ["G21 G90 G17", "G0 X0 Y0", "M3", "G1 F1200",
              *[f"X{i * 0.2:.3f} Y{(i % 2) * 0.001:.4f}" for i in range(1, 40)],
              "G2 X8 Y-2 I0 J-1", "M5", "M2"]
-    items = list(split_runs(interpret_batched(lines, name="b.nc"), arc_error_mm=0.001))
-    found = [item for item in items if isinstance(item, GcodeRun)]
-    assert found and all(item.unknown_axes == (2,) for item in found)
-    assert all((item.run.points_mm[:, 2] == 0.0).all() for item in found)
-    assert sum(len(item.run.points_mm) for item in found) > 40
+    items = list(reader.runs_of(interpret_batched(lines, name="b.nc")))
+    found = [item for item in items if isinstance(item, Run)]
+    assert found and all(item.skip_axes == (2,) for item in found)
+    assert all((item.points_mm[:, 2] == 0.0).all() for item in found)
+    assert sum(len(item.points_mm) for item in found) >= 40
 
 
 def test_laser_sample_converts_without_z(tmp_path: Path) -> None:

@@ -12,7 +12,7 @@ from hypothesis import strategies as st
 from subtraj.core.errors import SubtrajError
 from subtraj.gcode.events import Feed
 from subtraj.gcode.interpreter import interpret
-from subtraj.gcode.tokenizer import tokenize
+from subtraj.gcode.lexer import tokenize
 
 FUZZ = settings(max_examples=200, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 

@@ -10,13 +10,14 @@ import pytest
 from click.testing import CliRunner
 
 from subtraj.cli.main import cli
-from subtraj.core.curve import build_curve
-from subtraj.core.metrics import rms, run_metrics, summary
-from subtraj.core.pipeline import generate
-from subtraj.core.settings import Settings
-from subtraj.core.simulate import simulate, unit_ball
+from subtraj.core.curves import build_curve
+from subtraj.core.geometry import unit_ball
+from subtraj.core.paper.machine import simulate
+from subtraj.core.paper.metrics import rms, run_metrics, summary
 from subtraj.core.toolpath import Run
 from subtraj.gcode.points import read_points
+
+from curves import stream_and_job
 
 
 def circle_run(radius: float, count: int = 300) -> Run:
@@ -31,8 +32,7 @@ def helix_run() -> Run:
 
 
 def test_without_a_machine_only_the_geometry_errs() -> None:
-    settings = Settings(period_s=0.001, feed_mm_min=600.0)
-    m = run_metrics(generate(circle_run(2.0), settings), settings)
+    m = run_metrics(*stream_and_job(circle_run(2.0), period_s=0.001, feed_mm_min=600.0))
     e = m.errors
     assert rms(e.eps1) == 0.0 and rms(e.eps5) == 0.0
     assert rms(e.eps3[e.full]) < 1e-12 * e.l_step_mm[0]
@@ -41,8 +41,8 @@ def test_without_a_machine_only_the_geometry_errs() -> None:
 
 def test_chord_error_and_eps4_on_a_circle() -> None:
     radius = 0.5
-    settings = Settings(period_s=0.001, feed_mm_min=6000.0, tolerance_mm=1e-5)
-    m = run_metrics(generate(circle_run(radius), settings), settings)
+    m = run_metrics(*stream_and_job(circle_run(radius), period_s=0.001, feed_mm_min=6000.0,
+                                    tolerance_mm=1e-5))
     c = 0.1
     sagitta = radius - np.sqrt(radius**2 - c**2 / 4)
     assert summary([m])["chord_error_max_mm"] == pytest.approx(sagitta, rel=0.01)
@@ -86,10 +86,9 @@ def test_simulation_is_seeded_and_compensated() -> None:
     ],
 )
 def test_bubble_statistics(run: Run, eps1_pct: float, eps5_pct: float) -> None:
-    settings = Settings(period_s=0.001, feed_mm_min=600.0)
-    stream = generate(run, settings)
+    stream, job = stream_and_job(run, period_s=0.001, feed_mm_min=600.0)
     sim = simulate(stream.curve, stream.samples.chord_mm[0], bubble=0.1, seed=3)
-    s = summary([run_metrics(stream, settings, simulation=sim)])
+    s = summary([run_metrics(stream, job, simulation=sim)])
     assert s["steps"] > 1500
     assert s["eps1"]["rms_pct_of_step"] == pytest.approx(eps1_pct, rel=0.06)
     assert s["eps2"]["rms_pct_of_step"] == pytest.approx(eps1_pct, rel=0.06)
@@ -110,10 +109,8 @@ def bump_file(tmp_path) -> tuple[str, list[int]]:  # type: ignore[no-untyped-def
 
 def test_eps4_warnings_point_at_the_bump(tmp_path) -> None:  # type: ignore[no-untyped-def]
     path, bump_lines = bump_file(tmp_path)
-    toolpath = read_points(open(path).read().splitlines(), name=path)
-    run = next(toolpath.runs())
-    settings = Settings(period_s=0.001, feed_mm_min=3000.0)
-    m = run_metrics(generate(run, settings), settings)
+    (run,) = read_points(open(path).read().splitlines(), name=path)
+    m = run_metrics(*stream_and_job(run, period_s=0.001, feed_mm_min=3000.0))
     chord = [w for w in m.warnings if w.kind == "chord"]
     assert chord, "a 50 um bump at 3000 mm/min and 1 ms must be flagged"
     assert all(w.line in bump_lines for w in chord)
@@ -121,8 +118,8 @@ def test_eps4_warnings_point_at_the_bump(tmp_path) -> None:  # type: ignore[no-u
     # the eps4 estimate agrees with the measured chord error to within a factor of two
     measured = float(m.errors.chord_error_mm.max())
     assert 0.5 * measured < worst < 2.0 * measured
-    limited = Settings(period_s=0.001, feed_mm_min=3000.0, chord_error_mm=0.001)
-    quiet = run_metrics(generate(run, limited), limited)
+    quiet = run_metrics(*stream_and_job(run, period_s=0.001, feed_mm_min=3000.0,
+                                        chord_error_mm=0.001))
     assert not quiet.warnings
     assert float(quiet.errors.chord_error_mm.max()) <= 0.001
 
@@ -218,5 +215,8 @@ def test_gcode_input_gets_the_report_too(tmp_path) -> None:  # type: ignore[no-u
     assert result.exit_code == 0, result.output
     assert out.exists() and json.loads(target.read_text())["metrics"]["steps"] > 0
     several = CliRunner().invoke(cli, ["metrics", str(program), str(program)])
-    assert several.exit_code == 2 and "one INPUT" in several.output
+    assert several.exit_code == 2 and "unexpected extra argument" in several.output
+    both = CliRunner().invoke(cli, ["convert", str(program), str(program), "--metrics",
+                                    str(target), "-o", str(tmp_path / "d") + "/"])
+    assert both.exit_code == 2 and "one INPUT" in both.output
 

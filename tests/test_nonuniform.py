@@ -13,26 +13,24 @@ from hypothesis import strategies as st
 from scipy.interpolate import BSpline, make_interp_spline
 
 from subtraj.cli.main import cli
-from subtraj.core.curve import build_curve
-from subtraj.core.errors import UsageError
-from subtraj.core.nonuniform import (
+from subtraj.core.curves import build_curve
+from subtraj.core.curves.nonuniform import fit, refine
+from subtraj.core.curves.spline import (
     NonUniformSpline,
     breakpoints,
     evaluate,
-    fit,
     interval_bounds,
-    limit_matrix,
     limit_points,
     parameters,
-    refine,
-    refinement_matrix,
     scipy_form,
-    tensor,
 )
-from subtraj.core.sampler import sample_fixed_chord
-from subtraj.core.settings import Settings
+from subtraj.core.errors import UsageError
+from subtraj.core.job import make_job
+from subtraj.core.paper.tensor import limit_matrix, refinement_matrix
+from subtraj.core.paper.tensor import nonuniform_tensor as tensor
+from subtraj.core.walk.sampler import sample_fixed_chord
 
-from curves import dense, distance_to, ellipse, open_wave, uneven_samples
+from curves import dense, distance_to, ellipse, open_wave, smooth_points, uneven_samples
 
 
 def jittered_ellipse(count: int, seed: int) -> np.ndarray:
@@ -175,12 +173,11 @@ def test_scheme_checks() -> None:
     with pytest.raises(UsageError):
         build_curve(q, False, min_chord_mm=0.01, tolerance_mm=1e-3, scheme="bogus")
     with pytest.raises(UsageError):
-        build_curve(q, False, min_chord_mm=0.01, tolerance_mm=1e-3, scheme="nonuniform",
-                    limit=False)
-    with pytest.raises(UsageError):
-        Settings(scheme="bogus")
-    assert Settings().scheme == "nonuniform"
-    uniform = build_curve(q, False, min_chord_mm=0.01, tolerance_mm=1e-3)
+        make_job("points", scheme="bogus")  # type: ignore[arg-type]
+    assert make_job("points").curve.scheme == "nonuniform"  # the one default
+    assert build_curve(q, False, min_chord_mm=0.01, tolerance_mm=1e-3).choice.scheme == (
+        "nonuniform")
+    uniform = build_curve(q, False, min_chord_mm=0.01, tolerance_mm=1e-3, scheme="uniform")
     assert uniform.choice.scheme == "uniform"
 
 
@@ -193,20 +190,14 @@ def refined(q: np.ndarray, closed: bool, level: int) -> NonUniformSpline:
 
 @settings(max_examples=25, deadline=None)
 @given(
-    count=st.integers(min_value=8, max_value=40),
-    seed=st.integers(min_value=0, max_value=10_000),
+    data=smooth_points(),
     chord=st.floats(min_value=0.02, max_value=0.3),
     tolerance=st.sampled_from([1e-3, 1e-4, 1e-5]),
-    closed=st.booleans(),
 )
-def test_walk_properties(count: int, seed: int, chord: float, tolerance: float,
-                         closed: bool) -> None:
-    if closed:
-        q = jittered_ellipse(count, seed)
-    else:
-        q = uneven_samples(open_wave, 0.0, 1.0, 4.0 / count, 0.15, seed)
-    curve = build_curve(q, closed, min_chord_mm=chord, tolerance_mm=tolerance,
-                        scheme="nonuniform")
+def test_walk_properties(data: tuple[np.ndarray, bool], chord: float, tolerance: float) -> None:
+    """The default scheme's walk: chords of L, forward, within the bound of the spline."""
+    q, closed = data
+    curve = build_curve(q, closed, min_chord_mm=chord, tolerance_mm=tolerance)
     samples = sample_fixed_chord(curve, chord)
     steps = np.linalg.norm(np.diff(samples.points_mm, axis=0), axis=1)
     assert np.abs(steps[:-1] / chord - 1.0).max(initial=0.0) < 1e-9

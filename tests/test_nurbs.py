@@ -7,15 +7,16 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from subtraj.core import nurbs_walk
-from subtraj.core.curve import build_curve
+from subtraj.core.baseline import nurbs_walk
+from subtraj.core.baseline.nurbs_fit import fit_nurbs
+from subtraj.core.baseline.nurbs_sampler import compiled_nurbs, sample_nurbs, walk_nurbs
+from subtraj.core.curves import build_curve
 from subtraj.core.errors import GeometryError, UsageError
-from subtraj.core.nurbs_fit import fit_nurbs
-from subtraj.core.nurbs_sampler import compiled_nurbs, sample_nurbs, walk_nurbs
-from subtraj.core.pipeline import generate
-from subtraj.core.sampler import sample_fixed_chord
-from subtraj.core.settings import Settings
+from subtraj.core.job import make_job
 from subtraj.core.toolpath import Run
+from subtraj.core.walk.sampler import sample_fixed_chord
+
+from curves import stream_of
 
 
 def _basis(t: np.ndarray, i: int, p: int, u: float) -> float:
@@ -187,20 +188,20 @@ def test_subdivision_and_nurbs_samplers_agree_on_the_same_data(closed: bool) -> 
 
 def test_pipeline_nurbs_stream_looks_like_a_subdivision_stream() -> None:
     run = Run.from_points(_jittered(40, False, 19), closed=False, feed_mm_min=600.0)
-    for method in ("newton", "taylor1", "taylor2"):
-        stream = generate(run, Settings(period_s=0.001, curve="nurbs", nurbs_method=method))  # type: ignore[arg-type]
+    for method in ("nurbs-newton", "nurbs-taylor1", "nurbs-taylor2"):
+        stream = stream_of(run, period_s=0.001, method=method)
         assert stream.nurbs is not None
         assert stream.points_mm.shape[1] == 2
         assert stream.feed_mm_min.shape == (stream.steps,)
         assert (stream.feed_mm_min == 600.0).all()
         assert (np.diff(stream.samples.arc_mm) > 0).all()
-    base = generate(run, Settings(period_s=0.001))
+    base = stream_of(run, period_s=0.001)
     assert base.nurbs is None
     assert abs(base.steps - stream.steps) <= 2
     with pytest.raises(UsageError):
-        Settings(curve="nurbs", chord_error_mm=0.001)
+        make_job("points", method="nurbs-newton", chord_error_mm=0.001)
     with pytest.raises(UsageError):
-        Settings(curve="spline")  # type: ignore[arg-type]
+        make_job("points", method="spline")  # type: ignore[arg-type]
 
 
 def test_convert_curve_nurbs_writes_fixed_chord_rows(tmp_path) -> None:  # type: ignore[no-untyped-def]

@@ -11,11 +11,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from subtraj.core.metrics import feed_sweep, level_sweep, run_metrics
-from subtraj.core.pipeline import generate
-from subtraj.core.settings import Settings
+from subtraj.core.paper.metrics import run_metrics
+from subtraj.core.paper.sweeps import feed_sweep, level_sweep
 from subtraj.core.toolpath import Run
 from subtraj.gcode.points import read_points
+
+from curves import stream_and_job
 
 GEARS = Path(__file__).resolve().parent.parent / "samples" / "gears.csv"
 PERIOD_S = 0.005
@@ -25,14 +26,13 @@ BUBBLES = (0.05, 0.10, 0.20)
 
 @pytest.fixture(scope="module")
 def gears() -> Run:
-    toolpath = read_points(GEARS.read_text().splitlines(), name=str(GEARS))
-    return next(toolpath.runs())
+    return read_points(GEARS.read_text().splitlines(), name=str(GEARS))[0]
 
 
 @pytest.fixture(scope="module")
 def sweep(gears: Run):  # type: ignore[no-untyped-def]
-    settings = Settings(period_s=PERIOD_S, scheme="uniform")
-    return feed_sweep(gears, settings, FEEDS, BUBBLES, seed=11)
+    stream, job = stream_and_job(gears, period_s=PERIOD_S, feed_mm_min=FEEDS[0], scheme="uniform")
+    return feed_sweep(stream, job, FEEDS, BUBBLES, seed=11)
 
 
 def test_eps1_is_half_the_bubble_at_every_feed(sweep) -> None:  # type: ignore[no-untyped-def]
@@ -60,9 +60,9 @@ def test_eps5_grows_with_bubble_and_feed(sweep) -> None:  # type: ignore[no-unty
 
 
 def test_eps4_falls_as_the_level_rises(gears: Run) -> None:
-    settings = Settings(period_s=PERIOD_S, feed_mm_min=60.0, scheme="uniform")
-    first = generate(gears, settings).curve.choice.paper_level
-    result = level_sweep(gears, settings, list(range(first, first + 5)))
+    stream, job = stream_and_job(gears, period_s=PERIOD_S, feed_mm_min=60.0, scheme="uniform")
+    first = stream.curve.choice.paper_level
+    result = level_sweep(stream, job, list(range(first, first + 5)))
     assert np.all(np.diff(result.eps4_rms_mm) < 0), result.eps4_rms_mm
     assert np.all(np.diff(result.chord_error_max_mm) <= 0)
     # it levels off at the curve's own arc - chord (no discretisation left)
@@ -72,8 +72,8 @@ def test_eps4_falls_as_the_level_rises(gears: Run) -> None:
 def test_arc_minus_chord_spikes_at_the_tooth_corners(gears: Run) -> None:
     """Fig. 11: each of the six teeth has sharp corners where arc - chord spikes; this
     outline has four per tooth period (two at the tip, two at the root): 24 spikes."""
-    settings = Settings(period_s=PERIOD_S, feed_mm_min=60.0, scheme="uniform", level=5)
-    e = run_metrics(generate(gears, settings), settings).errors.eps4
+    e = run_metrics(*stream_and_job(gears, period_s=PERIOD_S, feed_mm_min=60.0,
+                                    scheme="uniform", level=5)).errors.eps4
     for share in (0.2, 0.3, 0.4):
         high = np.flatnonzero(e > share * e.max())
         spikes = 1 + np.count_nonzero(np.diff(high) > len(e) // 100)

@@ -6,9 +6,15 @@ from pathlib import Path
 
 import pytest
 
+from subtraj.core.budget import run_decimals
 from subtraj.core.errors import InputError, UsageError
-from subtraj.gcode.profiles import PROFILE_DIR, builtin_profiles, load_profile, parse_profile
-from subtraj.gcode.writers import run_decimals
+from subtraj.gcode.profiles import (
+    PROFILE_DIR,
+    builtin_profiles,
+    check_line,
+    load_profile,
+    parse_profile,
+)
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -35,11 +41,11 @@ def test_grbl_limits() -> None:
     for code in ("G64", "G5", "G90.1", "g64", "G05"):
         assert not grbl.accepts(code), code
     with pytest.raises(InputError, match="'G64': profile 'grbl' does not accept G64") as err:
-        grbl.check_line("G1 X1 G64 P0.01", file="p.nc", line=4)
+        check_line(grbl, "G1 X1 G64 P0.01", file="p.nc", line=4)
     assert str(err.value).startswith("p.nc:4:7:")
     with pytest.raises(InputError, match="81 characters"):
-        grbl.check_line("(" + "x" * 79 + ")", file="p.nc", line=1)
-    grbl.check_line("  G1 X1 ; " + "y" * 60 + "   ", file="p.nc", line=1)  # 80 after strip
+        check_line(grbl, "(" + "x" * 79 + ")", file="p.nc", line=1)
+    check_line(grbl, "  G1 X1 ; " + "y" * 60 + "   ", file="p.nc", line=1)  # 80 after strip
 
 
 @pytest.mark.parametrize(

@@ -7,13 +7,17 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from subtraj.core.curve import build_curve
+from subtraj.core.curves import build_curve
+from subtraj.core.curves.nonuniform import fit, refine
+from subtraj.core.curves.spline import evaluate
+from subtraj.core.curves.uniform import control_points
 from subtraj.core.errors import GeometryError
-from subtraj.core.jit import compiled_walk
-from subtraj.core.sampler import StepSampler, sample_fixed_chord
-from subtraj.core.walk_kernel import empty_offsets, walk
+from subtraj.core.geometry import drop_repeats
+from subtraj.core.walk.jit import compiled
+from subtraj.core.walk.kernel import empty_offsets, walk
+from subtraj.core.walk.sampler import StepSampler, sample_fixed_chord
 
-from curves import distance_to, hairpin, trefoil_like, uniform_bspline
+from curves import hairpin, trefoil_like, uniform_bspline
 
 
 def circle(radius: float, count: int) -> np.ndarray:
@@ -99,14 +103,14 @@ def test_self_crossing_curve_is_followed_through_the_crossings() -> None:
     assert samples.arc_mm[-1] == pytest.approx(curve.length_mm)
 
 
-@pytest.mark.skipif(compiled_walk() is None, reason="numba is not installed")
+@pytest.mark.skipif(compiled(walk) is None, reason="numba is not installed")
 def test_compiled_and_python_kernels_agree() -> None:
     q = trefoil_like(np.linspace(0, 2 * np.pi, 120, endpoint=False))
     curve = build_curve(q, True, min_chord_mm=0.02, tolerance_mm=1e-4)
     x, s = curve.vertices_mm, curve.arc_mm
     chord_v = np.full(len(x), 0.02)
     results = []
-    for kernel in (walk, compiled_walk()):
+    for kernel in (walk, compiled(walk)):
         n_max = int(s[-1] / 0.02) + 3
         out = (np.empty((n_max, 2)), np.empty(n_max, dtype=np.int64), np.empty(n_max))
         n, done = kernel(x, s, chord_v, True, 0, 0.0, x[0].copy(), empty_offsets(2), False,
@@ -148,41 +152,65 @@ def test_step_sampler_compensates_from_the_measured_position() -> None:
 
 @st.composite
 def smooth_runs(draw: st.DrawFn) -> tuple[np.ndarray, bool, float]:
+    """(points, closed, chord): a rough closed ring or an open random walk, every coordinate
+    drawn by hypothesis (a failure shrinks)."""
     closed = draw(st.booleans())
     count = draw(st.integers(min_value=4, max_value=40))
-    seed = draw(st.integers(min_value=0, max_value=2**31))
-    rng = np.random.default_rng(seed)
+    unit = st.floats(min_value=0.0, max_value=1.0)
     if closed:
-        t = np.sort(rng.uniform(0, 2 * np.pi, count))
-        r = 1.0 + 0.3 * rng.uniform(size=count)
+        t = np.sort(np.array(draw(st.lists(unit, min_size=count, max_size=count)))) * 2 * np.pi
+        r = 1.0 + 0.3 * np.array(draw(st.lists(unit, min_size=count, max_size=count)))
         q = np.column_stack([r * np.cos(t), r * np.sin(t)])
     else:
-        steps = rng.normal(size=(count, 2)) * 0.1 + np.array([0.1, 0.0])
-        q = np.cumsum(steps, axis=0)
+        step = st.tuples(st.floats(-0.2, 0.4), st.floats(-0.2, 0.2))
+        q = np.cumsum(np.array(draw(st.lists(step, min_size=count, max_size=count))), axis=0)
     if len(np.unique(q, axis=0)) < (3 if closed else 2):
         q = q + np.arange(len(q))[:, None] * 1e-3
     chord = draw(st.floats(min_value=1e-3, max_value=0.2))
     return q, closed, chord
 
 
+def on_spline(q: np.ndarray, closed: bool, scheme: str, level: int, segment: np.ndarray,
+              frac: np.ndarray) -> np.ndarray:
+    """The spline (of the scheme) at the parameter of fraction ``frac`` along polyline segment
+    ``segment`` of the level-``level`` limit polyline: (K, D)."""
+    kept = q[drop_repeats(q, closed)]
+    if scheme == "uniform":
+        spline, _, _ = uniform_bspline(control_points(kept, closed), closed)
+        return np.asarray(spline((segment + frac) / 2.0**level))
+    ns = fit(kept, closed)
+    for _ in range(level):
+        ns = refine(ns)
+    u = ns.breakpoints
+    return np.asarray(evaluate(ns, u[segment] + frac * (u[segment + 1] - u[segment])))
+
+
 @settings(max_examples=60, deadline=None)
-@given(smooth_runs())
-def test_walk_properties(run: tuple[np.ndarray, bool, float]) -> None:
+@given(smooth_runs(), st.sampled_from(["nonuniform", "uniform"]))
+def test_walk_properties(run: tuple[np.ndarray, bool, float], scheme: str) -> None:
+    """On the default scheme and the paper's: chords of L, forward, the end reached, and no
+    point farther from the spline than the guaranteed bound."""
     q, closed, chord = run
     tolerance = 1e-4
-    curve = build_curve(q, closed, min_chord_mm=chord, tolerance_mm=tolerance)
+    curve = build_curve(q, closed, min_chord_mm=chord, tolerance_mm=tolerance, scheme=scheme)
     samples = sample_fixed_chord(curve, chord)
     pts = samples.points_mm
     lengths = chords(pts)
     # every chord but the last equals L
     assert np.abs(lengths[:-1] / chord - 1).max(initial=0) < 1e-9
-    assert 0 < lengths[-1] <= chord * (1 + 1e-9)
+    assert lengths[-1] <= chord * (1 + 1e-9)
+    # a closed curve shorter than one chord is one step back to its start
+    assert lengths[-1] > 0 or (closed and curve.length_mm <= chord)
     # monotone progress along the polyline, whole path covered, end reached
     assert (np.diff(samples.arc_mm) > 0).all()
     assert samples.arc_mm[-1] == pytest.approx(curve.length_mm, rel=1e-12, abs=1e-12)
     end = curve.vertices_mm[-1]
     assert np.array_equal(pts[-1], end)
-    # no point farther from the limit curve than the guaranteed bound
-    spline, t0, t1 = uniform_bspline(curve.control_mm, closed)
-    reference = spline(np.linspace(t0, t1, 100 * len(curve.vertices_mm) + 1))
-    assert distance_to(reference, pts).max() <= curve.choice.bound_mm * (1 + 1e-6) + 1e-12
+    # every point within the bound of the spline at the same affine parameter (what the bound,
+    # the remainder of linear interpolation, is about)
+    seg = np.minimum(samples.segment, len(curve.vertices_mm) - 2)
+    x0, x1 = curve.vertices_mm[seg], curve.vertices_mm[seg + 1]
+    d = x1 - x0
+    frac = np.clip(((pts - x0) * d).sum(axis=1) / np.maximum((d * d).sum(axis=1), 1e-300), 0, 1)
+    miss = np.linalg.norm(pts - on_spline(q, closed, scheme, curve.level, seg, frac), axis=1)
+    assert miss.max() <= curve.choice.bound_mm * (1 + 1e-6) + 1e-9

@@ -1,0 +1,186 @@
+"""One input converted: open it, build its job, read it, run the pipeline into a writer.
+
+This is where files meet the pipeline: the input is opened (and its kind decided), the job
+built from the command line (:class:`~subtraj.cli.options.CommandLine`), the reader chosen
+(G-code or point list), the writer chosen (G-code program or CSV table) and written
+atomically, and the outcome summarised on stderr.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import sys
+import threading
+from collections.abc import Iterable, Iterator
+from dataclasses import dataclass
+from typing import TextIO
+
+import click
+
+from subtraj.cli.inputs import Input, open_input
+from subtraj.cli.options import CommandLine
+from subtraj.cli.output import atomic_text_output
+from subtraj.core.errors import UsageError
+from subtraj.core.job import Job
+from subtraj.core.pipeline import Recorder, Sink, Summary, convert
+from subtraj.core.toolpath import Item
+from subtraj.core.walk.jit import preload, use_compiled
+from subtraj.gcode.csv_writer import CsvWriter
+from subtraj.gcode.gcode_writer import GcodeWriter
+from subtraj.gcode.points import read_points
+from subtraj.gcode.reader import read_gcode
+
+__all__ = ["Outcome", "convert_input", "output_kind", "summary_line"]
+
+#: Bytes of a typical CAM line (``X12.345 Y-6.789``): a program of B bytes takes about B / 20
+#: servo steps, so a big one loads the compiled walk ahead, in a thread, while it is read.
+BYTES_PER_STEP = 20
+#: Inputs at least this big show a progress bar (by bytes read) when stderr is a terminal.
+PROGRESS_MIN_BYTES = 1 << 20
+#: Codes the generated blocks use; the profile must accept them.
+GENERATED_CODES = ("G1", "G90", "G91")
+
+
+@dataclass(frozen=True)
+class Outcome:
+    """What converting one input did: its name, job and summary."""
+
+    name: str
+    job: Job
+    summary: Summary
+
+
+def output_kind(to: str | None, output: str) -> str:
+    """``--to`` if given, else from OUTPUT's suffix (.csv = table), else gcode."""
+    if to:
+        return to
+    if output != "-" and os.path.splitext(output)[1].lower() == ".csv":
+        return "csv"
+    return "gcode"
+
+
+def convert_input(
+    path: str,
+    output: str | None,
+    line: CommandLine,
+    *,
+    kind: str,
+    version: str,
+    recorder: Recorder | None = None,
+    show: bool = True,
+) -> Outcome:
+    """Convert ``path`` ('-' = stdin) to ``output`` ('-' = stdout; None = nothing written,
+    for the metrics alone) as ``kind`` ('gcode' or 'csv')."""
+    with open_input(path, line.input_kind) as source:
+        if source.kind == "gcode" and kind == "csv":
+            raise UsageError("G-code input converts to G-code (--to csv takes point lists)")
+        job = line.job(source.kind, output=kind if output is not None else "none",
+                       version=version, metrics=recorder is not None)
+        _check_profile(job)
+        loader = _preload(source.size) if source.kind == "gcode" else None
+        try:
+            with _lines(source, show) as lines:
+                items = _items(source, lines, job)
+                if output is None:
+                    assert recorder is not None
+                    summary = convert(items, job, recorder)
+                else:
+                    with atomic_text_output(output) as out:
+                        summary = _write(items, job, source, out, kind, recorder)
+        finally:
+            if loader is not None:
+                loader.join()
+    return Outcome(source.name, job, summary)
+
+
+def _check_profile(job: Job) -> None:
+    profile = job.output.profile
+    if job.output.kind != "gcode":
+        return
+    for code in GENERATED_CODES:
+        if not profile.accepts(code):
+            raise UsageError(f"profile {profile.name!r} does not accept {code}, "
+                             "which the converted program needs")
+
+
+def _items(source: Input, lines: Iterable[str], job: Job) -> Iterable[Item]:
+    if source.kind == "points":
+        return read_points(lines, name=source.name, closed=job.curve.closed)
+    return read_gcode(lines, name=source.name)
+
+
+def _write(items: Iterable[Item], job: Job, source: Input, out: TextIO, kind: str,
+           recorder: Recorder | None) -> Summary:
+    writer: GcodeWriter | CsvWriter
+    if kind == "csv":
+        writer = CsvWriter(out, period_s=job.period_s)
+    else:
+        writer = GcodeWriter(out, job, source_name=source.name, newline=source.newline,
+                             standalone=source.kind == "points")
+    sink: Sink = writer if recorder is None else recorder.tee(writer)
+    summary = convert(items, job, sink)
+    writer.close()
+    return summary
+
+
+def _preload(size_bytes: int) -> threading.Thread | None:
+    """A big input walks compiled: load the kernel in a thread while the first runs are read
+    and fitted (numba's import and cache load overlap with them)."""
+    if not use_compiled(size_bytes // BYTES_PER_STEP) or os.environ.get("SUBTRAJ_JIT") == "0":
+        return None
+    loader = threading.Thread(target=preload, name="subtraj-kernel-loader", daemon=True)
+    loader.start()
+    return loader
+
+
+@contextlib.contextmanager
+def _lines(source: Input, show: bool) -> Iterator[Iterable[str]]:
+    """The input's lines, advancing a transient progress bar on a terminal for big inputs."""
+    if not (show and sys.stderr.isatty() and source.size >= PROGRESS_MIN_BYTES):
+        yield source.stream
+        return
+    from rich.console import Console  # only for a terminal: rich costs 50 ms to import
+    from rich.progress import BarColumn, DownloadColumn, Progress, TextColumn, TimeElapsedColumn
+
+    bar = Progress(
+        TextColumn(f"[bold]{os.path.basename(source.name)}"), BarColumn(), DownloadColumn(),
+        TimeElapsedColumn(), console=Console(stderr=True), transient=True,
+    )
+    with bar:
+        task = bar.add_task("reading", total=source.size)
+
+        def counted(lines: Iterable[str]) -> Iterator[str]:
+            done = 0
+            for number, text in enumerate(lines):
+                done += len(text)
+                if number % 4096 == 0:
+                    bar.update(task, completed=done)
+                yield text
+
+        yield counted(source.stream)
+
+
+def summary_line(outcome: Outcome) -> str:
+    """The one stderr line that says what a conversion did."""
+    s, job = outcome.summary, outcome.job
+    against = "of the programmed path" if job.source == "gcode" else "of the curve"
+    levels = (f"level {s.levels[0]}" if s.levels[0] == s.levels[1]
+              else f"levels {s.levels[0]}-{s.levels[1]}") if s.pieces else "no curve"
+    return (
+        f"subtraj: {outcome.name}: {s.lines} lines, {s.verbatim} verbatim, {s.runs} runs "
+        f"({s.pieces} pieces), {s.steps} steps, {levels}, within "
+        f"{s.max_bound_mm * 1000:.3g} um {against}"
+    )
+
+
+def warn_gouges(outcome: Outcome) -> None:
+    """One warning line per place where the tool would gouge."""
+    job = outcome.job
+    for gouge in outcome.summary.gouges:
+        where = gouge.line or "?"
+        click.echo(
+            f"{outcome.name}:{where}: warning: the tool radius {job.feed.tool_radius_mm:.4f} mm "
+            f"is larger than the radius of curvature {gouge.radius_mm:.5f} mm on the "
+            f"{job.feed.tool_side}: the tool would gouge", err=True,
+        )

@@ -1,0 +1,167 @@
+"""The options of ``convert`` and ``metrics``, declared once, and the one place they become a
+:class:`~subtraj.core.job.Job`.
+
+:func:`job_options` adds the options that describe a conversion to a click command;
+:meth:`CommandLine.job` checks that every option the user gave applies to the input and the
+output at hand (refusing the ones that do not) and builds the job with
+:func:`~subtraj.core.job.make_job`, which fills in the defaults.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import click
+
+from subtraj.cli.params import ACCEL, DURATION, FRACTION, LENGTH, LENGTH_OR_ZERO, SPEED
+from subtraj.core.errors import UsageError
+from subtraj.core.job import MAX_LEVEL, Job, Source, make_job
+from subtraj.gcode.profiles import load_profile
+
+__all__ = ["job_options", "CommandLine", "CORE_OPTIONS", "FEED_OPTIONS"]
+
+#: The options of the conversion itself (help lists them first).
+CORE_OPTIONS: list[Callable[[Callable[..., Any]], Callable[..., Any]]] = [
+    click.option("--period", type=DURATION, show_default="1ms, or the profile's",
+                 help="Servo sampling period Ts: 1ms, 250us, 0.001s."),
+    click.option("--feed", type=SPEED,
+                 help="Feed, overriding the programmed one: 600mm/min, 10mm/s."),
+    click.option("--tolerance", type=LENGTH, show_default="5um G-code, 0.25um point lists",
+                 help="G-code: the band around the programmed path the output stays in; "
+                      "point lists: the walked polyline's distance from the curve."),
+    click.option("--from", "from_", type=click.Choice(["points", "gcode"]),
+                 help="Input kind (default: from the suffix, else from the content)."),
+    click.option("--interp", type=click.Choice(["exact", "paper"]), default="exact",
+                 show_default=True,
+                 help="exact: circle-segment intersection; paper: Eq. (5)-(6) as printed."),
+    click.option("--closed/--open", "closed", default=None,
+                 help="Point lists: force the topology."),
+    click.option("--level", type=click.IntRange(0, MAX_LEVEL),
+                 help="Force the subdivision level."),
+    click.option("--scheme", type=click.Choice(["nonuniform", "uniform"]), default="nonuniform",
+                 show_default=True,
+                 help="nonuniform: chord-length knots (follows uneven spacing); "
+                      "uniform: the paper's curve."),
+    click.option("--adaptive", is_flag=True,
+                 help="Per-interval subdivision levels (flat spans stay coarse)."),
+    click.option("--curve", "curve_kind",
+                 type=click.Choice(["subdivision", "nurbs", "nurbs-taylor1", "nurbs-taylor2"]),
+                 default="subdivision", show_default=True,
+                 help="The baseline instead: NURBS (A9.1) walked by Newton (exact chord) or a "
+                      "Taylor step."),
+    click.option("--corner-angle", type=click.FloatRange(0, 180, min_open=True),
+                 show_default="30 G-code, 180 (none) point lists",
+                 help="Turns sharper than this (degrees) are corners, reached exactly."),
+    click.option("--profile", default="linuxcnc", show_default=True, metavar="NAME|FILE.yaml",
+                 help="G-code output: machine profile (linuxcnc, grbl, generic or a YAML file)."),
+]
+#: The feed limit and the simulated machine (help lists them after the core options).
+FEED_OPTIONS: list[Callable[[Callable[..., Any]], Callable[..., Any]]] = [
+    click.option("--chord-error", type=LENGTH,
+                 help="Feed limit of Eq. (1): no chord strays more than this from the curve."),
+    click.option("--tool-radius", type=LENGTH_OR_ZERO, default=0.0,
+                 help="Tool radius r of Eq. (1) (with --tool-side inside|outside)."),
+    click.option("--tool-side", type=click.Choice(["centre", "inside", "outside"]),
+                 default="centre", show_default=True,
+                 help="centre: the points are the tool-centre path; inside/outside: the points "
+                      "are the contour and the tool is on that side."),
+    click.option("--max-accel", type=ACCEL,
+                 help="Largest feed change along the path: 500mm/s^2, 2m/s^2 (plain: mm/s^2)."),
+    click.option("--strict", is_flag=True,
+                 help="Refuse (exit 2) where the tool radius would gouge, instead of warning."),
+    click.option("--simulate-error", type=FRACTION,
+                 help="Simulated machine: miss each target by up to this share of the step "
+                      "(10%); only the metrics see it, the program is unchanged."),
+    click.option("--seed", type=int, default=0, show_default=True,
+                 help="Seed of the simulated machine's errors."),
+]
+_NAMES = ("period", "feed", "tolerance", "from_", "interp", "closed", "level", "scheme",
+          "adaptive", "curve_kind", "corner_angle", "profile", "chord_error", "tool_radius",
+          "tool_side", "max_accel", "strict", "simulate_error", "seed", "decimals")
+
+
+def job_options(func: Callable[..., Any]) -> Callable[..., Any]:
+    """Add :data:`CORE_OPTIONS` and :data:`FEED_OPTIONS` to a click command callback."""
+    for option in reversed([*CORE_OPTIONS, *FEED_OPTIONS]):
+        func = option(func)
+    return func
+
+
+@dataclass(frozen=True)
+class CommandLine:
+    """The values of the job options, and which of them the user gave."""
+
+    values: dict[str, Any]
+    given: frozenset[str]
+
+    @staticmethod
+    def take(values: dict[str, Any]) -> CommandLine:
+        """Take the job options out of a command's keyword arguments (in place)."""
+        ctx = click.get_current_context()
+        taken = {name: values.pop(name) for name in _NAMES if name in values}
+        given = frozenset(
+            name for name in taken
+            if ctx.get_parameter_source(name) not in (None, click.core.ParameterSource.DEFAULT)
+        )
+        return CommandLine(taken, given)
+
+    @property
+    def input_kind(self) -> str | None:
+        """``--from``, if given."""
+        kind: str | None = self.values.get("from_")
+        return kind
+
+    def _refuse(self, name: str, why: str) -> None:
+        if name in self.given:
+            flag = "--" + name.rstrip("_").replace("_", "-")
+            if name == "closed":
+                flag = "--closed/--open"
+            if name == "curve_kind":
+                flag = "--curve"
+            raise UsageError(f"{flag} {why}")
+
+    def job(self, source: Source, *, output: str, version: str, metrics: bool) -> Job:
+        """The job for one input of kind ``source`` written as ``output`` ('gcode', 'csv' or
+        'none' for the metrics alone); ``metrics``: a report is made."""
+        v = self.values
+        if output != "gcode":
+            self._refuse("profile", "applies to G-code output only")
+        if not metrics:
+            self._refuse("simulate_error", "only changes the metrics: give --metrics FILE.json "
+                                           "(or use subtraj metrics)")
+        if v.get("simulate_error") is None:
+            self._refuse("seed", "seeds the simulated machine: give --simulate-error as well")
+        if v.get("chord_error") is None:
+            self._refuse("max_accel", "acts in the feed limit: give --chord-error as well")
+        if not v.get("tool_radius"):
+            self._refuse("strict", "refuses gouges of the tool: give --tool-radius and "
+                                   "--tool-side as well")
+        curve = str(v.get("curve_kind") or "subdivision")
+        method = curve if curve == "subdivision" or curve.startswith("nurbs-") else "nurbs-newton"
+        profile = load_profile(str(v.get("profile") or "linuxcnc"))
+        return make_job(
+            source,
+            period_s=v.get("period"),
+            feed_mm_min=v.get("feed"),
+            tolerance_mm=v.get("tolerance"),
+            corner_angle_deg=v.get("corner_angle"),
+            scheme=v.get("scheme") or "nonuniform",
+            adaptive=bool(v.get("adaptive")),
+            level=v.get("level"),
+            interp=v.get("interp") or "exact",
+            method=method,  # type: ignore[arg-type]
+            closed=v.get("closed"),
+            chord_error_mm=v.get("chord_error"),
+            tool_radius_mm=float(v.get("tool_radius") or 0.0),
+            tool_side=v.get("tool_side") or "centre",
+            max_accel_mm_s2=v.get("max_accel"),
+            strict=bool(v.get("strict")),
+            kind="csv" if output == "csv" else "gcode",
+            decimals=v.get("decimals"),
+            profile=profile,
+            version=version,
+            bubble=v.get("simulate_error"),
+            seed=int(v.get("seed") or 0),
+        )

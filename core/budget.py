@@ -1,0 +1,134 @@
+"""How the tolerance is shared between the stages, and the digits of the output.
+
+The band of a G-code run is ``tolerance = arc sampling + output rounding + certified band``:
+
+* arc sampling gets :data:`ARC_SHARE` of it (arcs become polylines before fitting);
+* output rounding is what writing ``decimals`` digits can move a point (``sqrt(D)/2 10^-d``);
+* the rest is the band the certify stage proves between the walked output and the programmed
+  polyline, and the curve's own polyline gets :data:`FIT_SHARE` of that.
+
+A point list's band is the tolerance itself, between the walked polyline and the curve.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Literal
+
+from subtraj.core.errors import UsageError
+from subtraj.core.job import MAX_DECIMALS, Job, Profile
+
+__all__ = ["Budget", "budget_for", "decimals_for_chord", "run_decimals", "ARC_SHARE",
+           "FIT_SHARE"]
+
+#: Share of the tolerance the arc sampling may use.
+ARC_SHARE = 0.125
+#: Share of the certified band given to the walked polyline's distance from the spline.
+FIT_SHARE = 0.25
+
+
+@dataclass(frozen=True)
+class Budget:
+    """A run's share of the tolerance (mm) and the digits its output is written with.
+
+    decimals : digits after the point, in the run's output units (unit_mm mm each).
+    rounding_mm : how far writing them can move a point.  band_mm : the distance the certify
+    stage must prove (G-code: output to programmed polyline; points: polyline to curve).
+    fit_mm : the curve's polyline-to-spline tolerance.  against : what the band is measured
+    against: the programmed 'moves' (G-code) or the 'curve' through the points (point lists).
+    """
+
+    decimals: int
+    unit_mm: float
+    rounding_mm: float
+    band_mm: float
+    fit_mm: float
+    against: Literal["moves", "curve"]
+
+
+def decimals_for_chord(chord_mm: float, dims: int, unit_mm: float = 1.0) -> int:
+    """Digits needed so rounding changes a chord by less than 0.1 % of it.
+
+    Rounding both ends of a step to 10^-d (in output units of ``unit_mm`` mm) moves its length
+    by at most sqrt(dims) * 10^-d; that must stay below 0.001 * chord.
+    """
+    if not chord_mm > 0:
+        raise ValueError("chord must be positive")
+    need = math.sqrt(dims) * unit_mm / (1e-3 * chord_mm)
+    return max(3, math.ceil(math.log10(need) + 1e-12))
+
+
+def _int_digits(value: float) -> int:
+    """Digits before the point of ``value`` written in fixed notation (at least 1)."""
+    return max(1, len(str(int(abs(value)))))
+
+
+def run_decimals(
+    *,
+    chord_mm: float,
+    unit_mm: float,
+    max_abs: float,
+    axes: int,
+    profile: Profile,
+    requested: int | None = None,
+    feed_text: str = "",
+) -> int:
+    """Digits after the point for a run's coordinates, in output units.
+
+    ``requested`` (``--decimals``) wins, else the profile's, else enough for the chord
+    (:func:`decimals_for_chord`).  Automatic decimals are lowered to fit the profile's digits
+    per number and line length; requested ones that do not fit, or a line that cannot fit at
+    all, raise :class:`UsageError`.  max_abs : largest |coordinate| written (output units);
+    axes : words per block; feed_text : the longest F word a block carries.
+    """
+    explicit = requested if requested is not None else profile.decimals
+    wanted = explicit if explicit is not None else decimals_for_chord(chord_mm, 3, unit_mm)
+    wanted = min(wanted, MAX_DECIMALS)
+    digits = _int_digits(max_abs)
+    fit = wanted
+    if profile.max_digits is not None:
+        fit = min(fit, profile.max_digits - digits)
+    if profile.max_line_length is not None:
+        # "G1" + per axis " X-<digits>.<decimals>" + feed word
+        room = profile.max_line_length - 2 - len(feed_text) - axes * (4 + digits)
+        fit = min(fit, room // axes)
+    if fit < 0 or (explicit is not None and fit < explicit):
+        raise UsageError(
+            f"{wanted} decimals do not fit profile {profile.name!r} "
+            f"(max_digits {profile.max_digits}, max_line_length {profile.max_line_length}) "
+            f"for coordinates up to {max_abs:.3f}"
+        )
+    return fit
+
+
+def budget_for(
+    job: Job, *, chord_mm: float, max_abs_mm: float, dims: int, unit_mm: float,
+    reference_error_mm: float, feed_text: str,
+) -> Budget:
+    """The budget of one run: ``chord_mm`` its (programmed) chord, ``max_abs_mm`` its largest
+    |coordinate|, ``reference_error_mm`` how far its polyline may be from the programmed moves
+    (arc sampling), ``feed_text`` the F word its blocks carry."""
+    tolerance = job.curve.tolerance_mm
+    if job.source == "points":
+        decimals = job.output.decimals
+        if decimals is None:
+            decimals = min(decimals_for_chord(chord_mm, dims, unit_mm), MAX_DECIMALS)
+        rounding = 0.5 * 10.0 ** (-decimals) * unit_mm * math.sqrt(dims)
+        return Budget(decimals=decimals, unit_mm=unit_mm, rounding_mm=rounding,
+                      band_mm=tolerance, fit_mm=tolerance, against="curve")
+    decimals = run_decimals(
+        chord_mm=chord_mm, unit_mm=unit_mm, max_abs=(max_abs_mm + tolerance) / unit_mm,
+        axes=dims, profile=job.output.profile, requested=job.output.decimals,
+        feed_text=feed_text,
+    )
+    rounding = 0.5 * 10.0 ** (-decimals) * unit_mm * math.sqrt(dims)
+    band = tolerance - reference_error_mm - rounding
+    if not band > 0:
+        raise UsageError(
+            f"the tolerance {tolerance * 1000:.4g} um is too small for the arc sampling "
+            f"({reference_error_mm * 1000:.3g} um) and {decimals} output decimals "
+            f"({rounding * 1000:.3g} um)"
+        )
+    return Budget(decimals=decimals, unit_mm=unit_mm, rounding_mm=rounding, band_mm=band,
+                  fit_mm=band * FIT_SHARE, against="moves")

@@ -1,0 +1,134 @@
+"""Adaptive subdivision levels: each span is refined only as far as it needs.
+
+Start from the chord-length spline of :mod:`subtraj.core.curves.nonuniform` and insert the midpoint
+knot only in the intervals that still break a rule:
+
+* the tolerance rule: the interval's chord-to-curve bound ``h^2 / 8 * max |C''|``
+  (:func:`~subtraj.core.curves.spline.interval_bounds`, rigorous on each cubic piece) exceeds
+  ``tolerance_mm``;
+* the paper's rule: the interval's polyline segment is not shorter than the smallest chord
+  (so that each step passes at least one vertex).
+
+Knot insertion leaves the curve unchanged, so the mixed-level polyline joins points of one
+and the same spline: neighbouring spans at different levels share their end vertex and the
+sampler walks it seamlessly, like any polyline with arc lengths.  Flat spans stay coarse, but
+never coarser than the chord allows: where the chord is short (low feed, short period), the
+paper's rule decides the level everywhere and adaptivity saves nothing.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from subtraj.core.curves.levels import MAX_VERTICES, LevelChoice
+from subtraj.core.curves.nonuniform import fit, refine
+from subtraj.core.curves.polyline import SubdividedCurve, polyline_from_vertices
+from subtraj.core.curves.spline import NonUniformSpline, breakpoints, interval_bounds, limit_points
+from subtraj.core.job import MAX_LEVEL
+from subtraj.core.toolpath import FloatArray, IntArray
+
+__all__ = ["AdaptiveRefinement", "refine_adaptive", "build_adaptive_curve"]
+
+
+@dataclass(frozen=True)
+class AdaptiveRefinement:
+    """The locally refined spline and, per breakpoint interval (I,), its level.
+
+    spline : the refined spline (the same curve as the fit).  level : (I,) int64 halvings of
+    the data interval each lies in; paper_need / tolerance_need : (I,) the deepest level each
+    rule asked for there.  is_data : (I + 1,) bool, breakpoints that are data points.
+    segment_mm / bound_mm : (I,) polyline segment lengths and chord-to-curve bounds.
+    """
+
+    spline: NonUniformSpline
+    level: IntArray
+    paper_need: IntArray
+    tolerance_need: IntArray
+    is_data: np.ndarray
+    segment_mm: FloatArray
+    bound_mm: FloatArray
+    capped: bool = False
+
+
+def refine_adaptive(
+    spline: NonUniformSpline, *, min_chord_mm: float, tolerance_mm: float
+) -> AdaptiveRefinement:
+    """Insert midpoint knots only where an interval breaks the tolerance or the paper's rule."""
+    closed = spline.closed
+    count = len(breakpoints(spline)) - 1
+    level = np.zeros(count, dtype=np.int64)
+    paper_need = np.zeros(count, dtype=np.int64)
+    tol_need = np.zeros(count, dtype=np.int64)
+    is_data = np.ones(count + 1, dtype=bool)
+    capped = False
+    while True:
+        walked, arc = polyline_from_vertices(limit_points(spline), closed)
+        segment = np.diff(arc)
+        bounds = interval_bounds(spline)
+        long_ = segment >= min_chord_mm
+        loose = bounds > tolerance_mm
+        need = (long_ | loose) & (level < MAX_LEVEL)
+        if not need.any():
+            capped = bool((loose & (level >= MAX_LEVEL)).any())
+            break
+        if len(walked) + int(need.sum()) > MAX_VERTICES:
+            capped = True
+            break
+        paper_need = np.where(long_, level + 1, paper_need)
+        tol_need = np.where(loose, level + 1, tol_need)
+        spline = refine(spline, need)
+        repeats = np.where(need, 2, 1)
+        level = np.repeat(level + need, repeats)
+        paper_need = np.repeat(paper_need, repeats)
+        tol_need = np.repeat(tol_need, repeats)
+        is_data = np.insert(is_data, np.flatnonzero(need) + 1, False)
+    return AdaptiveRefinement(
+        spline=spline, level=level, paper_need=paper_need, tolerance_need=tol_need,
+        is_data=is_data, segment_mm=segment, bound_mm=bounds, capped=capped,
+    )
+
+
+def build_adaptive_curve(
+    q: FloatArray,
+    kept: IntArray,
+    closed: bool,
+    *,
+    min_chord_mm: float,
+    tolerance_mm: float,
+    alpha: float = 1.0,
+) -> SubdividedCurve:
+    """Fit and refine a run interval by interval until every interval meets both rules.
+
+    q : (N, D) distinct consecutive data points, kept : their indices in the run.
+    ``choice.min_level / max_level`` give the range of levels over the intervals (level =
+    number of halvings of the data interval it lies in); ``choice.bound_mm`` the largest
+    interval bound (<= tolerance_mm unless the size cap was hit); paper_level /
+    tolerance_level the deepest level each rule asked for.
+    """
+    result = refine_adaptive(
+        fit(q, closed, alpha), min_chord_mm=min_chord_mm, tolerance_mm=tolerance_mm
+    )
+    walked, arc = polyline_from_vertices(limit_points(result.spline), closed)
+    level = result.level
+    choice = LevelChoice(
+        level=int(level.max()),
+        paper_level=int(result.paper_need.max()),
+        tolerance_level=int(result.tolerance_need.max()),
+        bound_mm=float(result.bound_mm.max()),
+        max_segment_mm=float(result.segment_mm.max()),
+        scheme="nonuniform",
+        min_level=int(level.min()),
+        max_level=int(level.max()),
+        capped=result.capped,
+    )
+    return SubdividedCurve(
+        vertices_mm=walked,
+        arc_mm=arc,
+        control_mm=result.spline.control_mm,
+        data_index=np.flatnonzero(result.is_data)[: len(q)].astype(np.int64),
+        kept=kept,
+        closed=closed,
+        choice=choice,
+    )

@@ -1,0 +1,160 @@
+"""Fixed-chord sampling of a subdivided curve (section 3.2 of the paper).
+
+:func:`sample_fixed_chord` walks a whole run; :class:`StepSampler` is the step-wise form for
+real-time use: it takes the measured spindle position s_i and returns the next target
+p_{i+1} (on the curve, one chord from s_i) and the trajectory ``T_i = p_{i+1} - s_i``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+
+from subtraj.core.curves.polyline import SubdividedCurve
+from subtraj.core.errors import GeometryError
+from subtraj.core.toolpath import FloatArray, IntArray
+from subtraj.core.walk.jit import walk_function
+from subtraj.core.walk.kernel import empty_offsets
+
+__all__ = ["Samples", "sample_fixed_chord", "StepSampler", "chord_per_vertex", "Interp"]
+
+Interp = Literal["exact", "paper"]
+
+
+@dataclass(frozen=True)
+class Samples:
+    """The walk's result.
+
+    points_mm : (M, D) float64, p_0 = the curve's start, then one point per step.
+    segment : (M,) int64 polyline segment of each point; arc_mm : (M,) arc length of each.
+    chord_mm : (M - 1,) float64 the chord each step was asked for (the last step of a run
+        is shorter: it lands on the end point).
+    """
+
+    points_mm: FloatArray
+    segment: IntArray
+    arc_mm: FloatArray
+    chord_mm: FloatArray
+
+    @property
+    def steps(self) -> int:
+        return len(self.points_mm) - 1
+
+
+def chord_per_vertex(curve: SubdividedCurve, chord_mm: float | FloatArray) -> FloatArray:
+    """Broadcast a chord (scalar, or one per polyline vertex) to (P,) float64, checked > 0."""
+    count = len(curve.vertices_mm)
+    chord = np.broadcast_to(np.asarray(chord_mm, dtype=np.float64), (count,))
+    if not np.isfinite(chord).all() or (chord <= 0).any():
+        raise GeometryError("every chord must be finite and greater than zero")
+    return np.ascontiguousarray(chord)
+
+
+def sample_fixed_chord(
+    curve: SubdividedCurve,
+    chord_mm: float | FloatArray,
+    *,
+    interp: Interp = "exact",
+) -> Samples:
+    """Walk the whole curve with chord ``chord_mm`` (scalar or (P,) per vertex).
+
+    Every step but the last has ``|p_{i+1} - p_i| = L`` (exact to rounding with
+    ``interp='exact'``; short by Eq. (6)'s linear estimate with ``'paper'``); the last lands
+    on the end of an open curve or back on the start of a closed one.
+    """
+    x, s = curve.vertices_mm, curve.arc_mm
+    chord_v = chord_per_vertex(curve, chord_mm)
+    max_steps = int(np.ceil(s[-1] / chord_v.min())) + 2
+    kernel = walk_function(max_steps)
+    dim = x.shape[1]
+    out_p = np.empty((max_steps, dim))
+    out_seg = np.empty(max_steps, dtype=np.int64)
+    out_sig = np.empty(max_steps)
+    n, done = kernel(
+        x, s, chord_v, interp == "exact", 0, 0.0, x[0].copy(), empty_offsets(dim), False,
+        max_steps, out_p, out_seg, out_sig,
+    )
+    if not done:  # pragma: no cover - max_steps is an upper bound on the step count
+        raise GeometryError("internal: the walk did not reach the end of the curve")
+    points = np.vstack([x[:1], out_p[:n]])
+    seg = np.concatenate([[0], out_seg[:n]])
+    arc = np.concatenate([[0.0], out_sig[:n]])
+    # a last step shorter than 1e-9 L would be a zero move after rounding: merge it
+    if len(points) > 2 and np.linalg.norm(points[-1] - points[-2]) < 1e-9 * chord_v.min():
+        points, seg, arc = points[:-1].copy(), seg[:-1].copy(), arc[:-1].copy()
+        points[-1], seg[-1], arc[-1] = x[-1], len(x) - 2, s[-1]
+    chords = np.interp(arc[:-1], s, chord_v)
+    for array in (points, seg, arc, chords):
+        array.setflags(write=False)
+    return Samples(points_mm=points, segment=seg, arc_mm=arc, chord_mm=chords)
+
+
+class StepSampler:
+    """Step-wise fixed-chord generation with compensation, for real-time use.
+
+    ``step(measured)`` returns ``(target, trajectory)``: the next point p_{i+1} on the curve at
+    distance L from the measured position s_i (so the commanded step length stays L), and
+    ``T_i = p_{i+1} - s_i``.  Progress never goes backwards.  ``done`` turns True once the
+    end of the curve has been targeted.
+    """
+
+    def __init__(
+        self,
+        curve: SubdividedCurve,
+        chord_mm: float | FloatArray,
+        *,
+        interp: Interp = "exact",
+        expected_steps: int = 0,
+    ) -> None:
+        """expected_steps : about how many steps will be taken (a long walk runs the compiled
+        kernel, see :func:`subtraj.core.walk.jit.walk_function`)."""
+        self._x = curve.vertices_mm
+        self._s = curve.arc_mm
+        self._chord = chord_per_vertex(curve, chord_mm)
+        self._exact = interp == "exact"
+        self._kernel = walk_function(expected_steps)
+        dim = self._x.shape[1]
+        self._segment = 0
+        self._arc = 0.0
+        self._target = self._x[0].copy()
+        self._offset = np.zeros((1, dim))
+        self._out_p = np.empty((1, dim))
+        self._out_seg = np.empty(1, dtype=np.int64)
+        self._out_sig = np.empty(1)
+        self.done = False
+
+    @property
+    def target_mm(self) -> FloatArray:
+        """The current target p_i, (D,) float64 (a copy)."""
+        return self._target.copy()
+
+    @property
+    def arc_mm(self) -> float:
+        """Arc length of the current target along the polyline."""
+        return self._arc
+
+    @property
+    def chord_mm(self) -> float:
+        """The chord L the next step asks for (interpolated at the current target)."""
+        j, s = self._segment, self._s
+        length = s[j + 1] - s[j]
+        u = (self._arc - s[j]) / length if length > 0.0 else 0.0
+        return float(self._chord[j] + (self._chord[j + 1] - self._chord[j]) * u)
+
+    def step(self, measured_mm: FloatArray | None = None) -> tuple[FloatArray, FloatArray]:
+        """Advance one step from the measured position s_i (default: the last target)."""
+        if self.done:
+            raise GeometryError("the end of the curve has already been reached")
+        centre = self._target if measured_mm is None else np.asarray(measured_mm, float)
+        self._offset[0] = centre - self._target
+        _, done = self._kernel(
+            self._x, self._s, self._chord, self._exact, self._segment, self._arc,
+            self._target, self._offset, True, 1, self._out_p, self._out_seg, self._out_sig,
+        )
+        self._target = self._out_p[0].copy()
+        self._segment = int(min(self._out_seg[0], len(self._x) - 2))
+        self._arc = float(self._out_sig[0])
+        self.done = bool(done)
+        return self._target.copy(), self._target - centre

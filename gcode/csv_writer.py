@@ -1,0 +1,69 @@
+"""The CSV servo table: one row per servo period, a sink of the pipeline.
+
+``t_s,x_mm,y_mm,z_mm,dx_mm,dy_mm,dz_mm,feed_mm_min``: the first row is the start (t = 0, no
+motion); each further row is where the tool is at the end of one period, with the step that
+took it there.  Runs that start where the previous one ended do not repeat the row.
+"""
+
+from __future__ import annotations
+
+from typing import TextIO
+
+import numpy as np
+
+from subtraj.core.stream import Piece
+from subtraj.core.toolpath import FloatArray, Run, Verbatim
+from subtraj.gcode.numbers import fixed
+
+__all__ = ["CsvWriter", "CSV_COLUMNS"]
+
+CSV_COLUMNS = ("t_s", "x_mm", "y_mm", "z_mm", "dx_mm", "dy_mm", "dz_mm", "feed_mm_min")
+
+
+class CsvWriter:
+    """A CSV servo table (a :class:`~subtraj.core.pipeline.Sink`); out : text stream,
+    period_s : the servo period (the time column)."""
+
+    def __init__(self, out: TextIO, *, period_s: float) -> None:
+        self.out = out
+        self.period_s = period_s
+        self.time_decimals = max(3, int(np.ceil(-np.log10(period_s))) + 3)
+        self._tick = 0
+        self._last: FloatArray | None = None
+        out.write(",".join(CSV_COLUMNS) + "\n")
+
+    def verbatim(self, block: Verbatim) -> None:
+        """A table has no place for blocks (point lists have none)."""
+
+    def run_start(self, run: Run) -> None:
+        """Nothing to write."""
+
+    def run_end(self, run: Run) -> None:
+        """Nothing to write."""
+
+    def piece(self, piece: Piece) -> None:
+        pts = piece.points_mm
+        xyz = np.zeros((len(pts), 3))
+        xyz[:, : pts.shape[1]] = pts
+        feeds = np.concatenate([[0.0], piece.feed_mm_min])
+        start = 0
+        if self._last is not None and np.array_equal(self._last, xyz[0]):
+            start = 1  # the piece starts where the previous one ended: no repeated row
+        delta = np.zeros_like(xyz)
+        delta[1:] = np.diff(xyz, axis=0)
+        if start == 0 and self._last is not None:
+            delta[0] = xyz[0] - self._last
+        decimals = piece.decimals
+        write = self.out.write
+        for index in range(start, len(xyz)):
+            cells = [f"{self._tick * self.period_s:.{self.time_decimals}f}"]
+            cells += [fixed(v, decimals) for v in xyz[index].tolist()]
+            cells += [fixed(v, decimals) for v in delta[index].tolist()]
+            cells.append(f"{feeds[index]:.3f}")
+            write(",".join(cells))
+            write("\n")
+            self._tick += 1
+        self._last = xyz[-1]
+
+    def close(self) -> None:
+        """Nothing to write."""

@@ -1,0 +1,514 @@
+"""The interpreter's machine: the modal state rs274ngc tracks and one handler per code.
+
+It tracks what LinuxCNC's rs274ngc tracks for the tool position: motion mode (modal, so
+``Y0 X-1.6 R1.6`` continues the last G2/G3), feed (modal F), plane, units (positions always
+in mm in the events; ``modal.units`` keeps the program's own), G90/G91 and G90.1/G91.1.
+The position is NaN where the controller decides it (start of program, G28/G30, G53,
+coordinate-system and tool-offset changes, probing, tool change, G92.1/.2/.3, G10).
+
+Execution order within a line is LinuxCNC's: F (in the units in force before the line's
+G20/G21), tool change, units/plane/distance modes, then tool length and coordinate system,
+then G28/G30/G10/G92, then motion, then program stops.  Codes are dispatched by table
+(``cmd_G1``, ``cmd_G2``, ...); the tables and rs274ngc's word checks are in
+:mod:`subtraj.gcode.codes`, arc centres in :mod:`subtraj.gcode.arc_centres`.
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Callable
+from typing import Literal
+
+from subtraj.core.errors import InputError
+from subtraj.gcode.arc_centres import ArcProblem, arc_ijk, arc_r
+from subtraj.gcode.codes import (
+    ALL_AXES,
+    AXES,
+    AXIS_USERS_0,
+    CYCLES,
+    FEED_ARC_WORDS,
+    FEED_LINE_WORDS,
+    PLANE_AXES,
+    PLANE_NAMES,
+    PLANE_OFFSETS,
+    PLANES,
+    UNKNOWN_MOTION,
+    check_words,
+    g_groups,
+    m_groups,
+    word_name,
+)
+from subtraj.gcode.events import Event, Feed, Modal, Plane, Vec3, Verbatim, vec
+from subtraj.gcode.fastpath import FAST_MOVE, fast_move
+from subtraj.gcode.lexer import Block, tokenize
+
+__all__ = ["Machine", "MM_PER_INCH"]
+
+MM_PER_INCH = 25.4
+NAN = float("nan")
+_UNKNOWN = (NAN, NAN, NAN)
+_CONTROL = re.compile(r"[\x00-\x08\x0a-\x1f\x7f]")
+
+
+class Machine:
+    """The interpreter state (program coordinates, mm) and one handler per code."""
+
+    def __init__(self, name: str) -> None:
+        self.name = name
+        self.x, self.y, self.z = _UNKNOWN
+        self._position: Vec3 | None = None
+        self.units: Literal["G20", "G21"] = "G21"
+        self.scale = 1.0  # mm per program unit
+        self.distance: Literal["G90", "G91"] = "G90"
+        self.arc_distance: Literal["G90.1", "G91.1"] = "G91.1"
+        self.plane: Plane = "G17"
+        self.feed_mm_min: float | None = None
+        self.modal = Modal()
+        self.motion: int | None = None  # current motion mode (tenths); None = G80
+        self.spindle_on = False
+        # G99 True (retract to R), G98 False (to the old Z); None: not programmed yet, so the
+        # controller's own state decides (rs274 starts in G99, others in G98): Z unknown
+        self.retract_to_r: bool | None = None
+        self.cycle: dict[str, float] = {}  # sticky canned-cycle words, program units
+        self.cycle_level = NAN  # Z where the current run of canned cycles started, mm
+        self.ended = False
+        self.tape = False
+        self.seen_text = False
+        self._motion_handlers: dict[int, Callable[[Block, int], None]] = {
+            0: self.cmd_G0, 10: self.cmd_G1, 20: self.cmd_G2, 30: self.cmd_G3,
+            382: self.cmd_G38, 383: self.cmd_G38, 384: self.cmd_G38, 385: self.cmd_G38,
+            800: self.cmd_G80, **{code: self.cmd_cycle for code in CYCLES},
+        }
+        self._nonmodal_handlers: dict[int, Callable[[Block, int], None]] = {
+            40: self.cmd_G4, 100: self.cmd_G10, 280: self.cmd_G28, 300: self.cmd_G28,
+            281: self.cmd_nothing, 301: self.cmd_nothing, 520: self.cmd_G52,
+            530: self.cmd_nothing, 920: self.cmd_G92, 921: self.cmd_forget,
+            922: self.cmd_forget, 923: self.cmd_forget,
+        }
+        # per-line scratch, set by step()
+        self._moved = False
+        self._arc: tuple[Vec3, bool, int] | None = None
+
+    # ----------------------------------------------------------------- events
+    def position(self) -> Vec3:
+        """The current position as a read-only (3,) array (shared until it changes)."""
+        if self._position is None:
+            self._position = vec(self.x, self.y, self.z)
+        return self._position
+
+    def _set(self, x: float, y: float, z: float) -> None:
+        self.x, self.y, self.z = x, y, z
+        self._position = None
+
+    def _refresh_modal(self) -> None:
+        modal = self.modal
+        if (modal.units != self.units or modal.distance != self.distance
+                or modal.arc_distance != self.arc_distance or modal.plane != self.plane
+                or modal.feed_mm_min != self.feed_mm_min):
+            self.modal = Modal(units=self.units, distance=self.distance,
+                               arc_distance=self.arc_distance, plane=self.plane,
+                               feed_mm_min=self.feed_mm_min)
+
+    def _verbatim(self, block: Block, motion: bool) -> Verbatim:
+        return Verbatim(block.line, block.text, self.position(), self.modal, motion)
+
+    def after_end(self, text: str, line: int) -> Verbatim:
+        """Lines after M2/M30 or the closing '%': not executed, written back as they are."""
+        bad = _CONTROL.search(text)
+        if bad is not None:
+            raise InputError(f"control character {ord(bad.group()):#04x} (binary data?)",
+                             file=self.name, line=line, col=bad.start() + 1)
+        return Verbatim(line, text, self.position(), self.modal, False)
+
+    # ------------------------------------------------------------------ a line
+    def line(self, raw: str, number: int) -> Event:
+        """The event of one input line."""
+        text = raw.rstrip("\r\n")  # LF, CRLF (and CR-only files split by the caller)
+        if self.ended:
+            return self.after_end(text, number)
+        match = FAST_MOVE.fullmatch(text)
+        if match is not None:
+            event = fast_move(self, match.groups(), number, text)
+            if event is not None:
+                return event
+        return self.step(tokenize(text, name=self.name, line=number))
+
+    def step(self, block: Block) -> Event:
+        if block.empty:
+            if block.percent:
+                if not self.seen_text:
+                    self.tape = True
+                elif self.tape:
+                    self.ended = True
+                else:
+                    raise InputError("'%' tape marker in the middle of a program that did "
+                                     "not open with one", file=self.name, line=block.line,
+                                     col=block.text.index("%") + 1)
+            if block.text.strip():
+                self.seen_text = True
+            return self._verbatim(block, False)
+        self.seen_text = True
+        return self._general(block)
+
+    def _general(self, block: Block) -> Event:
+        groups = g_groups(block)
+        mgroups = m_groups(block)
+        words = block.words
+        motion_code = groups.get(1)
+        nonmodal = groups.get(0)
+        effective = motion_code if motion_code is not None else self.motion
+        has_axes = not ALL_AXES.isdisjoint(words)
+        check_words(block, groups, mgroups, effective, has_axes)
+        if block.block_delete:
+            self._check_block_delete(block, groups)
+        start = (self.x, self.y, self.z)
+        start_array = self._position
+        motion_before = self.motion
+        self._moved = False
+        self._arc = None
+
+        # modes first (rs274ngc order: feed mode, F, S, T, M6, spindle, ..., plane, units)
+        if "F" in words:  # before this line's G20/G21, as in rs274ngc (F is step 3, units 12)
+            self.feed_mm_min = words["F"] * self.scale
+        if 6 in groups:
+            self.units = "G20" if groups[6] == 200 else "G21"
+            self.scale = MM_PER_INCH if self.units == "G20" else 1.0
+        if 60 in block.m:
+            self._set(*_UNKNOWN)  # a tool change may move the machine (change position)
+        spindle = mgroups.get(7)
+        if spindle in (30, 40):
+            self.spindle_on = True
+        elif spindle == 50:
+            self.spindle_on = False
+        if 610 in block.m and "Q" not in words:
+            raise block.error("M61", "M61 needs a Q word (the tool number)")
+        if 2 in groups:
+            self.plane = PLANES[groups[2]]
+        if 3 in groups:
+            self.distance = "G90" if groups[3] == 900 else "G91"
+        if 4 in groups:
+            self.arc_distance = "G90.1" if groups[4] == 901 else "G91.1"
+        if 10 in groups:
+            self.retract_to_r = groups[10] == 990
+        if 8 in groups:
+            # tool length offset: the program Z shifts by it (G43.1: the named axes).  Tool
+            # tables with X/Y offsets (lathe tools) are outside what subtraj handles.
+            named = [a for a in AXES if a in words] if groups[8] == 431 else ["Z"]
+            self._set(*(NAN if letter in named else value
+                        for letter, value in zip(AXES, (self.x, self.y, self.z), strict=True)))
+        if 12 in groups:
+            self._set(*_UNKNOWN)  # another coordinate system: offsets unknown here
+        self._refresh_modal()
+        if nonmodal is not None:
+            self._nonmodal_handlers[nonmodal](block, nonmodal)
+        if motion_code is not None or (has_axes and nonmodal not in AXIS_USERS_0
+                                       and groups.get(8) != 431):
+            assert effective is not None  # _check_words refused axis words without motion
+            if nonmodal == 530:
+                self._g53_motion(block, effective)
+            else:
+                self._motion_handlers[effective](block, effective)
+        if mgroups.get(4) in (20, 300):
+            self.ended = True
+        if block.block_delete:
+            if self._moved:
+                self._forget_moved(block, start)
+            if self.motion != motion_before:
+                self.motion = UNKNOWN_MOTION
+        return self._event(block, groups, start, start_array)
+
+    def _event(self, block: Block, groups: dict[int, int], start: tuple[float, ...],
+               start_array: Vec3 | None) -> Event:
+        if not self._moved:
+            return self._verbatim(block, False)
+        motion = groups.get(1, self.motion)
+        words = block.words
+        allowed = FEED_ARC_WORDS if motion in (20, 30) else FEED_LINE_WORDS
+        # unknown axes must not be named (they stay unknown, untouched); an arc needs its
+        # plane's two axes known
+        in_plane = PLANE_AXES[self.plane][:2] if motion in (20, 30) else ()
+        feed_only = (
+            motion in (10, 20, 30)
+            and not block.m and not block.active and not block.block_delete
+            and len(block.g) <= (1 if 1 in groups else 0)
+            and words.keys() <= allowed
+            and all(value - value == 0.0 or (letter not in words and axis not in in_plane)
+                    for axis, (letter, value) in enumerate(zip(AXES, start, strict=True)))
+            and any(value - value == 0.0 for value in start)
+        )
+        if not feed_only:
+            return self._verbatim(block, True)
+        start_mm = start_array
+        if start_mm is None:
+            start_mm = vec(*start)
+        if motion == 10:
+            return Feed(block.line, block.text, "line", start_mm, self.position(), self.modal)
+        assert self._arc is not None
+        centre, clockwise, turns = self._arc
+        return Feed(block.line, block.text, "arc", start_mm, self.position(), self.modal,
+                    centre_mm=centre, clockwise=clockwise, turns=turns)
+
+    def _check_block_delete(self, block: Block, groups: dict[int, int]) -> None:
+        """A '/' line may run or not (operator's switch): it may not change modal state."""
+        for group, code in groups.items():
+            if group == 1 or code == 40:
+                continue  # a motion-mode change leaves the mode unknown (see _general)
+            raise block.error(f"G{code}", "a '/' block-delete line may not change the modal "
+                                          "state: whether it runs depends on the operator")
+        if "F" in block.words:
+            raise block.error("F", "a '/' block-delete line may not set the feed: whether "
+                                   "it runs depends on the operator")
+
+    def _forget_moved(self, block: Block, start: tuple[float, ...]) -> None:
+        """After a '/' line that moves, the moved axes are where the switch put them."""
+        now = (self.x, self.y, self.z)
+        same = (a == b or (a != a and b != b) for a, b in zip(start, now, strict=True))
+        self._set(*(value if keep else NAN for value, keep in zip(now, same, strict=True)))
+
+    def _zero_feed(self, block: Block, what: str) -> InputError:
+        key = "G10" if 10 in block.g else f"G{block.g[0]}" if block.g else \
+            next((a for a in AXES if a in block.words), "F")
+        return block.error(key, f"cannot do {what} with zero feed rate (no F word yet)")
+
+    # -------------------------------------------------------------- targets
+    def _target(self, block: Block, incremental: bool | None = None) -> tuple[float, ...]:
+        """End point (mm) of a move to the line's X/Y/Z words."""
+        words = block.words
+        scale = self.scale
+        inc = self.distance == "G91" if incremental is None else incremental
+        current = (self.x, self.y, self.z)
+        out = []
+        for index, letter in enumerate(AXES):
+            value = words.get(letter)
+            if value is None:
+                out.append(current[index])
+            elif inc:
+                out.append(current[index] + value * scale)
+            else:
+                out.append(value * scale)
+        return tuple(out)
+
+    # ------------------------------------------------------ motion handlers
+    def cmd_G0(self, block: Block, code: int) -> None:
+        self.motion = code
+        if self._axes_named(block):
+            self._set(*self._target(block))
+            self._moved = True
+
+    def cmd_G1(self, block: Block, code: int) -> None:
+        self.motion = code
+        if not self.feed_mm_min:  # even 'G1 F0' alone: rs274ngc checks before the axes
+            raise self._zero_feed(block, "G1")
+        if self._axes_named(block):
+            self._set(*self._target(block))
+            self._moved = True
+
+    def cmd_G2(self, block: Block, code: int) -> None:
+        self._arc_move(block, code, clockwise=True)
+
+    def cmd_G3(self, block: Block, code: int) -> None:
+        self._arc_move(block, code, clockwise=False)
+
+    def cmd_G38(self, block: Block, code: int) -> None:
+        """Probing: the tool stops where the probe trips."""
+        self.motion = code
+        if self._axes_named(block):
+            if not self.feed_mm_min:
+                raise self._zero_feed(block, "a probe move")
+            self._set(*_UNKNOWN)
+            self._moved = True
+
+    def cmd_G80(self, block: Block, code: int) -> None:
+        self.motion = None
+
+    def _g53_motion(self, block: Block, effective: int) -> None:
+        """``G53 G0/G1``: machine coordinates; the named axes end unknown in program ones."""
+        if effective not in (0, 10):
+            raise block.error("G530", "G53 needs G0 or G1 on the line or active")
+        if self.distance == "G91":
+            raise block.error("G530", "cannot use G53 incremental (G91)")
+        if effective == 10 and not self.feed_mm_min:
+            raise self._zero_feed(block, "G1")
+        self.motion = effective
+        words = block.words
+        self._set(*(NAN if letter in words else value
+                    for letter, value in zip(AXES, (self.x, self.y, self.z), strict=True)))
+        self._moved = self._axes_named(block)
+
+    def _axes_named(self, block: Block) -> bool:
+        words = block.words
+        return any(letter in words for letter in "XYZABCUVW")
+
+    def _arc_move(self, block: Block, code: int, *, clockwise: bool) -> None:
+        self.motion = code
+        words = block.words
+        key = f"G{code}" if code in block.g else next(
+            (a for a in "XYZIJKR" if a in words), "G")
+        plane = self.plane
+        first, second, normal = PLANE_AXES[plane]
+        off1, off2, wrong = PLANE_OFFSETS[plane]
+        has_r = "R" in words
+        has_ijk = any(letter in words for letter in "IJK")
+        if has_r and has_ijk:
+            raise block.error("R", "mixed radius and IJK format for arc")
+        if not has_r and not has_ijk:
+            raise block.error(key, "R, I, J, K words all missing for arc (no centre, no radius)")
+        if wrong in words:
+            raise block.error(wrong, f"{wrong} word given for arc in {PLANE_NAMES[plane]} "
+                                     f"plane ({plane})")
+        turns = 1
+        if "P" in words:
+            value = words["P"]
+            turns = round(value)
+            if abs(value - turns) > 1e-9:
+                raise block.error("P", "P value not an integer with G2 or G3")
+            if turns < 1:
+                raise block.error("P", "P value should be 1 or greater with G2 or G3")
+        if not self.feed_mm_min:
+            raise self._zero_feed(block, "an arc")
+        start = (self.x, self.y, self.z)
+        end = self._target(block)
+        scale = self.scale
+        s1, s2 = start[first], start[second]
+        e1, e2 = end[first], end[second]
+        centre = [NAN, NAN, NAN]
+        try:
+            if has_r:
+                c1, c2 = self.arc_r(s1, s2, e1, e2, words["R"] * scale, clockwise)
+            else:
+                c1, c2 = self.arc_ijk(s1, s2, e1, e2, words.get(off1, 0.0) * scale,
+                                      words.get(off2, 0.0) * scale)
+        except ArcProblem as problem:
+            raise self._arc_error(block, "R" if problem.at_r else key, str(problem)) from None
+        centre[first], centre[second], centre[normal] = c1, c2, start[normal]
+        self._arc = (vec(*centre), clockwise, turns)
+        self._set(*end)
+        self._moved = True
+
+    def _arc_letters(self) -> tuple[str, str]:
+        first, second, _ = PLANE_AXES[self.plane]
+        return AXES[first], AXES[second]
+
+    def arc_ijk(self, s1: float, s2: float, e1: float, e2: float, i_mm: float,
+                j_mm: float) -> tuple[float, float]:
+        """The centre of an IJK arc in the current plane (raises ArcProblem)."""
+        return arc_ijk((s1, s2), (e1, e2), (i_mm, j_mm), absolute=self.arc_distance == "G90.1",
+                       units=self.units, scale=self.scale, letters=self._arc_letters())
+
+    def arc_r(self, s1: float, s2: float, e1: float, e2: float, radius: float,
+              clockwise: bool) -> tuple[float, float]:
+        """The centre of an R arc in the current plane (raises ArcProblem)."""
+        return arc_r((s1, s2), (e1, e2), radius, clockwise, units=self.units, scale=self.scale)
+
+    def _arc_error(self, block: Block, key: str, message: str) -> InputError:
+        col, _ = block.where(key)
+        return InputError(f"{block.text.strip()!r}: {message}", file=self.name,
+                          line=block.line, col=col)
+
+    def cmd_cycle(self, block: Block, code: int) -> None:
+        """Canned cycles G73/G74/G81-G89: the end is (X, Y, clear level) as LinuxCNC does."""
+        entering = self.motion != code
+        if self.motion not in CYCLES:
+            # rs274ngc's initial level (cycle_il): latched by the first cycle block after
+            # another motion mode, kept while cycles follow cycles
+            self.cycle_level = self.z
+        self.motion = code
+        words = block.words
+        name = word_name(code)
+        key = f"G{code}" if code in block.g else next((a for a in AXES if a in words), "R")
+        sticky = self.cycle
+        if entering:
+            sticky.clear()
+        for letter in "RZQP":
+            if letter in words:
+                sticky[letter] = words[letter]
+        if "R" not in sticky:
+            raise block.error(key, f"R clearance plane unspecified in {name} cycle")
+        if "Z" not in sticky:
+            raise block.error(key, f"Z value unspecified in {name} cycle")
+        if code in (730, 830) and "Q" not in sticky:
+            raise block.error(key, f"Q word missing with {name}")
+        if code in (740, 840) and not self.spindle_on:
+            raise block.error(key, f"spindle not turning in {name}")
+        if not self.feed_mm_min:
+            raise self._zero_feed(block, name)
+        if not any(letter in words for letter in AXES):
+            return
+        repeats = block.whole("L") if "L" in words else 1
+        if repeats == 0:
+            raise block.error("L", f"cannot do zero repeats of the {name} cycle")
+        incremental = self.distance == "G91"
+        if (sticky["Z"] > 0) if incremental else (sticky["R"] < sticky["Z"]):
+            raise block.error(key, f"R less than Z in {name} cycle (the hole is above the "
+                                   "clearance plane)")
+        self._moved = True
+        scale = self.scale
+        old_z = self.cycle_level
+        if incremental:
+            r_level = old_z + sticky["R"] * scale
+            x = self.x + repeats * words.get("X", 0.0) * scale
+            y = self.y + repeats * words.get("Y", 0.0) * scale
+        else:
+            r_level = sticky["R"] * scale
+            x = words["X"] * scale if "X" in words else self.x
+            y = words["Y"] * scale if "Y" in words else self.y
+        if self.retract_to_r:
+            clear = r_level
+        elif self.retract_to_r is None or old_z != old_z or r_level != r_level:
+            clear = NAN
+        else:
+            clear = max(old_z, r_level)
+        if self.plane != "G17" or code == 870:
+            x = y = clear = NAN  # other planes / back boring: not tracked
+        self._set(x, y, clear)
+
+    # -------------------------------------------------- non-modal handlers
+    def cmd_nothing(self, block: Block, code: int) -> None:
+        """G28.1/G30.1 (store a position), G53 (handled with the motion)."""
+
+    def cmd_G4(self, block: Block, code: int) -> None:
+        if "P" not in block.words:
+            raise block.error("G40", "dwell time (P word) missing with G4")
+        if block.words["P"] < 0:
+            raise block.error("P", "negative dwell time with G4")
+
+    def cmd_G10(self, block: Block, code: int) -> None:
+        """Tool table / coordinate system data: the active offsets may change."""
+        words = block.words
+        if words.get("L") not in (1.0, 2.0, 10.0, 11.0, 20.0):
+            raise block.error("G100", "G10 needs L1, L2, L10, L11 or L20")
+        if "P" not in words:
+            raise block.error("G100", "G10 needs a P word")
+        self._set(*_UNKNOWN)
+
+    def cmd_G28(self, block: Block, code: int) -> None:
+        """G28/G30: through the named point (rapid) to the stored home, which we don't know."""
+        words = block.words
+        self._moved = True
+        if not self._axes_named(block):
+            self._set(*_UNKNOWN)
+            return
+        through = self._target(block)
+        self._set(*(NAN if letter in words else value
+                    for letter, value in zip(AXES, through, strict=True)))
+
+    def cmd_G52(self, block: Block, code: int) -> None:
+        if not self._axes_named(block):
+            raise block.error("G520", "all axes missing with G52")
+        words = block.words
+        self._set(*(NAN if letter in words else value
+                    for letter, value in zip(AXES, (self.x, self.y, self.z), strict=True)))
+
+    def cmd_G92(self, block: Block, code: int) -> None:
+        """The named axes become the given values (absolute, whatever G90/G91)."""
+        if not self._axes_named(block):
+            raise block.error("G920", "all axes missing with G92")
+        words = block.words
+        scale = self.scale
+        self._set(*(words[letter] * scale if letter in words else value
+                    for letter, value in zip(AXES, (self.x, self.y, self.z), strict=True)))
+
+    def cmd_forget(self, block: Block, code: int) -> None:
+        """G92.1/G92.2/G92.3: the G92 offset changes to one we don't know."""
+        self._set(*_UNKNOWN)
+

@@ -1,0 +1,213 @@
+"""The G-code reader: program lines -> runs of feed moves and verbatim blocks, streaming.
+
+The interpreter (:mod:`subtraj.gcode.interpreter`) gives one event per line.  A *chain*
+collects consecutive :class:`~subtraj.gcode.events.Feed` events that share one
+:class:`~subtraj.gcode.events.Modal` state (feed, plane, units, distance modes) and start
+where the chain ends; any :class:`~subtraj.gcode.events.Verbatim` line, a modal change or a
+move from elsewhere closes it.  A chain becomes a :class:`~subtraj.core.toolpath.Run` with its
+arcs as exact geometry (the pipeline samples them); a chain longer than :data:`PART_MOVES`
+moves is given out in parts (``Run.continues``), so memory stays flat however long it is.
+"""
+
+from __future__ import annotations
+
+import math
+from array import array
+from collections.abc import Iterable, Iterator
+
+import numpy as np
+
+from subtraj.core.errors import InputError
+from subtraj.core.toolpath import Arcs, Item, Run, Verbatim, frozen
+from subtraj.gcode.events import BatchedEvent, Feed, FeedLines, Modal
+from subtraj.gcode.events import Verbatim as VerbatimEvent
+from subtraj.gcode.interpreter import interpret_batched
+
+__all__ = ["read_gcode", "runs_of", "PLANE_AXES", "PART_MOVES"]
+
+#: A chain is given out in parts of this many moves.
+PART_MOVES = 32768
+MM_PER_INCH = 25.4
+
+#: (u, v, normal) axis indices of each arc plane; G18's first axis is Z (LinuxCNC's ZX).
+PLANE_AXES: dict[str, tuple[int, int, int]] = {
+    "G17": (0, 1, 2),
+    "G18": (2, 0, 1),
+    "G19": (1, 2, 0),
+}
+_KNOWN = (False, False, False)
+
+
+class _Chain:
+    """The moves collected so far, as flat arrays (compact, fast to append to)."""
+
+    __slots__ = ("modal", "xyz", "lines", "direction", "centres", "turns", "end", "unknown")
+
+    def __init__(self, modal: Modal, start: list[float], line: int,
+                 unknown: tuple[bool, ...]) -> None:
+        self.modal = modal
+        self.unknown = unknown  # axes unknown all along (stored as 0)
+        self.xyz = array("d", start)  # x0 y0 z0 x1 y1 z1 ...
+        self.lines = array("q", [line])
+        self.direction = array("b")  # per move: 0 line, +1 G3, -1 G2
+        self.centres = array("d")  # per arc move: cx cy cz
+        self.turns = array("q")  # per arc move
+        self.end = start
+
+    @property
+    def moves(self) -> int:
+        return len(self.lines) - 1
+
+
+class _Reader:
+    def __init__(self, name: str) -> None:
+        self.name = name
+        self.chain: _Chain | None = None
+
+    def feed(self, event: Feed) -> list[Item] | None:
+        """Add one move; returns the items it completes (None, the common case: nothing)."""
+        start, end = event.start_mm.tolist(), event.end_mm.tolist()
+        unknown = _KNOWN
+        if not math.isfinite(start[0] + start[1] + start[2] + end[0] + end[1] + end[2]):
+            unknown = tuple(value != value for value in start)
+            plane = PLANE_AXES[event.modal.plane][:2] if event.kind == "arc" else ()
+            if (unknown != tuple(value != value for value in end) or all(unknown)
+                    or any(unknown[axis] for axis in plane)):
+                # the move starts or ends where the controller decides (after G28, ...):
+                # nothing to smooth, keep the line
+                return [*self.flush(), Verbatim(text=event.text, line=event.line)]
+            # axes unknown at both ends are not moved by the line: 0 here, never written
+            start = [0.0 if gone else value for gone, value in zip(unknown, start, strict=True)]
+            end = [0.0 if gone else value for gone, value in zip(unknown, end, strict=True)]
+        out, chain = self._chain_for(event.modal, start, unknown, event.line,
+                                     f": {event.text.strip()!r}")
+        if event.kind == "arc":
+            if event.centre_mm is None:
+                raise InputError("arc without a centre", file=self.name, line=event.line, col=1)
+            centre = event.centre_mm.tolist()
+            if any(unknown):
+                centre = [0.0 if gone else v for gone, v in zip(unknown, centre, strict=True)]
+            chain.direction.append(-1 if event.clockwise else 1)
+            chain.centres.extend(centre)
+            chain.turns.append(event.turns)
+        elif start == end:  # a zero-length move changes nothing
+            return out
+        else:
+            chain.direction.append(0)
+        chain.xyz.extend(end)
+        chain.lines.append(event.line)
+        chain.end = end
+        if chain.moves >= PART_MOVES:
+            out = [*(out or []), self._part(chain, continues=True)]
+        return out
+
+    def _chain_for(
+        self, modal: Modal, start: list[float], unknown: tuple[bool, ...], line: int, quote: str
+    ) -> tuple[list[Item] | None, _Chain]:
+        """The chain a move from ``start`` joins: the open one if it continues it (same modal
+        state, same unknown axes, starts where it ended), else a new one after flushing."""
+        out: list[Item] | None = None
+        chain = self.chain
+        if chain is not None and (
+            (chain.modal is not modal and chain.modal != modal) or chain.end != start
+            or chain.unknown != unknown
+        ):
+            out = list(self.flush())
+            chain = None
+        if chain is None:
+            feed = modal.feed_mm_min
+            if feed is None or not feed > 0:
+                raise InputError(f"feed move with no feed rate (F) in force{quote}",
+                                 file=self.name, line=line, col=1)
+            chain = self.chain = _Chain(modal, start, line, unknown)
+        return out, chain
+
+    def feed_lines(self, batch: FeedLines) -> list[Item] | None:
+        """Add a batch of line moves: the same chains and runs as :meth:`feed` line by line.
+
+        The interpreter names no unknown axis in a batch: those are unknown all along."""
+        ends = batch.ends_mm
+        first = batch.start_mm
+        unknown = tuple(bool(gone) for gone in np.isnan(first))
+        if any(unknown):
+            first = np.where(np.isnan(first), 0.0, first)
+            ends = np.where(np.isnan(ends), 0.0, ends)
+        out, chain = self._chain_for(batch.modal, first.tolist(), unknown, batch.first_line, "")
+        before = np.vstack([first[None, :], ends[:-1]])
+        moving = np.flatnonzero((ends != before).any(axis=1))  # zero-length moves add nothing
+        done = 0
+        while done < len(moving):
+            take = moving[done : done + max(1, PART_MOVES - chain.moves)]
+            chain.xyz.frombytes(np.ascontiguousarray(ends[take]).tobytes())
+            chain.lines.frombytes((take + batch.first_line).astype(np.int64).tobytes())
+            chain.direction.frombytes(bytes(len(take)))
+            chain.end = ends[take[-1]].tolist()
+            done += len(take)
+            if chain.moves >= PART_MOVES:
+                out = [*(out or []), self._part(chain, continues=True)]
+        return out
+
+    def flush(self) -> Iterator[Item]:
+        chain, self.chain = self.chain, None
+        if chain is not None and chain.moves > 0:
+            yield self._part(chain, continues=False)
+
+    def _part(self, chain: _Chain, *, continues: bool) -> Run:
+        """The chain's moves so far as a run; with ``continues`` the chain goes on from its
+        last point (kept as the start of the next part)."""
+        points = np.frombuffer(chain.xyz, dtype=np.float64).reshape(-1, 3).copy()
+        lines = np.frombuffer(chain.lines, dtype=np.int64).copy()
+        direction = np.frombuffer(chain.direction, dtype=np.int8).copy()
+        arcs = None
+        if direction.any():
+            centres = np.zeros((len(direction), 3))
+            turns = np.ones(len(direction), dtype=np.int64)
+            is_arc = direction != 0
+            centres[is_arc] = np.frombuffer(chain.centres, dtype=np.float64).reshape(-1, 3)
+            turns[is_arc] = np.frombuffer(chain.turns, dtype=np.int64)
+            arcs = Arcs(direction=frozen(direction), centre_mm=frozen(centres),
+                        turns=frozen(turns), plane=PLANE_AXES[chain.modal.plane])
+        modal = chain.modal
+        run = Run(
+            points_mm=frozen(points),
+            lines=frozen(lines),
+            arcs=arcs,
+            feed_mm_min=modal.feed_mm_min,
+            dims=3,
+            skip_axes=tuple(axis for axis, gone in enumerate(chain.unknown) if gone),
+            unit_mm=MM_PER_INCH if modal.units == "G20" else 1.0,
+            incremental=modal.distance == "G91",
+            continues=continues,
+            label=f"{self.name}:{int(lines[1]) if len(lines) > 1 else int(lines[0])}",
+        )
+        if continues:  # the next part starts at this part's end
+            chain.xyz = array("d", points[-1].tolist())
+            chain.lines = array("q", [int(lines[-1])])
+            chain.direction = array("b")
+            chain.centres = array("d")
+            chain.turns = array("q")
+        return run
+
+
+def runs_of(events: Iterable[BatchedEvent], *, name: str = "<input>") -> Iterator[Item]:
+    """Runs and verbatim blocks, in program order, from the interpreter's events."""
+    reader = _Reader(name)
+    feed = reader.feed
+    for event in events:
+        if type(event) is Feed:
+            done = feed(event)
+            if done:
+                yield from done
+        elif type(event) is FeedLines:
+            done = reader.feed_lines(event)
+            if done:
+                yield from done
+        elif isinstance(event, VerbatimEvent):
+            yield from reader.flush()
+            yield Verbatim(text=event.text, line=event.line)
+    yield from reader.flush()
+
+
+def read_gcode(lines: Iterable[str], *, name: str = "<input>") -> Iterator[Item]:
+    """The items of a G-code program read line by line (line endings are stripped)."""
+    return runs_of(interpret_batched(lines, name=name), name=name)
