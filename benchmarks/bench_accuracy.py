@@ -6,7 +6,7 @@
    chord-length interpolant from scipy (``make_interp_spline``, not-a-knot / periodic), on
    the sample files (about 0.1 mm, +-10 % jitter, 6 decimals) and on point lists made here
    at 0.1 mm with +-15 % jitter; and the max deviation of the default ``generate`` output
-   points (non-uniform, tolerance 1 µm) at a few feeds.
+   points (non-uniform, the default tolerance) at a few feeds.
 2. Fixed vs adaptive levels on the samples (and a CAM-style slot: 1 mm spacing on the straights,
    0.05 mm on the end arcs): polyline vertices at the same guaranteed
    tolerance, and the time per step of the walk (numba kernel over the whole run, and the

@@ -1,4 +1,4 @@
-"""The paper's Figs. 5-6 for the README: run the full ``subtraj bench`` and summarise it.
+"""The paper's Figs. 5-6 for docs/paper.md: run the full ``subtraj bench`` and summarise it.
 
 Usage: ``python benchmarks/bench_paper.py [--repeats N] [--json docs/bench.json]
 [--plot docs/bench.png] [--bubble 10%]``; or ``--from FILE.json`` to summarise an earlier

@@ -21,7 +21,7 @@ import click
 from subtraj.cli.inputs import Input, open_input
 from subtraj.cli.options import CommandLine
 from subtraj.cli.output import atomic_text_output
-from subtraj.core.errors import UsageError
+from subtraj.core.errors import SubtrajError, UsageError
 from subtraj.core.job import Job
 from subtraj.core.pipeline import Recorder, Sink, Summary, convert
 from subtraj.core.toolpath import Item
@@ -80,7 +80,7 @@ def convert_input(
         _check_profile(job)
         loader = _preload(source.size) if source.kind == "gcode" else None
         try:
-            with _lines(source, show) as lines:
+            with _lines(source, show) as lines, _named(source.name):
                 items = _items(source, lines, job)
                 if output is None:
                     assert recorder is not None
@@ -92,6 +92,15 @@ def convert_input(
             if loader is not None:
                 loader.join()
     return Outcome(source.name, job, summary)
+
+
+@contextlib.contextmanager
+def _named(name: str) -> Iterator[None]:
+    """Errors of the pipeline name the input they are about."""
+    try:
+        yield
+    except SubtrajError as err:
+        raise err.located(file=name) from None
 
 
 def _check_profile(job: Job) -> None:

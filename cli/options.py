@@ -44,8 +44,10 @@ CORE_OPTIONS: list[Callable[[Callable[..., Any]], Callable[..., Any]]] = [
                  show_default=True,
                  help="nonuniform: chord-length knots (follows uneven spacing); "
                       "uniform: the paper's curve."),
-    click.option("--adaptive", is_flag=True,
-                 help="Per-interval subdivision levels (flat spans stay coarse)."),
+    click.option("--adaptive/--no-adaptive", "adaptive", default=None,
+                 show_default="adaptive for the non-uniform scheme",
+                 help="Per-interval subdivision levels (flat spans stay coarse), or one level "
+                      "for the whole curve."),
     click.option("--curve", "curve_kind",
                  type=click.Choice(["subdivision", "nurbs", "nurbs-taylor1", "nurbs-taylor2"]),
                  default="subdivision", show_default=True,
@@ -148,7 +150,7 @@ class CommandLine:
             tolerance_mm=v.get("tolerance"),
             corner_angle_deg=v.get("corner_angle"),
             scheme=v.get("scheme") or "nonuniform",
-            adaptive=bool(v.get("adaptive")),
+            adaptive=v.get("adaptive"),
             level=v.get("level"),
             interp=v.get("interp") or "exact",
             method=method,  # type: ignore[arg-type]

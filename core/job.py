@@ -124,7 +124,9 @@ class CurveOptions:
         between them) stays within it of the programmed moves, proven per run.  Point lists:
         the walked polyline stays within it of the curve through the points.
     scheme : 'nonuniform' (chord-length knots) or 'uniform' (the paper's Catmull-Clark curve).
-    adaptive : per-interval subdivision levels (non-uniform only).
+    adaptive : per-interval subdivision levels (non-uniform only; the default there): each
+        interval is refined only as far as the tolerance rule asks, so one long segment
+        cannot raise the level of its neighbours.
     level : force the subdivision level (None: the level rules choose).
     interp : 'exact' circle-segment intersection or 'paper' (Eq. 5-6 as printed).
     method : 'subdivision' (the method) or a NURBS baseline ('nurbs-newton' exact chord,
@@ -145,6 +147,13 @@ class CurveOptions:
     @property
     def nurbs(self) -> bool:
         return self.method != "subdivision"
+
+    @property
+    def paper_rule(self) -> bool:
+        """Whether every segment must also be shorter than the chord (the paper's level rule):
+        for one level over all intervals, and for Eq. (5)-(6), which needs a vertex per step.
+        The exact walk intersects the chord's circle with a segment of any length."""
+        return self.interp == "paper" or not self.adaptive
 
 
 @dataclass(frozen=True)
@@ -234,7 +243,7 @@ def make_job(
     tolerance_mm: float | None = None,
     corner_angle_deg: float | None = None,
     scheme: Scheme = "nonuniform",
-    adaptive: bool = False,
+    adaptive: bool | None = None,
     level: int | None = None,
     interp: Literal["exact", "paper"] = "exact",
     method: Method = "subdivision",
@@ -277,12 +286,14 @@ def make_job(
         raise UsageError("adaptive levels need the non-uniform scheme (--scheme nonuniform)")
     if adaptive and level is not None:
         raise UsageError("--adaptive chooses a level per interval: it takes no --level")
+    if adaptive is None:  # the default: per interval wherever the scheme allows it
+        adaptive = scheme == "nonuniform" and level is None and method == "subdivision"
     if method not in ("subdivision", "nurbs-newton", "nurbs-taylor1", "nurbs-taylor2"):
         raise UsageError(f"unknown curve {method!r}")
     if method != "subdivision":
         if chord_error_mm is not None:
             raise UsageError("the NURBS baseline has no feed limit (--chord-error)")
-        if interp != "exact" or adaptive or level is not None or scheme != "nonuniform":
+        if interp != "exact" or level is not None or scheme != "nonuniform":
             raise UsageError("the NURBS baseline takes none of --interp, --scheme, "
                              "--adaptive, --level (they are the subdivision curve's)")
     if tool_radius_mm < 0 or not math.isfinite(tool_radius_mm):

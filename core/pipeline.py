@@ -8,7 +8,7 @@
            └─ feed              Eq. (1) limit and acceleration look-ahead           core/feed
            └─ walk              one point per servo period, one chord apart         core/walk
            └─ certify           proven inside the band, or refined and redone      core/certify
-      └─ sink      G-code blocks or a CSV table (subtraj.gcode.writers), or a collector
+      └─ sink      G-code blocks or a CSV table (gcode/gcode_writer.py, csv_writer.py)
 
 Verbatim blocks go straight to the sink, in their place.  Memory is one window (and the
 reader's bounded part of a long run), whatever the size of the input.
@@ -201,7 +201,7 @@ def walk_points(
             chord_error_mm=limit.chord_error_mm, tolerance_mm=fit_mm, level=curve_options.level,
             tool_radius_mm=limit.tool_radius_mm, tool_side=limit.tool_side,
             max_accel_mm_s2=limit.max_accel_mm_s2, scheme=curve_options.scheme,
-            adaptive=curve_options.adaptive,
+            adaptive=curve_options.adaptive, paper_rule=curve_options.paper_rule,
         )
         samples = sample_fixed_chord(curve, profile.chord_mm, interp=curve_options.interp)
         feeds = frozen(samples.chord_mm / job.period_s * 60.0)
@@ -210,7 +210,7 @@ def walk_points(
                       profile=profile)
     curve = build_curve(points_mm, closed, min_chord_mm=chord, tolerance_mm=fit_mm,
                         scheme=curve_options.scheme, adaptive=curve_options.adaptive,
-                        level=curve_options.level)
+                        level=curve_options.level, paper_rule=curve_options.paper_rule)
     nurbs = None
     if curve_options.nurbs:
         from subtraj.core.baseline.nurbs_fit import fit_nurbs

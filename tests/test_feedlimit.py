@@ -132,7 +132,9 @@ def test_every_chord_is_its_feed_times_the_period(name: str) -> None:
 
 
 def test_level_rule_holds_for_the_smallest_chord() -> None:
-    stream = limited(make_run("limacon"))
+    """With one level for the whole curve the paper's rule holds for the smallest chord the
+    limiter asks for (per-interval levels need no such rule: the exact walk does not)."""
+    stream = limited(make_run("limacon"), adaptive=False)
     assert stream.curve.choice.max_segment_mm < stream.samples.chord_mm.min()
 
 

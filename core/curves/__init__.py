@@ -31,16 +31,21 @@ def build_curve(
     scheme: str = "nonuniform",
     adaptive: bool = False,
     level: int | None = None,
+    paper_rule: bool = True,
 ) -> SubdividedCurve:
     """Fit and subdivide a run.
 
     points_mm : (N, D) float64 data points.  min_chord_mm : the smallest chord the walk will
-    take (the paper's rule); tolerance_mm : bound on polyline-to-curve distance.
-    scheme : 'nonuniform' (chord-length knots) or 'uniform' (the paper's curve); adaptive :
-    per-interval levels (non-uniform); level : force one level instead of choosing.
+    take; tolerance_mm : bound on polyline-to-curve distance.  scheme : 'nonuniform'
+    (chord-length knots) or 'uniform' (the paper's curve); adaptive : per-interval levels
+    (non-uniform); level : force one level instead of choosing.  paper_rule : also make every
+    segment shorter than min_chord_mm (the paper's rule; the exact walk does not need it: it
+    intersects the chord's circle with a segment of any length).
     """
     if not (min_chord_mm > 0 and np.isfinite(min_chord_mm)):
         raise GeometryError(f"chord must be greater than zero, got {min_chord_mm}")
+    if not paper_rule:
+        min_chord_mm = float("inf")  # every segment is shorter than that
     if not tolerance_mm > 0:
         raise GeometryError(f"tolerance must be greater than zero, got {tolerance_mm}")
     if scheme not in ("nonuniform", "uniform"):

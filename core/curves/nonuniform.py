@@ -110,7 +110,7 @@ def fit(points_mm: FloatArray, closed: bool, alpha: float = 1.0) -> NonUniformSp
 
     points_mm : (N, D) float64, no two consecutive equal.  alpha : 1 chord length,
     0.5 centripetal.  Closed: periodic, N >= 3.  Open: clamped, not-a-knot ends (N >= 4;
-    N = 3 a parabola, N = 2 the segment).  Sparse solve; the curve passes through every
+    N = 3 a parabola, N = 2 the segment).  Banded solve; the curve passes through every
     point at a breakpoint (data point i is breakpoint i).
     """
     q = np.asarray(points_mm, dtype=np.float64)
@@ -179,8 +179,9 @@ def _solve(
 ) -> FloatArray:
     """Solve the (m, m) system given by its entries (duplicates add up) for rhs (m, D).
 
-    Banded (:func:`subtraj.core.bandsolve.solve_banded`, partial pivoting) on the entries near
-    the diagonal; the few wrap-around entries of a closed spline by the Woodbury identity."""
+    Banded (:func:`subtraj.core.curves.banded_solve.solve_banded`, partial pivoting) on the
+    entries near the diagonal; the few wrap-around entries of a closed spline by the Woodbury
+    identity."""
     offset = cols - rows
     near = np.abs(offset) <= 2 * DEGREE
     lower = int(max(0, -offset[near].min()))

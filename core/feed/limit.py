@@ -208,6 +208,7 @@ def limited_curve(
     max_accel_mm_s2: float | None = None,
     scheme: str = "nonuniform",
     adaptive: bool = False,
+    paper_rule: bool = True,
 ) -> tuple[SubdividedCurve, FeedProfile]:
     """Build a run's curve and its feed profile together.
 
@@ -215,8 +216,8 @@ def limited_curve(
     delta_max / 8), and the profile gets what is left of the budget.  The paper's level rule
     wants every segment shorter than the *smallest* chord, so the curve is rebuilt while the
     profile's smallest chord is shorter than the longest segment (a forced ``level`` is kept).
-    scheme, adaptive : passed to :func:`~subtraj.core.curves.build_curve`; the profile needs
-    only the polyline, so any scheme works.
+    scheme, adaptive, paper_rule : passed to :func:`~subtraj.core.curves.build_curve`; the
+    profile needs only the polyline, so any scheme works.
     """
     tol = min(tolerance_mm, chord_error_mm / 8.0)
     min_chord = feed_mm_min / 60.0 * period_s
@@ -229,6 +230,7 @@ def limited_curve(
             level=level,
             scheme=scheme,
             adaptive=adaptive,
+            paper_rule=paper_rule,
         )
         budget = chord_error_mm - curve.choice.bound_mm
         if budget <= 0.0:  # only with a forced, too coarse level
@@ -249,7 +251,8 @@ def limited_curve(
         # never more than about MAX_LEVEL_VERTICES vertices for the level rule: near a cusp of
         # the tool-centre path the chord goes to zero, and the exact walk does not need it
         smallest = max(float(profile.chord_mm.min()), curve.length_mm / MAX_LEVEL_VERTICES)
-        if level is not None or curve.choice.max_segment_mm < smallest or smallest >= min_chord:
+        if (not paper_rule or level is not None or curve.choice.max_segment_mm < smallest
+                or smallest >= min_chord):
             break
         min_chord = smallest
     return curve, profile
