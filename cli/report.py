@@ -63,7 +63,7 @@ def build_report(
         simulation = None
         if bubble is not None:
             profile = stream.profile
-            chord = profile.chord_mm if profile is not None else stream.samples.chord_mm[0]
+            chord = profile.chord_mm if profile is not None else stream.chord_mm
             simulation = simulate(stream.curve, chord, bubble=bubble,
                                   seed=job.simulation.seed + index, interp=job.curve.interp)
         runs.append(run_metrics(stream, job, simulation=simulation, run_index=index))

@@ -19,7 +19,7 @@ if TYPE_CHECKING:
     from subtraj.core.curves import SubdividedCurve, build_curve
     from subtraj.core.errors import GeometryError, InputError, SubtrajError, UsageError
     from subtraj.core.job import Job, make_job
-    from subtraj.core.pipeline import Sink, Summary, convert, walk_points
+    from subtraj.core.pipeline import Sink, Summary, convert, curve_of
     from subtraj.core.stream import Piece, Stream
     from subtraj.core.toolpath import Run, Verbatim
     from subtraj.core.walk import Samples, StepSampler, sample_fixed_chord
@@ -29,7 +29,7 @@ _HOME = {
     "GeometryError": "errors", "InputError": "errors", "SubtrajError": "errors",
     "UsageError": "errors",
     "Job": "job", "make_job": "job",
-    "Sink": "pipeline", "Summary": "pipeline", "convert": "pipeline", "walk_points": "pipeline",
+    "Sink": "pipeline", "Summary": "pipeline", "convert": "pipeline", "curve_of": "pipeline",
     "Piece": "stream", "Stream": "stream",
     "Run": "toolpath", "Verbatim": "toolpath",
     "Samples": "walk", "StepSampler": "walk", "sample_fixed_chord": "walk",
@@ -60,7 +60,7 @@ __all__ = [
     "Verbatim",
     "build_curve",
     "convert",
+    "curve_of",
     "make_job",
     "sample_fixed_chord",
-    "walk_points",
 ]

@@ -37,6 +37,7 @@ class Budget:
     stage must prove (G-code: output to programmed polyline; points: polyline to curve).
     fit_mm : the curve's polyline-to-spline tolerance.  against : what the band is measured
     against: the programmed 'moves' (G-code) or the 'curve' through the points (point lists).
+    profile : the controller the output is for (its planner's block rules).
     """
 
     decimals: int
@@ -45,7 +46,7 @@ class Budget:
     band_mm: float
     fit_mm: float
     against: Literal["moves", "curve"]
-
+    profile: Profile
 
 def decimals_for_chord(chord_mm: float, dims: int, unit_mm: float = 1.0) -> int:
     """Digits needed so rounding changes a chord by less than 0.1 % of it.
@@ -73,18 +74,19 @@ def run_decimals(
     profile: Profile,
     requested: int | None = None,
     feed_text: str = "",
+    least: int = 0,
 ) -> int:
     """Digits after the point for a run's coordinates, in output units.
 
     ``requested`` (``--decimals``) wins, else the profile's, else enough for the chord
-    (:func:`decimals_for_chord`).  Automatic decimals are lowered to fit the profile's digits
-    per number and line length; requested ones that do not fit, or a line that cannot fit at
-    all, raise :class:`UsageError`.  max_abs : largest |coordinate| written (output units);
+    (:func:`decimals_for_chord`) and for the planner's kink rule (``least``).  Automatic
+    decimals are lowered to fit the profile's digits per number and line length; requested
+    ones that do not fit, or a line that cannot fit at all, raise :class:`UsageError`.  max_abs : largest |coordinate| written (output units);
     axes : words per block; feed_text : the longest F word a block carries.
     """
     explicit = requested if requested is not None else profile.decimals
-    wanted = explicit if explicit is not None else decimals_for_chord(chord_mm, 3, unit_mm)
-    wanted = min(wanted, MAX_DECIMALS)
+    automatic = max(decimals_for_chord(chord_mm, 3, unit_mm), least)
+    wanted = min(explicit if explicit is not None else automatic, MAX_DECIMALS)
     digits = _int_digits(max_abs)
     fit = wanted
     if profile.max_digits is not None:
@@ -102,33 +104,49 @@ def run_decimals(
     return fit
 
 
+def _kink_decimals(job: Job, step_s: float, unit_mm: float) -> int:
+    """The fewest digits (output units) whose rounding the planner does not see as kinks
+    (G-code for a profile that names its acceleration; 0 otherwise)."""
+    profile = job.output.profile
+    step = profile.kink_step_mm(job.period_s, step_s) if job.output.kind == "gcode" else None
+    if step is None:
+        return 0
+    return min(MAX_DECIMALS, max(0, math.ceil(math.log10(unit_mm / step) - 1e-9)))
+
+
 def budget_for(
-    job: Job, *, chord_mm: float, max_abs_mm: float, dims: int, unit_mm: float,
+    job: Job, *, chord_mm: float, step_s: float, max_abs_mm: float, dims: int, unit_mm: float,
     reference_error_mm: float, feed_text: str,
 ) -> Budget:
-    """The budget of one run: ``chord_mm`` its (programmed) chord, ``max_abs_mm`` its largest
-    |coordinate|, ``reference_error_mm`` how far its polyline may be from the programmed moves
-    (arc sampling), ``feed_text`` the F word its blocks carry."""
+    """The budget of one run: ``chord_mm`` its (programmed) chord, ``step_s`` the time of one
+    output step, ``max_abs_mm`` its largest |coordinate|, ``reference_error_mm`` how far its
+    polyline may be from the programmed moves (arc sampling), ``feed_text`` the longest F word
+    its blocks carry.  For G-code the planner's path mode gets ``path_share`` of the band."""
     tolerance = job.curve.tolerance_mm
+    profile = job.output.profile
+    planner = profile.path_share * tolerance if (
+        job.output.kind == "gcode" and profile.path_mode) else 0.0
+    kink = _kink_decimals(job, step_s, unit_mm)
     if job.source == "points":
         decimals = job.output.decimals
         if decimals is None:
-            decimals = min(decimals_for_chord(chord_mm, dims, unit_mm), MAX_DECIMALS)
+            decimals = min(max(decimals_for_chord(chord_mm, dims, unit_mm), kink), MAX_DECIMALS)
         rounding = 0.5 * 10.0 ** (-decimals) * unit_mm * math.sqrt(dims)
         return Budget(decimals=decimals, unit_mm=unit_mm, rounding_mm=rounding,
-                      band_mm=tolerance, fit_mm=tolerance, against="curve")
+                      band_mm=tolerance - planner, fit_mm=tolerance - planner, against="curve",
+                      profile=profile)
     decimals = run_decimals(
         chord_mm=chord_mm, unit_mm=unit_mm, max_abs=(max_abs_mm + tolerance) / unit_mm,
-        axes=dims, profile=job.output.profile, requested=job.output.decimals,
-        feed_text=feed_text,
+        axes=dims, profile=profile, requested=job.output.decimals, feed_text=feed_text,
+        least=kink,
     )
     rounding = 0.5 * 10.0 ** (-decimals) * unit_mm * math.sqrt(dims)
-    band = tolerance - reference_error_mm - rounding
+    band = tolerance - reference_error_mm - rounding - planner
     if not band > 0:
         raise UsageError(
             f"the tolerance {tolerance * 1000:.4g} um is too small for the arc sampling "
-            f"({reference_error_mm * 1000:.3g} um) and {decimals} output decimals "
-            f"({rounding * 1000:.3g} um)"
+            f"({reference_error_mm * 1000:.3g} um), {decimals} output decimals "
+            f"({rounding * 1000:.3g} um) and the planner's blending ({planner * 1000:.3g} um)"
         )
     return Budget(decimals=decimals, unit_mm=unit_mm, rounding_mm=rounding, band_mm=band,
-                  fit_mm=band * FIT_SHARE, against="moves")
+                  fit_mm=band * FIT_SHARE, against="moves", profile=profile)

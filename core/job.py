@@ -96,6 +96,14 @@ class Profile:
     (None: enough for the chord and the band).  max_line_length : characters per line after
     stripping.  max_digits : digits per number.  codes : accepted G/M codes ('G64', 'M3';
     None = all); refuse : codes refused anyway.  source : where it came from (file name).
+
+    How the controller's trajectory planner wants its blocks (see :meth:`block_s`):
+    block_periods : the fewest servo periods a block may last; block_rate : the most blocks
+    per second the controller hands its planner (None: no limit); lookahead : blocks its
+    planner looks ahead; accel_mm_s2 : the axis acceleration to plan for.  path_mode : the
+    line each run needs (``{band}`` stands for its share of the band, in program units), and
+    path_share that share; default_mode : the path mode where a program sets none (restored
+    after each run).
     """
 
     name: str = "linuxcnc"
@@ -106,8 +114,34 @@ class Profile:
     max_digits: int | None = None
     codes: frozenset[str] | None = None
     refuse: frozenset[str] = frozenset()
+    block_periods: int = 1
+    block_rate: int | None = None
+    lookahead: int | None = None
+    accel_mm_s2: float | None = None
+    path_mode: str | None = None
+    path_share: float = 0.0
+    default_mode: str | None = None
     source: str = ""
 
+    def block_s(self, period_s: float, feed_mm_min: float) -> float:
+        """How long one G-code block lasts at ``feed_mm_min``: a whole number of servo
+        periods, at least ``block_periods``, at most ``block_rate`` blocks a second (with a
+        margin of two), and long enough that ``lookahead`` blocks hold twice the distance
+        the feed needs to stop at ``accel_mm_s2``."""
+        least = self.block_periods * period_s
+        if self.block_rate:
+            least = max(least, 2.0 / self.block_rate)
+        if self.lookahead and self.accel_mm_s2:
+            speed = feed_mm_min / 60.0
+            least = max(least, 2.0 * speed / (self.accel_mm_s2 * self.lookahead))
+        return math.ceil(least / period_s - 1e-9) * period_s
+
+    def kink_step_mm(self, period_s: float, block_s: float) -> float | None:
+        """The coarsest output resolution (mm) whose rounding keeps a straight-looking join
+        under a fifth of the planner's kink budget: ``0.02 a Ts Tb`` (None: no rule)."""
+        if not self.accel_mm_s2:
+            return None
+        return 0.02 * self.accel_mm_s2 * period_s * block_s
     def accepts(self, code: str) -> bool:
         """Whether the controller takes ``code`` ('G64', 'g01', 'M3')."""
         name = normal_code(code) or code
@@ -177,11 +211,13 @@ class FeedLimit:
 @dataclass(frozen=True)
 class Output:
     """What is written: kind ('gcode' blocks or a 'csv' servo table), decimals (None:
-    automatic), the controller's profile and the version named in the header."""
+    automatic), the controller's profile, the block period (None: the profile's rule; G-code
+    only) and the version named in the header."""
 
     kind: OutputKind = "gcode"
     decimals: int | None = None
     profile: Profile = field(default_factory=Profile)
+    block_s: float | None = None
     version: str = ""
 
 
@@ -210,9 +246,18 @@ class Job:
     output: Output = field(default_factory=Output)
     simulation: Simulation = field(default_factory=Simulation)
 
+    def step_s(self, feed_mm_min: float) -> float:
+        """How long one output step lasts: the servo period for a CSV servo table, one
+        G-code block (``--block-period``, else the profile's rule) for G-code."""
+        if self.output.kind == "csv":
+            return self.period_s
+        if self.output.block_s is not None:
+            return self.output.block_s
+        return self.output.profile.block_s(self.period_s, feed_mm_min)
+
     def chord_mm(self, feed_mm_min: float) -> float:
-        """L = f * Ts for a feed in mm/min."""
-        return feed_mm_min / 60.0 * self.period_s
+        """L = f * T for a feed in mm/min, T one output step (:meth:`step_s`)."""
+        return feed_mm_min / 60.0 * self.step_s(feed_mm_min)
 
     def run_feed_mm_min(self, programmed_mm_min: float | None) -> float:
         """The feed a run is cut at: the override, else the programmed one, capped by the
@@ -257,6 +302,7 @@ def make_job(
     kind: OutputKind = "gcode",
     decimals: int | None = None,
     profile: Profile | None = None,
+    block_s: float | None = None,
     version: str = "",
     bubble: float | None = None,
     seed: int = 0,
@@ -274,6 +320,10 @@ def make_job(
     _positive(tolerance, "the tolerance", "mm")
     _positive(chord_error_mm, "the chord error", "mm")
     _positive(max_accel_mm_s2, "the acceleration", "mm/s^2")
+    _positive(block_s, "the block period", "s")
+    if block_s is not None and kind != "gcode":
+        raise UsageError("--block-period is for G-code output (a CSV table has a row per "
+                         "servo period)")
     if not 0.0 < corner <= 180.0:
         raise UsageError(f"the corner angle must be above 0 and at most 180 degrees, got {corner}")
     if level is not None and not 0 <= level <= MAX_LEVEL:
@@ -325,6 +375,7 @@ def make_job(
             max_accel_mm_s2=max_accel_mm_s2, max_feed_mm_min=min(caps) if caps else None,
             strict=strict,
         ),
-        output=Output(kind=kind, decimals=decimals, profile=machine, version=version),
+        output=Output(kind=kind, decimals=decimals, profile=machine, block_s=block_s,
+                      version=version),
         simulation=Simulation(bubble=bubble, seed=seed),
     )

@@ -32,9 +32,8 @@ from subtraj.core.job import Job
 from subtraj.core.prepare import Preparer, RunEnd, Window
 from subtraj.core.stream import Piece, Stream
 from subtraj.core.toolpath import FloatArray, IntArray, Item, Run, Verbatim, frozen
-from subtraj.core.walk import sample_fixed_chord
 
-__all__ = ["Sink", "Recorder", "Summary", "convert", "walk_points"]
+__all__ = ["Sink", "Recorder", "Summary", "convert", "curve_of"]
 
 
 class Sink(Protocol):
@@ -103,14 +102,13 @@ class Summary:
     levels: tuple[int, int] = (0, 0)
     gouges: list[Gouge] = field(default_factory=list)
 
-    def add(self, piece: Piece, bound_mm: float) -> None:
-        """Count a piece that was written, ``bound_mm`` its proven distance (rounding in)."""
-        choice = piece.stream.curve.choice
+    def add(self, stream: Stream, bound_mm: float) -> None:
+        """Count a certified piece of ``stream``, ``bound_mm`` its proven distance."""
+        choice = stream.curve.choice
         low, high = (choice.min_level, choice.max_level)
         self.levels = (low, high) if self.pieces == 0 else (
             min(self.levels[0], low), max(self.levels[1], high))
         self.pieces += 1
-        self.steps += piece.steps
         self.max_bound_mm = max(self.max_bound_mm, bound_mm)
 
 
@@ -139,23 +137,27 @@ def convert(items: Iterable[Item], job: Job, sink: Sink) -> Summary:
 
 
 def _certified(window: Window, job: Job, summary: Summary) -> Iterator[Piece]:
-    """The certified pieces of one window: walked, checked, refined until inside the band."""
+    """The certified output of one window: its curve fitted, subdivided and feed-limited,
+    walked and proven inside the band, or the window refined and done again."""
     run = window.run
     feed = job.run_feed_mm_min(run.feed_mm_min)
     budget = _budget(window, job, feed) if job.source == "gcode" else None
+    merge_short = job.output.kind == "gcode"
     work = [(window, 0)]
     while work:
         piece_window, rounds = work.pop()
-        fit_mm = budget.fit_mm if budget is not None else job.curve.tolerance_mm
-        stream = walk_points(piece_window.points_mm, piece_window.closed, job, feed_mm_min=feed,
-                             fit_mm=fit_mm, lines=piece_window.lines, run=run)
+        fit_mm = budget.fit_mm if budget is not None else _points_fit(job)
+        stream = curve_of(piece_window.points_mm, piece_window.closed, job, feed_mm_min=feed,
+                          fit_mm=fit_mm, lines=piece_window.lines, run=run)
         used = budget if budget is not None else _points_budget(stream, job)
-        verdict = certify(piece_window, stream, used)
-        if verdict.piece is not None:
-            bound = verdict.piece.bound_mm + piece_window.reference_error_mm + used.rounding_mm
-            summary.add(verdict.piece, bound)
+        verdict = certify(piece_window, stream, used, merge_short=merge_short)
+        if verdict.pieces is not None:
+            summary.add(stream, verdict.bound_mm + piece_window.reference_error_mm
+                        + used.rounding_mm)
             _gouges(stream, job, summary)
-            yield verdict.piece
+            for piece in verdict.pieces:
+                summary.steps += piece.steps
+                yield piece
             continue
         assert budget is not None  # point lists are certified by construction
         pieces = refine(piece_window, verdict, budget, rounds)
@@ -165,24 +167,29 @@ def _certified(window: Window, job: Job, summary: Summary) -> Iterator[Piece]:
 def _budget(window: Window, job: Job, feed: float) -> Budget:
     """A G-code window's share of the tolerance, and its output digits."""
     run = window.run
-    inch = run.unit_mm != 1.0
-    feed_text = f" F{feed / run.unit_mm:.{3 if inch else 1}f}"
     return budget_for(
-        job, chord_mm=job.chord_mm(feed), max_abs_mm=float(np.abs(window.points_mm).max()),
-        dims=run.dims, unit_mm=run.unit_mm, reference_error_mm=window.reference_error_mm,
-        feed_text=feed_text,
+        job, chord_mm=job.chord_mm(feed), step_s=job.step_s(feed),
+        max_abs_mm=float(np.abs(window.points_mm).max()), dims=run.dims, unit_mm=run.unit_mm,
+        reference_error_mm=window.reference_error_mm,
+        feed_text=" F" + "9" * (len(str(int(feed / run.unit_mm))) + 4),
     )
 
 
+def _points_fit(job: Job) -> float:
+    """A point list's curve tolerance: the band, less the planner's share of it."""
+    profile = job.output.profile
+    share = profile.path_share if job.output.kind == "gcode" and profile.path_mode else 0.0
+    return job.curve.tolerance_mm * (1.0 - share)
+
+
 def _points_budget(stream: Stream, job: Job) -> Budget:
-    """A point list's budget: digits for the shortest chord the walk asked for."""
-    chords = stream.samples.chord_mm
-    shortest = float(chords.min()) if len(chords) else 1.0
-    return budget_for(job, chord_mm=shortest, max_abs_mm=0.0, dims=stream.run.dims,
-                      unit_mm=1.0, reference_error_mm=0.0, feed_text="")
+    """A point list's budget: digits for the shortest chord the walk asks for."""
+    shortest = float(stream.chord_mm.min())
+    return budget_for(job, chord_mm=shortest, step_s=stream.step_s, max_abs_mm=0.0,
+                      dims=stream.run.dims, unit_mm=1.0, reference_error_mm=0.0, feed_text="")
 
 
-def walk_points(
+def curve_of(
     points_mm: FloatArray,
     closed: bool,
     job: Job,
@@ -192,37 +199,38 @@ def walk_points(
     lines: IntArray,
     run: Run,
 ) -> Stream:
-    """Fit, subdivide, limit the feed and walk one curve through ``points_mm`` (M, D)."""
-    chord = job.chord_mm(feed_mm_min)
+    """Fit, subdivide and limit the feed of one curve through ``points_mm`` (M, D): the
+    stream that walks it (lazily, in chunks)."""
+    step_s = job.step_s(feed_mm_min)
+    chord = feed_mm_min / 60.0 * step_s
     curve_options, limit = job.curve, job.feed
+    interp = curve_options.interp
     if limit.chord_error_mm is not None:
         curve, profile = limited_curve(
-            points_mm, closed, feed_mm_min, period_s=job.period_s,
+            points_mm, closed, feed_mm_min, period_s=step_s,
             chord_error_mm=limit.chord_error_mm, tolerance_mm=fit_mm, level=curve_options.level,
             tool_radius_mm=limit.tool_radius_mm, tool_side=limit.tool_side,
             max_accel_mm_s2=limit.max_accel_mm_s2, scheme=curve_options.scheme,
             adaptive=curve_options.adaptive, paper_rule=curve_options.paper_rule,
         )
-        samples = sample_fixed_chord(curve, profile.chord_mm, interp=curve_options.interp)
-        feeds = frozen(samples.chord_mm / job.period_s * 60.0)
-        return Stream(data_mm=points_mm, closed=closed, curve=curve, samples=samples,
-                      feed_mm_min=feeds, period_s=job.period_s, lines=lines, run=run,
-                      profile=profile)
+        return Stream(data_mm=points_mm, closed=closed, curve=curve, chord_mm=profile.chord_mm,
+                      feed_mm_min_v=profile.feed_mm_min, step_s=step_s, interp=interp,
+                      lines=lines, run=run, profile=profile)
     curve = build_curve(points_mm, closed, min_chord_mm=chord, tolerance_mm=fit_mm,
                         scheme=curve_options.scheme, adaptive=curve_options.adaptive,
                         level=curve_options.level, paper_rule=curve_options.paper_rule)
-    nurbs = None
+    chords = frozen(np.full(len(curve.vertices_mm), chord))
+    feeds = frozen(np.full(len(curve.vertices_mm), feed_mm_min))
+    nurbs = samples = None
     if curve_options.nurbs:
         from subtraj.core.baseline.nurbs_fit import fit_nurbs
         from subtraj.core.baseline.nurbs_sampler import sample_nurbs
 
         nurbs = fit_nurbs(points_mm, closed)
         samples = sample_nurbs(nurbs, chord, curve_options.method)
-    else:
-        samples = sample_fixed_chord(curve, chord, interp=curve_options.interp)
-    feeds = frozen(np.full(samples.steps, feed_mm_min))
-    return Stream(data_mm=points_mm, closed=closed, curve=curve, samples=samples,
-                  feed_mm_min=feeds, period_s=job.period_s, lines=lines, run=run, nurbs=nurbs)
+    return Stream(data_mm=points_mm, closed=closed, curve=curve, chord_mm=chords,
+                  feed_mm_min_v=feeds, step_s=step_s, interp=interp, lines=lines, run=run,
+                  nurbs=nurbs, nurbs_samples=samples)
 
 
 def _gouges(stream: Stream, job: Job, summary: Summary) -> None:

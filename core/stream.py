@@ -1,15 +1,19 @@
-"""What the walk gives and what the writers get: a window's :class:`Stream` and the certified
-:class:`Piece` cut from it."""
+"""What the curve stages give and what the writers get: a window's :class:`Stream` (its curve
+and the chords to walk it with) and the certified :class:`Piece` objects cut from its walk."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from collections.abc import Iterator
+from dataclasses import dataclass, field
+from functools import cached_property
 from typing import TYPE_CHECKING
+
+import numpy as np
 
 from subtraj.core.curves.polyline import SubdividedCurve
 from subtraj.core.feed.limit import FeedProfile
 from subtraj.core.toolpath import FloatArray, IntArray, Run
-from subtraj.core.walk.sampler import Samples
+from subtraj.core.walk.sampler import Interp, Samples, sample_fixed_chord, walk_chunks
 
 if TYPE_CHECKING:  # the NURBS baseline (scipy.interpolate) is imported only when used
     from subtraj.core.baseline.nurbs_fit import NurbsCurve
@@ -19,46 +23,79 @@ __all__ = ["Stream", "Piece"]
 
 @dataclass(frozen=True)
 class Stream:
-    """The servo stream of one fitted curve (a window of a run, context included).
+    """One fitted curve (a window of a run, context included) and how to walk it.
 
     data_mm : the fitted data points (M, D); closed : fitted as a closed curve.
     curve : the subdivided curve walked (with the NURBS baseline: the subdivision curve
         through the same points, for reference; ``nurbs`` is the curve walked).
-    samples : the walk (one point per servo period).  feed_mm_min : (steps,) commanded feed
-    of each step.  profile : the feed profile of Eq. (1) when the feed limit is on.
-    lines : (M,) input line of each data point.  run : the run it comes from.
+    chord_mm : (P,) the chord wanted at each polyline vertex; feed_mm_min_v : (P,) the feed
+    commanded there (a servo table: chord = f T; G-code blocks may be shorter than f T on
+    tight bends, at the same feed).  step_s : the time one step lasts T at that feed (the
+    servo period, or a G-code block).  profile : the feed profile of Eq. (1) when the feed
+    limit is on.  lines : (M,) input line of each data point.  run : the run it comes from.
+    nurbs_samples : the baseline's whole walk.
     """
 
     data_mm: FloatArray
     closed: bool
     curve: SubdividedCurve
-    samples: Samples
-    feed_mm_min: FloatArray
-    period_s: float
+    chord_mm: FloatArray
+    feed_mm_min_v: FloatArray
+    step_s: float
+    interp: Interp
     lines: IntArray
     run: Run
     profile: FeedProfile | None = None
     nurbs: NurbsCurve | None = None
+    nurbs_samples: Samples | None = field(default=None, repr=False)
+
+    def chunks(self) -> Iterator[Samples]:
+        """The walk in bounded chunks (each starts where the previous one ended)."""
+        if self.nurbs_samples is not None:
+            yield self.nurbs_samples
+            return
+        yield from walk_chunks(self.curve, self.chord_mm, interp=self.interp)
+
+    @cached_property
+    def samples(self) -> Samples:
+        """The whole walk at once (the metrics want it; memory grows with the steps)."""
+        if self.nurbs_samples is not None:
+            return self.nurbs_samples
+        return sample_fixed_chord(self.curve, self.chord_mm, interp=self.interp)
+
+    def feeds_of(self, samples: Samples) -> FloatArray:
+        """(steps,) the commanded feed (mm/min) of each step of ``samples``."""
+        return self.feed_at(samples.arc_mm[:-1])
+
+    def feed_at(self, arc_mm: FloatArray) -> FloatArray:
+        """The commanded feed (mm/min) at polyline arc lengths ``arc_mm``."""
+        if self.nurbs_samples is not None:
+            return np.full(len(arc_mm), float(self.feed_mm_min_v[0]))
+        return np.asarray(np.interp(arc_mm, self.curve.arc_mm, self.feed_mm_min_v))
+
+    @property
+    def points_mm(self) -> FloatArray:
+        """(steps + 1, D) the whole walk's points."""
+        return self.samples.points_mm
+
+    @property
+    def feed_mm_min(self) -> FloatArray:
+        """(steps,) the whole walk's feeds."""
+        return self.feeds_of(self.samples)
 
     @property
     def steps(self) -> int:
         return self.samples.steps
-
-    @property
-    def points_mm(self) -> FloatArray:
-        """(steps + 1, D) the walk's points (the whole curve, context included)."""
-        return self.samples.points_mm
 
 
 @dataclass(frozen=True)
 class Piece:
     """A certified part of a run's output, ready to write.
 
-    points_mm : (K, D) float64; points_mm[0] is where the tool is (a data point), the rest
-    one per servo period, points_mm[-1] exactly the piece's last data point.
-    feed_mm_min : (K - 1,) feed of each step.  bound_mm : the proven distance to what the
-    input describes (G-code: the programmed moves; points: the curve), rounding excluded.
-    decimals : digits after the point to write (output units of the run).
+    points_mm : (K, D) float64; points_mm[0] is where the tool is, the rest one per output
+    step.  feed_mm_min : (K - 1,) feed of each step.  bound_mm : the proven distance to what
+    the input describes (G-code: the programmed moves; points: the curve), rounding
+    excluded.  decimals : digits after the point to write (output units of the run).
     run : the run it belongs to (units, axes written).  stream : the stream it was cut from
     (curve, level, ...), for the metrics.
     """

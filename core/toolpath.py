@@ -72,6 +72,8 @@ class Run:
         program that never programs Z): they are 0 here and never written.
     unit_mm : mm per unit of the program the run came from (25.4 after G20): output units.
     incremental : the program is in G91 (the writer wraps the run's absolute blocks).
+    path_mode : the program's path control mode in force ('G64 P0.01'; None: never set),
+        which the writer restores after the run.
     continues : the run goes on in the next item (a long run arrives in bounded parts; the
         next part starts where this one ends).
     label : where the run comes from (``FILE:LINE``), for messages.
@@ -86,6 +88,7 @@ class Run:
     skip_axes: tuple[int, ...] = ()
     unit_mm: float = 1.0
     incremental: bool = False
+    path_mode: str | None = None
     continues: bool = False
     label: str = ""
 

@@ -36,7 +36,9 @@ class Modal:
 
     units : 'G20' (inch) or 'G21' (mm) — the program's own units, used when writing back.
     distance : 'G90' or 'G91'.  plane : arc plane.  feed_mm_min : modal F in mm/min (None
-    before any F).  Extra state (tool, offsets) is not here: lines that change it are Verbatim.
+    before any F).  path_mode : the program's path control mode as a line ('G61', 'G61.1',
+    'G64 P0.01'; None before the program sets one), restored after each run.  Extra state
+    (tool, offsets) is not here: lines that change it are Verbatim.
     """
 
     units: Literal["G20", "G21"] = "G21"
@@ -44,6 +46,7 @@ class Modal:
     arc_distance: Literal["G90.1", "G91.1"] = "G91.1"
     plane: Plane = "G17"
     feed_mm_min: float | None = None
+    path_mode: str | None = None
 
 
 @dataclass(frozen=True)

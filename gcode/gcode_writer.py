@@ -11,6 +11,7 @@ tool is not, and ``M2``.
 
 from __future__ import annotations
 
+import math
 import os
 from collections.abc import Iterable, Sequence
 from typing import TextIO
@@ -23,7 +24,7 @@ from subtraj.core.toolpath import FloatArray, Run, Verbatim
 from subtraj.gcode.numbers import feed_text, fixed
 from subtraj.gcode.profiles import check_line
 
-__all__ = ["GcodeWriter", "header_lines", "header_parameters", "format_moves"]
+__all__ = ["GcodeWriter", "header_lines", "header_parameters", "format_moves", "path_mode_line"]
 
 _AXES = "XYZ"
 #: Rows formatted per ``%`` operation in :func:`format_moves`.
@@ -42,12 +43,36 @@ def header_parameters(job: Job, source_name: str) -> list[tuple[str, str]]:
         ("input", os.path.basename(source_name)),
         ("profile", f"{profile.name} [{os.path.basename(profile.source) or 'built in'}]"),
         ("period", f"{job.period_s * 1000:.6g} ms"),
+        ("blocks", _blocks(job)),
         ("feed", feed),
         ("tolerance", f"{curve.tolerance_mm * 1000:.6g} um"),
         ("corner angle", f"{curve.corner_angle_deg:.6g} deg"),
         ("curve", method),
         ("generated blocks", "G1, absolute, no N numbers"),
     ]
+
+
+def _blocks(job: Job) -> str:
+    """How long one generated block lasts (the header's words)."""
+    if job.output.block_s is not None:
+        return f"{job.output.block_s * 1000:.6g} ms each"
+    profile = job.output.profile
+    if profile.block_periods == 1 and not profile.block_rate:
+        return "one per period"
+    return (f"at least {profile.block_periods} periods, at most {profile.block_rate or 'any'}"
+            "/2 a second, enough for the planner's look-ahead")
+
+
+def path_mode_line(job: Job, unit_mm: float) -> str | None:
+    """The path mode line the profile asks for before each run, its ``{band}`` filled in with
+    the planner's share of the tolerance in program units (rounded down), or None."""
+    profile = job.output.profile
+    if profile.path_mode is None:
+        return None
+    band = profile.path_share * job.curve.tolerance_mm / unit_mm
+    step = 1e-6 if unit_mm == 1.0 else 1e-7
+    text = fixed(math.floor(band / step) * step, 6 if unit_mm == 1.0 else 7)
+    return profile.path_mode.replace("{band}", text.rstrip("0").rstrip(".") or "0")
 
 
 def header_lines(version: str, parameters: Iterable[tuple[str, str]]) -> list[str]:
@@ -99,6 +124,8 @@ class GcodeWriter:
         self._header_done = False
         self._feed: str | None = None  # the F word in force (as written)
         self._at: FloatArray | None = None  # where the tool is after the last block
+        self._restore: str | None = None  # the program's path mode, to write back before
+        # its next line that does something (None: our mode is not in force)
 
     def _line(self, text: str) -> None:
         self.out.write(text)
@@ -125,6 +152,9 @@ class GcodeWriter:
             self._header()
             return
         self._header()
+        if self._restore is not None and _acts(text):
+            self._line(self._restore)
+            self._restore = None
         self._line(text)
 
     def run_start(self, run: Run) -> None:
@@ -133,12 +163,20 @@ class GcodeWriter:
         self._header()
         if not self.standalone:
             self._feed = None
+        mode = path_mode_line(self.job, run.unit_mm)
+        if mode is not None and self._restore is None:
+            self._line(mode)
+        self._restore = None
         if run.incremental:
             self._line("G90")
 
     def run_end(self, run: Run) -> None:
+        """After a run: G91 back for an incremental program; the program's own path mode is
+        written back before its next line that does something (not before comments)."""
         if run.incremental:
             self._line("G91")
+        if path_mode_line(self.job, run.unit_mm) is not None:
+            self._restore = run.path_mode or self.profile.default_mode
 
     def piece(self, piece: Piece) -> None:
         """The G1 blocks of one piece (its first point is where the tool is)."""
@@ -183,3 +221,9 @@ class GcodeWriter:
         self._header()
         if self.standalone:
             self._line("M2")
+
+
+def _acts(text: str) -> bool:
+    """A line that does something (not blank, not only a comment or a tape marker)."""
+    body = text.strip()
+    return bool(body) and body[0] not in "(;%"

@@ -41,6 +41,7 @@ from subtraj.gcode.codes import (
 from subtraj.gcode.events import Event, Feed, Modal, Plane, Vec3, Verbatim, vec
 from subtraj.gcode.fastpath import FAST_MOVE, fast_move
 from subtraj.gcode.lexer import Block, tokenize
+from subtraj.gcode.numbers import fixed
 
 __all__ = ["Machine", "MM_PER_INCH"]
 
@@ -48,6 +49,15 @@ MM_PER_INCH = 25.4
 NAN = float("nan")
 _UNKNOWN = (NAN, NAN, NAN)
 _CONTROL = re.compile(r"[\x00-\x08\x0a-\x1f\x7f]")
+
+
+def _path_mode(code: int, words: dict[str, float]) -> str:
+    """The path control mode a G61 / G61.1 / G64 [P] [Q] line sets, as a line of its own."""
+    text = word_name(code)
+    for letter in "PQ" if code == 640 else "":
+        if letter in words:
+            text += f" {letter}{fixed(words[letter], 10).rstrip('0').rstrip('.') or '0'}"
+    return text
 
 
 class Machine:
@@ -63,6 +73,7 @@ class Machine:
         self.arc_distance: Literal["G90.1", "G91.1"] = "G91.1"
         self.plane: Plane = "G17"
         self.feed_mm_min: float | None = None
+        self.path_mode: str | None = None  # the program's G61 / G61.1 / G64 [P Q], as set
         self.modal = Modal()
         self.motion: int | None = None  # current motion mode (tenths); None = G80
         self.spindle_on = False
@@ -104,10 +115,10 @@ class Machine:
         modal = self.modal
         if (modal.units != self.units or modal.distance != self.distance
                 or modal.arc_distance != self.arc_distance or modal.plane != self.plane
-                or modal.feed_mm_min != self.feed_mm_min):
+                or modal.feed_mm_min != self.feed_mm_min or modal.path_mode != self.path_mode):
             self.modal = Modal(units=self.units, distance=self.distance,
                                arc_distance=self.arc_distance, plane=self.plane,
-                               feed_mm_min=self.feed_mm_min)
+                               feed_mm_min=self.feed_mm_min, path_mode=self.path_mode)
 
     def _verbatim(self, block: Block, motion: bool) -> Verbatim:
         return Verbatim(block.line, block.text, self.position(), self.modal, motion)
@@ -190,6 +201,8 @@ class Machine:
             self.arc_distance = "G90.1" if groups[4] == 901 else "G91.1"
         if 10 in groups:
             self.retract_to_r = groups[10] == 990
+        if 13 in groups:
+            self.path_mode = _path_mode(groups[13], words)
         if 8 in groups:
             # tool length offset: the program Z shifts by it (G43.1: the named axes).  Tool
             # tables with X/Y offsets (lathe tools) are outside what subtraj handles.

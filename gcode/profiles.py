@@ -16,7 +16,7 @@ import yaml
 
 from subtraj.core.errors import InputError, SubtrajError, UsageError
 from subtraj.core.job import Profile, code_name, normal_code
-from subtraj.core.units import parse_duration_s, parse_speed_mm_min
+from subtraj.core.units import parse_accel_mm_s2, parse_duration_s, parse_speed_mm_min
 from subtraj.gcode.lexer import tokenize
 
 __all__ = [
@@ -45,6 +45,14 @@ PROFILE_KEYS: dict[str, str] = {
     "max_digits": "the most digits in one number, or null",
     "codes": "the G/M codes the controller accepts: all, or a list like [G0, G1, M3]",
     "refuse": "codes refused even when codes is all: a list",
+    "block_periods": "the fewest servo periods one G-code block may last (1: any), e.g. 2",
+    "block_rate": "the most blocks per second the controller hands its planner, or null",
+    "lookahead": "how many blocks its planner looks ahead, or null",
+    "accel": "the axis acceleration to plan blocks for, e.g. 1000mm/s^2, or null",
+    "path_mode": "the path mode each run needs, with {band} for its share of the band, "
+                 "e.g. 'G64 P{band} Q0', or null",
+    "path_share": "the share of the band the path mode's blending may use, 0..0.9",
+    "default_mode": "the path mode the controller is in where a program sets none, e.g. G64",
 }
 
 
@@ -69,6 +77,7 @@ def check_line(profile: Profile, text: str, *, file: str, line: int) -> None:
                     f"{written!r}: profile {profile.name!r} does not accept {name}",
                     file=file, line=line, col=col,
                 )
+
 
 def builtin_profiles() -> list[str]:
     """Names of the profiles shipped with subtraj."""
@@ -134,8 +143,38 @@ def parse_profile(text: str, *, source: str) -> Profile:
         max_digits=_count(data, "max_digits", 4, fail),
         codes=_codes(data.get("codes", "all"), "codes", fail, allow_all=True),
         refuse=_codes(data.get("refuse", []), "refuse", fail, allow_all=False) or frozenset(),
+        block_periods=_count(data, "block_periods", 1, fail) or 1,
+        block_rate=_count(data, "block_rate", 1, fail),
+        lookahead=_count(data, "lookahead", 1, fail),
+        accel_mm_s2=_quantity(data, "accel", parse_accel_mm_s2, fail),
+        path_mode=_mode(data, "path_mode", fail, template=True),
+        path_share=_share(data.get("path_share", 0.0), fail),
+        default_mode=_mode(data, "default_mode", fail, template=False),
         source=source,
     )
+
+
+def _mode(data: dict[str, Any], key: str, fail: Any, *, template: bool) -> str | None:
+    """A path-mode line (G61, G61.1 or G64 with P/Q): checked by the tokenizer."""
+    value = data.get(key)
+    if value is None:
+        return None
+    if not isinstance(value, str):
+        raise fail(key, f"must be {PROFILE_KEYS[key]}, got {value!r}")
+    text = value.replace("{band}", "0.001") if template else value
+    try:
+        block = tokenize(text, name="profile")
+    except InputError as err:
+        raise fail(key, f"not a G-code line: {err.message}") from None
+    if block.m or block.words.keys() - {"P", "Q"} or block.g not in ([610], [611], [640]):
+        raise fail(key, f"must be G61, G61.1 or G64 [P..] [Q..], got {value!r}")
+    return value
+
+
+def _share(value: Any, fail: Any) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not 0 <= value <= 0.9:
+        raise fail("path_share", f"must be a number from 0 to 0.9, got {value!r}")
+    return float(value)
 
 
 def _quantity(data: dict[str, Any], key: str, parse: Any, fail: Any) -> float | None:

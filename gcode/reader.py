@@ -177,6 +177,7 @@ class _Reader:
             skip_axes=tuple(axis for axis, gone in enumerate(chain.unknown) if gone),
             unit_mm=MM_PER_INCH if modal.units == "G20" else 1.0,
             incremental=modal.distance == "G91",
+            path_mode=modal.path_mode,
             continues=continues,
             label=f"{self.name}:{int(lines[1]) if len(lines) > 1 else int(lines[0])}",
         )

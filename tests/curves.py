@@ -98,11 +98,13 @@ def stream_of(run, source: str = "points", **job: object):  # type: ignore[no-un
 
 
 def stream_and_job(run, source: str = "points", **options: object):  # type: ignore[no-untyped-def]
-    """(stream, job): the one stream the pipeline walks for a run, and the job it used."""
+    """(stream, job): the one stream the pipeline walks for a run, and the job it used (the
+    servo stream of a CSV table unless ``kind`` says otherwise)."""
     from subtraj.core.job import make_job
     from subtraj.core.pipeline import Recorder, convert
 
     recorder = Recorder()
+    options.setdefault("kind", "csv")
     job = make_job(source, **options)  # type: ignore[arg-type]
     convert([run], job, recorder)
     assert len(recorder.streams) == 1
@@ -153,6 +155,17 @@ class PieceCollector:
         self.runs += 1
 
     def piece(self, piece) -> None:  # type: ignore[no-untyped-def]
+        """Chunks of one certified piece (one stream, joining end to start) are kept as one."""
+        import dataclasses
+
+        last = self.pieces[-1] if self.pieces else None
+        if last is not None and last.stream is piece.stream and last.bound_mm == piece.bound_mm \
+                and np.array_equal(last.points_mm[-1], piece.points_mm[0]):
+            piece = dataclasses.replace(
+                last, points_mm=np.vstack([last.points_mm, piece.points_mm[1:]]),
+                feed_mm_min=np.concatenate([last.feed_mm_min, piece.feed_mm_min]))
+            self.pieces[-1] = piece
+            return
         self.pieces.append(piece)
 
     def run_end(self, run) -> None:  # type: ignore[no-untyped-def]

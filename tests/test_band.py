@@ -173,9 +173,12 @@ def test_streams_in_band_hold_a_hard_case(budget: float) -> None:
 
 
 def test_two_point_run_is_straight_fixed_chord_steps() -> None:
+    """A servo table walks a straight move in fixed chords; G-code writes it as one block."""
     pts = np.array([[0.0, 0, 0], [1.0, 1.0, 0.5]])
     run = Run.from_points(pts, feed_mm_min=600.0)
-    result = pieces_of(run, tolerance_mm=1e-3)
+    (block,) = pieces_of(run, tolerance_mm=1e-3)
+    assert np.array_equal(block.points_mm, pts)
+    result = pieces_of(run, tolerance_mm=1e-3, kind="csv")
     assert len(result) == 1
     p = result[0].points_mm
     steps = np.linalg.norm(np.diff(p, axis=0), axis=1)

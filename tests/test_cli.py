@@ -218,7 +218,7 @@ def test_internal_errors_exit_1(monkeypatch: pytest.MonkeyPatch, tmp_path: Path)
     def broken(*_args: object, **_kwargs: object) -> None:
         raise RuntimeError("simulated bug")
 
-    monkeypatch.setattr(pipeline, "walk_points", broken)
+    monkeypatch.setattr(pipeline, "curve_of", broken)
     target = tmp_path / "o.ngc"
     result = run("convert", str(SAMPLES / "gears.csv"), "--feed", "600", "-o", str(target))
     assert result.exit_code == 1

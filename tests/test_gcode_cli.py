@@ -18,7 +18,7 @@ from subtraj.gcode.interpreter import interpret
 
 ROOT = Path(__file__).resolve().parent.parent
 SAMPLES = ROOT / "samples"
-GENERATED = re.compile(rb"^(G1 [XYZ]-?\d.*|G90|G91|\(.*\))$")
+GENERATED = re.compile(rb"^(G1 [XYZ]-?\d.*|G90|G91|G64( P[0-9.]+ Q0)?|\(.*\))$")
 
 PROGRAM = (
     b"%\r\n(latin-1: 90\xb0, \xd8 6)\r\nN10 G21 G90 G17\r\nN20 G0 X0 Y0 Z0\r\n"
@@ -62,9 +62,11 @@ def test_g91_program_gets_absolute_blocks_wrapped(tmp_path: Path) -> None:
     assert run_main(["convert", str(src), "-o", str(out)]) == 0
     lines = out.read_text().splitlines()
     start = lines.index("G91")
-    assert lines[start + 1] == "G90" and lines[start + 2].startswith("G1 X")
-    assert lines[-3:] == ["G91", "G90", "M2"]
-    assert lines[-4] == "G1 X2.000000 Y0.300000"  # the last step lands on the end
+    # the run's own path mode, the absolute wrap, the blocks; then back to the program's
+    assert lines[start + 1 : start + 3] == ["G64 P0.0025 Q0", "G90"]
+    assert lines[start + 3].startswith("G1 X")
+    assert lines[-4:] == ["G91", "G64", "G90", "M2"]
+    assert lines[-5] == "G1 X2.00000 Y0.30000"  # the last step lands on the end
 
 
 BAD = [

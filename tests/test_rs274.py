@@ -5,7 +5,9 @@ For each sample, at ``--tolerance 0.01mm --period 1ms`` and at the defaults:
 
 * the output reads with no error;
 * the sequence of non-motion canonical commands (spindle, tool, coolant, dwell, offsets,
-  planes, units, program end, ...) and the rapid end points are identical;
+  planes, units, program end, ...) and the rapid end points are identical, and so is the path
+  control mode in force at each of them (subtraj sets its own mode for its runs and puts the
+  program's back);
 * the two feed paths (STRAIGHT_FEED / ARC_FEED, lines and arcs sampled densely) are within
   the tolerance of each other both ways, allowing for rs274's 4-decimal print.
 
@@ -52,9 +54,11 @@ needs_rs274 = pytest.mark.skipif(
 
 _CANON = re.compile(r"^\s*\d+\s+N\S*\s+([A-Z_0-9]+)\((.*)\)\s*$")
 #: Commands whose sequence is not compared: motion (compared as paths), comments (the header,
-#: and rs274's notes on G90/G91), feed rate words (the converted program repeats F per run).
+#: and rs274's notes on G90/G91), feed rate words (the converted program repeats F per run),
+#: and the path control mode (a state: compared where the program's own commands run).
 _MOTION = {"STRAIGHT_FEED", "ARC_FEED", "STRAIGHT_TRAVERSE"}
 _IGNORED = {"COMMENT", "SET_FEED_RATE"}
+_MODES = {"SET_MOTION_CONTROL_MODE", "SET_NAIVECAM_TOLERANCE"}
 _PLANES = {"CANON_PLANE_XY": (0, 1, 2), "CANON_PLANE_XZ": (2, 0, 1), "CANON_PLANE_YZ": (1, 2, 0)}
 
 
@@ -62,8 +66,8 @@ _PLANES = {"CANON_PLANE_XY": (0, 1, 2), "CANON_PLANE_XZ": (2, 0, 1), "CANON_PLAN
 class Canon:
     """What rs274 printed, in mm: commands, rapid end points and densely sampled feed paths."""
 
-    commands: list[str] = field(default_factory=list)
-    rapids: list[tuple[float, ...]] = field(default_factory=list)
+    commands: list[str] = field(default_factory=list)  # each with the path mode in force
+    rapids: list[tuple[object, ...]] = field(default_factory=list)
     feeds: list[np.ndarray] = field(default_factory=list)  # one (K, 3) polyline per move
     inch: bool = False
 
@@ -122,11 +126,18 @@ def parse_canon(text: str, step_mm: float) -> Canon:
     position = np.zeros(3)
     scale = 1.0
     axes = _PLANES["CANON_PLANE_XY"]
+    # rs274ngc starts in G64 without a tolerance: what a plain G64 line sets
+    mode = {"SET_MOTION_CONTROL_MODE": "CANON_CONTINUOUS, 0.000000",
+            "SET_NAIVECAM_TOLERANCE": "0.0000"}
     for raw in text.splitlines():
         match = _CANON.match(raw)
         if match is None:
             continue
         name, args_text = match.groups()
+        if name in _MODES:
+            mode[name] = args_text
+            continue
+        in_force = tuple(sorted(mode.items()))
         if name == "USE_LENGTH_UNITS":
             scale = 25.4 if "INCHES" in args_text else 1.0
             canon.inch = canon.inch or scale != 1.0
@@ -139,14 +150,14 @@ def parse_canon(text: str, step_mm: float) -> Canon:
             else:
                 end = np.array(args[:3]) * scale
                 if name == "STRAIGHT_TRAVERSE":
-                    canon.rapids.append(tuple(args[:3]))
+                    canon.rapids.append((*args[:3], in_force))
                     position = end
                     continue
                 pts = _line_points(position, end, step_mm)
             canon.feeds.append(pts)
             position = pts[-1].copy()
         elif name not in _IGNORED:
-            canon.commands.append(f"{name}({args_text})")
+            canon.commands.append(f"{name}({args_text}) {in_force}")
     return canon
 
 

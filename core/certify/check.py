@@ -1,18 +1,28 @@
-"""Certify: every piece written is proven to stay inside the band, or the window is refined.
+"""Certify: every piece written is proven to stay inside the band, or its window is refined.
 
-For G-code the walked output of a window, cut to the points the window owns
-(:func:`cut_stream`), is compared with the programmed polyline by a Fréchet bound
-(:func:`~subtraj.core.certify.frechet.band_bound`).  Where the bound exceeds the band,
-:func:`refine` first inserts points along the offending intervals (twice; the spline then
-hugs them), then splits the window at their ends (a two-point piece is walked exactly along
-its segment).  No path outside the band is ever written.
+G-code (the band is around the programmed moves).  The output is a walk along the curve's
+polyline P, so its distance from the programmed polyline R is at most
 
-For a point list the band is the walked polyline's distance from the curve, which the level
-rules guarantee; certifying checks that the level they asked for was reached.
+    Fréchet(P, R)  +  max over steps of the distance of P from the step's chord,
+
+the first by :func:`~subtraj.core.certify.frechet.band_bound` on the vertices (P is cut to the
+data points the window owns, where both meet exactly), the second step by step as the walk
+goes, in bounded chunks (a chord and the piece of P it spans share their ends; if the
+vertices of that piece project onto the chord in order, their largest distance bounds the
+Fréchet distance of the two).  Where the bound exceeds the band, :func:`refine` first
+inserts points along the offending intervals (twice; the spline then hugs them), then splits
+the window at their ends (a two-point piece is walked exactly along its segment).
+
+A point list (the band is the walked polyline's distance from the curve): the level rules
+guarantee it; certifying checks that the levels they asked for were reached.
+
+Memory: the owned output of a window is kept up to :data:`KEEP_STEPS` steps and written once
+certified; a longer one is walked twice (certified, then walked again and written).
 """
 
 from __future__ import annotations
 
+from collections.abc import Iterable, Iterator
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -20,102 +30,260 @@ import numpy as np
 from subtraj.core.budget import Budget
 from subtraj.core.certify.frechet import BandCheck, band_bound
 from subtraj.core.errors import GeometryError
-from subtraj.core.geometry import cumulative_length
+from subtraj.core.feed.limit import block_chords
+from subtraj.core.geometry import cumulative_length, point_segment_distance
 from subtraj.core.prepare.windows import Window
 from subtraj.core.stream import Piece, Stream
 from subtraj.core.toolpath import FloatArray, IntArray
 
-__all__ = ["Verdict", "certify", "refine", "cut_stream", "DENSIFY_ROUNDS"]
+__all__ = ["Verdict", "certify", "refine", "DENSIFY_ROUNDS", "KEEP_STEPS"]
 
 #: Rounds of point insertion tried on a window before it is split.
 DENSIFY_ROUNDS = 2
+#: A window's owned output up to this many steps is kept and written once certified.
+KEEP_STEPS = 1 << 20
+#: Projections of a chord's polyline vertices may step back by this share of the chord.
+_BACKTRACK = 1e-9
 
 
 @dataclass(frozen=True)
 class Verdict:
     """The outcome of certifying one window's stream.
 
-    piece : the certified piece, or None.  check : the bound per reference interval (G-code).
+    pieces : the certified output in bounded chunks (None: not certified).  bound_mm : the
+    proven bound.  interval_mm : (N - 1,) the bound attributed to each owned reference
+    interval (G-code), for :func:`refine`.
     """
 
-    piece: Piece | None
-    check: BandCheck | None = None
+    pieces: Iterable[Piece] | None
+    bound_mm: float
+    interval_mm: FloatArray | None = None
 
 
-def cut_stream(
-    stream: Stream, first: int, last: int
-) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
-    """The part of a stream between data points ``first`` and ``last`` of its window.
+@dataclass
+class _Output:
+    """A chunk of a window's owned output: points (K, D), the polyline segment each lies on,
+    its arc length along the polyline, and the feed of each of its K - 1 steps."""
 
-    Returns (points (K, D), arc (K,), feeds (K - 1,), data_arc (last - first + 1,)), the
-    points starting and ending exactly on the two data points.  With the NURBS baseline the
-    whole stream is returned and arcs are matched by length fraction.
-    """
-    samples = stream.samples
-    reference = stream.data_mm[first : last + 1]
-    if stream.nurbs is not None:
-        points = np.array(samples.points_mm)
-        points[0], points[-1] = reference[0], reference[-1]
-        arc = cumulative_length(points)
-        data_len = cumulative_length(reference)
-        data_arc = data_len * (arc[-1] / max(data_len[-1], 1e-300))
-        return points, arc, np.asarray(stream.feed_mm_min), data_arc
-    curve = stream.curve
-    data_arc = curve.arc_mm[curve.data_index[first : last + 1]]
-    arc = samples.arc_mm
-    eps = 1e-9 * max(float(samples.chord_mm.min()) if len(samples.chord_mm) else 1.0, 1e-12)
-    inner = np.flatnonzero((arc > data_arc[0] + eps) & (arc < data_arc[-1] - eps))
-    points = np.vstack([reference[:1], samples.points_mm[inner], reference[-1:]])
-    out_arc = np.concatenate([[data_arc[0]], arc[inner], [data_arc[-1]]])
-    feeds = np.asarray(stream.feed_mm_min)
-    if len(feeds):
-        step_index = np.clip(np.searchsorted(arc, out_arc[1:], side="left") - 1, 0, len(feeds) - 1)
-        feeds = feeds[step_index]
-    return points, out_arc, feeds, data_arc
+    points: FloatArray
+    segment: IntArray
+    arc: FloatArray
+    feeds: FloatArray
 
 
-def certify(window: Window, stream: Stream, budget: Budget) -> Verdict:
-    """The piece of ``stream`` that ``window`` owns, if it is proven inside ``budget``."""
+def certify(window: Window, stream: Stream, budget: Budget, *, merge_short: bool) -> Verdict:
+    """The output ``window`` owns, if it is proven inside ``budget`` (else a refusal with the
+    bound per reference interval).  merge_short : fold a piece's too-short first and last step
+    into their neighbours (G-code blocks; a servo table keeps one row per period)."""
     curve = stream.curve
     if stream.nurbs is None and curve.choice.capped:
         raise GeometryError(
             f"the curve cannot reach the tolerance {budget.fit_mm * 1000:.3g} um "
-            f"within the size limit (level {curve.level}): loosen --tolerance, "
-            "or use --adaptive"
+            f"within the size limit (level {curve.level}): loosen --tolerance"
         )
-    if window.closed:  # a whole closed point list: nothing to cut, the curve is the band
-        piece = Piece(points_mm=stream.samples.points_mm, feed_mm_min=stream.feed_mm_min,
-                      bound_mm=curve.choice.bound_mm, decimals=budget.decimals, run=stream.run,
-                      stream=stream)
-        return Verdict(piece)
+    polyline = 0.0
+    intervals: FloatArray | None = None
+    if budget.against == "moves" and not window.closed:
+        check = _curve_check(window, stream)
+        if not check.distance_mm <= budget.band_mm:
+            return Verdict(None, check.distance_mm, check.interval_mm)
+        polyline, intervals = check.distance_mm, check.interval_mm
+    elif stream.nurbs is None:
+        polyline = curve.choice.bound_mm
+    if merge_short and stream.nurbs is None:  # G-code blocks: short enough to follow the curve
+        profile = budget.profile
+        chords = block_chords(curve, stream.chord_mm, stream.feed_mm_min_v,
+                              delta_mm=budget.band_mm - polyline,
+                              accel_mm_s2=profile.accel_mm_s2, block_rate=profile.block_rate)
+        stream = replace(stream, chord_mm=chords)
+
+    def output() -> Iterator[_Output]:
+        return _owned(window, stream, merge_short)
+
+    kept, worst, per_interval = _chord_check(window, stream, output(), budget, polyline,
+                                             intervals)
+    if not polyline + worst <= budget.band_mm:
+        return Verdict(None, polyline + worst, per_interval)
+    bound = polyline + worst
+    source: Iterable[_Output] = kept if kept is not None else output()
+    return Verdict(_pieces(source, stream, budget, bound), bound, per_interval)
+
+
+def _pieces(chunks: Iterable[_Output], stream: Stream, budget: Budget,
+            bound: float) -> Iterator[Piece]:
+    for chunk in chunks:
+        if len(chunk.points) > 1:
+            yield Piece(points_mm=chunk.points, feed_mm_min=chunk.feeds, bound_mm=bound,
+                        decimals=budget.decimals, run=stream.run, stream=stream)
+
+
+def _curve_check(window: Window, stream: Stream) -> BandCheck:
+    """Fréchet bound between the curve's polyline cut to the owned data points and the
+    programmed polyline (or, for the NURBS baseline, its whole walk)."""
     a, b = window.own
-    out, arc, feeds, data_arc = cut_stream(stream, a, b)
-    if budget.against == "curve":
-        return Verdict(Piece(points_mm=out, feed_mm_min=feeds, bound_mm=curve.choice.bound_mm,
-                             decimals=budget.decimals, run=stream.run, stream=stream))
     reference = window.points_mm[a : b + 1]
-    out_hint = np.searchsorted(data_arc, arc, side="right") - 1
-    ref_hint = np.searchsorted(arc, data_arc, side="right") - 1
-    check = band_bound(out, reference, out_hint, ref_hint,
-                       window=8 if stream.nurbs is not None else 2)
-    if check.distance_mm <= budget.band_mm:
-        return Verdict(Piece(points_mm=out, feed_mm_min=feeds, bound_mm=check.distance_mm,
-                             decimals=budget.decimals, run=stream.run, stream=stream), check)
-    return Verdict(None, check)
+    if stream.nurbs is not None:
+        points = np.array(stream.samples.points_mm)
+        points[0], points[-1] = reference[0], reference[-1]
+        arc, data_arc = cumulative_length(points), cumulative_length(reference)
+        data_arc = data_arc * (arc[-1] / max(data_arc[-1], 1e-300))
+        return band_bound(points, reference, np.searchsorted(data_arc, arc, "right") - 1,
+                          np.searchsorted(arc, data_arc, "right") - 1, window=8)
+    index = stream.curve.data_index[a : b + 1]
+    poly = stream.curve.vertices_mm[index[0] : index[-1] + 1]
+    vertex = np.arange(len(poly))
+    out_hint = np.searchsorted(index - index[0], vertex, side="right") - 1
+    ref_hint = index - index[0]
+    return band_bound(poly, reference, out_hint, ref_hint, window=1)
+
+
+def _owned(window: Window, stream: Stream, merge_short: bool) -> Iterator[_Output]:
+    """The window's owned output, chunk by chunk, from data point ``own[0]`` exactly to data
+    point ``own[1]`` exactly (a closed window: around the whole curve), the walk's points in
+    between; each chunk starts with the point the previous one ended on.
+
+    merge_short : a first or last step shorter than the chord is folded into its neighbour
+    (the walk meets a data point wherever it is, so the steps next to it are short)."""
+    curve = stream.curve
+    if stream.nurbs is not None:  # the baseline's walk, whole
+        samples = stream.samples
+        yield _Output(np.asarray(samples.points_mm), np.asarray(samples.segment),
+                      np.asarray(samples.arc_mm), stream.feeds_of(samples))
+        return
+    x, s = curve.vertices_mm, curve.arc_mm
+    last_seg = len(x) - 2
+    if window.closed:
+        v0, v1 = 0, len(x) - 1
+        first_point = last_point = stream.data_mm[0]
+    else:
+        v0, v1 = int(curve.data_index[window.own[0]]), int(curve.data_index[window.own[1]])
+        first_point, last_point = stream.data_mm[window.own[0]], stream.data_mm[window.own[1]]
+    lo, hi = float(s[v0]), float(s[v1])
+    if merge_short and _straight(window):  # one block along a straight stretch
+        yield _with_feeds(np.array([first_point, last_point]),
+                          np.array([min(v0, last_seg), min(v1, last_seg)], dtype=np.int64),
+                          np.array([lo, hi]), stream)
+        return
+    min_step = float(stream.chord_mm.min())
+    eps = 1e-9 * min_step
+    held_p = np.array([first_point], dtype=np.float64)
+    held_s = np.array([min(v0, last_seg)], dtype=np.int64)
+    held_a = np.array([lo])
+    first = True
+    for samples in stream.chunks():
+        arc = samples.arc_mm
+        inner = np.flatnonzero((arc > lo + eps) & (arc < hi - eps))
+        if len(inner) == 0:
+            continue
+        pts, seg, arcs = samples.points_mm[inner], samples.segment[inner], arc[inner]
+        if merge_short and first and len(pts) > 1 and \
+                np.linalg.norm(pts[0] - held_p[0]) < min_step * (1 - 1e-6):
+            pts, seg, arcs = pts[1:], seg[1:], arcs[1:]  # the data point starts a whole step
+        first = False
+        held_p = np.vstack([held_p, pts])
+        held_s = np.concatenate([held_s, seg])
+        held_a = np.concatenate([held_a, arcs])
+        if len(held_p) > 3:  # keep two points back for the end
+            yield _with_feeds(held_p[:-2], held_s[:-2], held_a[:-2], stream)
+            held_p, held_s, held_a = held_p[-3:], held_s[-3:], held_a[-3:]
+    held_p = np.vstack([held_p, last_point[None, :]])
+    held_s = np.concatenate([held_s, [min(v1, last_seg)]])
+    held_a = np.concatenate([held_a, [hi]])
+    if merge_short and len(held_p) > 2 and \
+            np.linalg.norm(held_p[-1] - held_p[-2]) < min_step * (1 - 1e-6):
+        keep = np.r_[0 : len(held_p) - 2, len(held_p) - 1]  # the step before ends on the point
+        held_p, held_s, held_a = held_p[keep], held_s[keep], held_a[keep]
+    yield _with_feeds(held_p, held_s, held_a, stream)
+
+
+def _straight(window: Window) -> bool:
+    """The owned points lie on one straight segment, in order (a plunge, a straight line)."""
+    if window.closed:
+        return False
+    a, b = window.own
+    pts = window.points_mm[a : b + 1]
+    if len(pts) == 2:
+        return True
+    dist, t = point_segment_distance(pts, pts[0], pts[-1])
+    return bool(dist.max() <= 1e-9 and np.all(np.diff(t) >= 0))
+
+
+def _with_feeds(points: FloatArray, segment: IntArray, arc: FloatArray,
+                stream: Stream) -> _Output:
+    """An output chunk with the feed of each step: the feed wanted where the step starts."""
+    return _Output(points, segment, arc, stream.feed_at(arc[:-1]))
+
+
+def _chord_check(
+    window: Window, stream: Stream, chunks: Iterable[_Output], budget: Budget, polyline: float,
+    intervals: FloatArray | None,
+) -> tuple[list[_Output] | None, float, FloatArray | None]:
+    """One pass over the owned output: (the chunks if they fit in :data:`KEEP_STEPS`, else
+    None; the largest distance of the polyline from any step's chord; the bound per owned
+    interval)."""
+    measure = budget.against == "moves" and stream.nurbs is None
+    x = stream.curve.vertices_mm
+    per_interval = None if intervals is None else intervals.copy()
+    data_arc = None
+    if per_interval is not None:
+        curve = stream.curve
+        data_arc = curve.arc_mm[curve.data_index[window.own[0] : window.own[1] + 1]]
+    kept: list[_Output] | None = []
+    steps = 0
+    worst = 0.0
+    for chunk in chunks:
+        if measure and len(chunk.points) > 1:
+            dev = _chord_deviation(x, chunk)
+            worst = max(worst, float(dev.max()))
+            if per_interval is not None and data_arc is not None:
+                mid = 0.5 * (chunk.arc[:-1] + chunk.arc[1:])
+                which = np.clip(np.searchsorted(data_arc, mid, side="right") - 1, 0,
+                                len(per_interval) - 1)
+                np.maximum.at(per_interval, which, polyline + dev)
+            if not polyline + worst <= budget.band_mm:
+                return [], worst, per_interval  # out of the band already: stop walking
+        steps += len(chunk.points) - 1
+        if kept is not None:
+            kept.append(chunk)
+            if steps > KEEP_STEPS:
+                kept = None  # too many to keep: a second pass writes them
+    return kept, worst, per_interval
+
+
+def _chord_deviation(x: FloatArray, chunk: _Output) -> FloatArray:
+    """(K - 1,) the largest distance of the polyline's vertices inside each step from its
+    chord; inf for a step whose vertices do not project onto it in order."""
+    points, segment = chunk.points, chunk.segment
+    steps = len(points) - 1
+    out = np.zeros(steps)
+    counts = np.maximum(segment[1:] - segment[:-1], 0)
+    total = int(counts.sum())
+    if total == 0:
+        return out
+    step_of = np.repeat(np.arange(steps), counts)
+    offset = np.arange(total) - np.repeat(np.cumsum(counts) - counts, counts)
+    vertex = np.repeat(segment[:-1] + 1, counts) + offset
+    a, b = points[step_of], points[step_of + 1]
+    dist, t = point_segment_distance(x[vertex], a, b)
+    np.maximum.at(out, step_of, dist)
+    along = step_of + t  # must not decrease within a step
+    back = (step_of[1:] == step_of[:-1]) & (np.diff(along) < -_BACKTRACK)
+    out[step_of[1:][back]] = np.inf  # the Fréchet argument fails there: refine it
+    return out
 
 
 def refine(window: Window, verdict: Verdict, budget: Budget, rounds: int) -> list[Window]:
     """Windows that replace one whose stream strayed out of the band, in order: the window
     with points inserted along the offending intervals, or, after DENSIFY_ROUNDS of that, its
     pieces split at their ends."""
-    check = verdict.check
-    assert check is not None
+    intervals = verdict.interval_mm
+    assert intervals is not None
     a, b = window.own
-    bad = np.flatnonzero(~(check.interval_mm <= budget.band_mm)) + a  # in the window's indices
+    bad = np.flatnonzero(~(intervals <= budget.band_mm)) + a  # in the window's indices
     if b - a <= 1 or len(bad) == 0:
         raise GeometryError(
             f"cannot keep a straight move within {budget.band_mm * 1000:.3g} um "
-            f"(bound {check.distance_mm * 1000:.3g} um)"
+            f"(bound {verdict.bound_mm * 1000:.3g} um)"
         )
     if rounds < DENSIFY_ROUNDS:
         near = np.unique(np.clip(np.concatenate([bad - 1, bad, bad + 1]), a, b - 1))
@@ -151,3 +319,5 @@ def _densify(
     new_lines = np.concatenate([lines[seg], lines[-1:]])
     index = np.concatenate([first, [len(new) - 1]])
     return new, new_lines, index
+
+

@@ -31,6 +31,7 @@ from subtraj.core.toolpath import FloatArray, IntArray
 
 __all__ = [
     "FeedProfile",
+    "block_chords",
     "limit_feed",
     "limited_curve",
     "chord_limit_mm",
@@ -141,6 +142,49 @@ def _tool_radius_of_curvature(
     return radius, gouge
 
 
+def _chords_within(
+    curve: SubdividedCurve, radius: FloatArray, chord_mm: float | FloatArray, delta_mm: float,
+) -> tuple[FloatArray, FloatArray]:
+    """(P,) chords no longer than ``chord_mm`` whose sagitta on the sharpest bend within one
+    and a half chords is at most ``delta_mm``, and (P,) that sharpest radius.
+
+    Pass 1: the local radius bounds each chord; pass 2: the sharpest bend within one and a
+    half of those chords (the chords only get shorter, so the window stays valid).
+    """
+    arc = curve.arc_mm
+    seg = np.diff(arc)
+    around = np.concatenate([seg[:1], np.maximum(seg[:-1], seg[1:]), seg[-1:]])
+    with np.errstate(divide="ignore"):
+        bend = 1.0 / radius
+    chord = np.minimum(chord_mm, chord_limit_mm(radius, delta_mm))
+    sharpest = window_max(bend, arc, WINDOW_CHORDS * chord + 2.0 * around, curve.closed)
+    with np.errstate(divide="ignore"):
+        window_radius = 1.0 / sharpest
+    return np.minimum(chord, chord_limit_mm(window_radius, delta_mm)), window_radius
+
+
+def block_chords(
+    curve: SubdividedCurve,
+    chord_mm: FloatArray,
+    feed_mm_min: FloatArray,
+    *,
+    delta_mm: float,
+    accel_mm_s2: float | None,
+    block_rate: int | None,
+) -> FloatArray:
+    """(P,) G-code block lengths: no longer than ``chord_mm`` (f T) and short enough that a
+    block strays at most ``delta_mm`` from the curve, but never so short that, at the speed
+    the machine can take the bend (``sqrt(a R)``, or the feed), more than half of
+    ``block_rate`` blocks a second are needed.  The feed stays the programmed one: a planner
+    slows down for the bend by itself, the block only has to follow it."""
+    radius = 1.0 / np.maximum(vertex_curvature(curve.vertices_mm, curve.closed), 1e-300)
+    chord, window_radius = _chords_within(curve, radius, chord_mm, delta_mm * DELTA_SAFETY)
+    if block_rate and accel_mm_s2:
+        speed = np.minimum(feed_mm_min / 60.0, np.sqrt(accel_mm_s2 * window_radius))
+        chord = np.maximum(chord, np.minimum(chord_mm, 2.0 * speed / block_rate))
+    return chord
+
+
 def limit_feed(
     curve: SubdividedCurve,
     feed_mm_min: float,
@@ -159,24 +203,13 @@ def limit_feed(
     """
     if not chord_error_mm > 0.0:
         raise UsageError(f"chord error must be greater than zero, got {chord_error_mm} mm")
-    delta = chord_error_mm * DELTA_SAFETY
     radius, gouge = _tool_radius_of_curvature(curve, tool_radius_mm, tool_side)
-    arc = curve.arc_mm
-    seg = np.diff(arc)
-    around = np.concatenate([seg[:1], np.maximum(seg[:-1], seg[1:]), seg[-1:]])
     programmed_chord = feed_mm_min / 60.0 * period_s
-    with np.errstate(divide="ignore"):
-        bend = 1.0 / radius
-    # pass 1: local radius -> an upper bound on each chord; pass 2: the sharpest bend within
-    # one and a half of those chords (the chords only get shorter, so the window stays valid)
-    chord = np.minimum(programmed_chord, chord_limit_mm(radius, delta))
-    sharpest = window_max(bend, arc, WINDOW_CHORDS * chord + 2.0 * around, curve.closed)
-    with np.errstate(divide="ignore"):
-        window_radius = 1.0 / sharpest
-    chord = np.minimum(chord, chord_limit_mm(window_radius, delta))
+    chord, window_radius = _chords_within(curve, radius, programmed_chord,
+                                          chord_error_mm * DELTA_SAFETY)
     speed = chord / period_s  # mm/s
     if max_accel_mm_s2 is not None:
-        speed = accel_passes(speed, arc, max_accel_mm_s2, curve.closed)
+        speed = accel_passes(speed, curve.arc_mm, max_accel_mm_s2, curve.closed)
     floor = programmed_chord * 1e-6
     chord = np.maximum(speed * period_s, floor)
     feed = chord / period_s * 60.0

@@ -282,7 +282,7 @@ def run_metrics(
     if simulation is not None:
         targets, actual = simulation.targets_mm, simulation.actual_mm
         arc, l_step = simulation.arc_mm, simulation.chord_mm
-        feed = l_step / stream.period_s * 60.0
+        feed = l_step / stream.step_s * 60.0
     else:
         targets = actual = stream.points_mm
         arc, l_step = stream.samples.arc_mm, stream.samples.chord_mm

@@ -12,7 +12,7 @@ from subtraj.core.errors import UsageError
 from subtraj.core.job import Job
 from subtraj.core.paper.machine import simulate
 from subtraj.core.paper.metrics import reference_curve, rms, run_metrics
-from subtraj.core.pipeline import walk_points
+from subtraj.core.pipeline import curve_of
 from subtraj.core.stream import Stream
 from subtraj.core.toolpath import FloatArray, IntArray
 
@@ -21,8 +21,8 @@ __all__ = ["FeedSweep", "feed_sweep", "LevelSweep", "level_sweep"]
 
 def _rewalk(stream: Stream, job: Job, feed_mm_min: float) -> Stream:
     """The stream's points walked again with ``job`` at ``feed_mm_min``."""
-    return walk_points(stream.data_mm, stream.closed, job, feed_mm_min=feed_mm_min,
-                       fit_mm=job.curve.tolerance_mm, lines=stream.lines, run=stream.run)
+    return curve_of(stream.data_mm, stream.closed, job, feed_mm_min=feed_mm_min,
+                    fit_mm=job.curve.tolerance_mm, lines=stream.lines, run=stream.run)
 
 
 @dataclass(frozen=True)
@@ -57,7 +57,7 @@ def feed_sweep(
     for j, feed in enumerate(feeds_mm_min):
         walked = _rewalk(stream, job, float(feed))
         profile = walked.profile
-        chord = profile.chord_mm if profile is not None else walked.samples.chord_mm[0]
+        chord = profile.chord_mm if profile is not None else walked.chord_mm
         for i, bubble in enumerate(bubbles):
             sim = simulate(walked.curve, chord, bubble=float(bubble), seed=seed,
                            interp=job.curve.interp)

@@ -7,6 +7,7 @@ p_{i+1} (on the curve, one chord from s_i) and the trajectory ``T_i = p_{i+1} - 
 
 from __future__ import annotations
 
+from collections.abc import Iterator
 from dataclasses import dataclass
 from typing import Literal
 
@@ -18,7 +19,8 @@ from subtraj.core.toolpath import FloatArray, IntArray
 from subtraj.core.walk.jit import walk_function
 from subtraj.core.walk.kernel import empty_offsets
 
-__all__ = ["Samples", "sample_fixed_chord", "StepSampler", "chord_per_vertex", "Interp"]
+__all__ = ["Samples", "sample_fixed_chord", "walk_chunks", "join_samples", "StepSampler",
+           "chord_per_vertex", "Interp", "CHUNK_STEPS"]
 
 Interp = Literal["exact", "paper"]
 
@@ -52,40 +54,101 @@ def chord_per_vertex(curve: SubdividedCurve, chord_mm: float | FloatArray) -> Fl
     return np.ascontiguousarray(chord)
 
 
+#: Steps per chunk of a chunked walk: memory is this many steps, whatever the curve.
+CHUNK_STEPS = 1 << 16
+
+
+def walk_chunks(
+    curve: SubdividedCurve,
+    chord_mm: float | FloatArray,
+    *,
+    interp: Interp = "exact",
+    chunk_steps: int = CHUNK_STEPS,
+) -> Iterator[Samples]:
+    """The walk of the whole curve in chunks of at most ``chunk_steps`` steps.
+
+    Each chunk starts with the point the previous one ended on (the first with p_0), so its
+    ``steps`` are its own; concatenated they are :func:`sample_fixed_chord`'s walk.  A last
+    step shorter than 1e-9 L (a zero move after rounding) is merged into the one before it.
+    """
+    x, s = curve.vertices_mm, curve.arc_mm
+    chord_v = chord_per_vertex(curve, chord_mm)
+    kernel = walk_function(int(np.ceil(s[-1] / chord_v.min())) + 2)
+    exact = interp == "exact"
+    dim = x.shape[1]
+    offsets = empty_offsets(dim)
+    tiny = 1e-9 * float(chord_v.min())
+    last = len(x) - 1
+    out_p = np.empty((chunk_steps, dim))
+    out_seg = np.empty(chunk_steps, dtype=np.int64)
+    out_sig = np.empty(chunk_steps)
+    points, seg, arc = x[:1].copy(), np.zeros(1, dtype=np.int64), np.zeros(1)
+    held: tuple[FloatArray, IntArray, FloatArray] | None = None
+    done = False
+    while not done:
+        start = points[-1].copy()
+        n, done = kernel(x, s, chord_v, exact, int(min(seg[-1], last - 1)), float(arc[-1]),
+                         start, offsets, False, chunk_steps, out_p, out_seg, out_sig)
+        chunk = (np.vstack([points[-1:], out_p[:n]]),
+                 np.concatenate([seg[-1:], out_seg[:n]]),
+                 np.concatenate([arc[-1:], out_sig[:n]]))
+        if done:
+            # a tiny last step: the point before it moves onto the end instead
+            whole = chunk if held is None else tuple(
+                np.concatenate([h, c[1:]]) for h, c in zip(held, chunk, strict=True))
+            pts, sg, ar = whole
+            if len(pts) > 2 and np.linalg.norm(pts[-1] - pts[-2]) < tiny:
+                pts, sg, ar = pts[:-1].copy(), sg[:-1].copy(), ar[:-1].copy()
+                pts[-1], sg[-1], ar[-1] = x[last], last - 1, s[last]
+            yield _samples(pts, sg, ar, s, chord_v)
+            return
+        if held is not None:
+            yield _samples(*held, s, chord_v)
+        held = chunk
+        points, seg, arc = chunk
+
+
+def _samples(points: FloatArray, seg: IntArray, arc: FloatArray, s: FloatArray,
+             chord_v: FloatArray) -> Samples:
+    chords = np.interp(arc[:-1], s, chord_v)
+    for array in (points, seg, arc, chords):
+        array.setflags(write=False)
+    return Samples(points_mm=points, segment=seg, arc_mm=arc, chord_mm=chords)
+
+
 def sample_fixed_chord(
     curve: SubdividedCurve,
     chord_mm: float | FloatArray,
     *,
     interp: Interp = "exact",
 ) -> Samples:
-    """Walk the whole curve with chord ``chord_mm`` (scalar or (P,) per vertex).
+    """Walk the whole curve with chord ``chord_mm`` (scalar or (P,) per vertex), at once.
 
     Every step but the last has ``|p_{i+1} - p_i| = L`` (exact to rounding with
     ``interp='exact'``; short by Eq. (6)'s linear estimate with ``'paper'``); the last lands
-    on the end of an open curve or back on the start of a closed one.
+    on the end of an open curve or back on the start of a closed one.  Memory grows with the
+    steps: the pipeline walks in chunks (:func:`walk_chunks`).
     """
-    x, s = curve.vertices_mm, curve.arc_mm
-    chord_v = chord_per_vertex(curve, chord_mm)
-    max_steps = int(np.ceil(s[-1] / chord_v.min())) + 2
-    kernel = walk_function(max_steps)
-    dim = x.shape[1]
-    out_p = np.empty((max_steps, dim))
-    out_seg = np.empty(max_steps, dtype=np.int64)
-    out_sig = np.empty(max_steps)
-    n, done = kernel(
-        x, s, chord_v, interp == "exact", 0, 0.0, x[0].copy(), empty_offsets(dim), False,
-        max_steps, out_p, out_seg, out_sig,
-    )
-    if not done:  # pragma: no cover - max_steps is an upper bound on the step count
-        raise GeometryError("internal: the walk did not reach the end of the curve")
-    points = np.vstack([x[:1], out_p[:n]])
-    seg = np.concatenate([[0], out_seg[:n]])
-    arc = np.concatenate([[0.0], out_sig[:n]])
-    # a last step shorter than 1e-9 L would be a zero move after rounding: merge it
-    if len(points) > 2 and np.linalg.norm(points[-1] - points[-2]) < 1e-9 * chord_v.min():
-        points, seg, arc = points[:-1].copy(), seg[:-1].copy(), arc[:-1].copy()
-        points[-1], seg[-1], arc[-1] = x[-1], len(x) - 2, s[-1]
-    chords = np.interp(arc[:-1], s, chord_v)
+    chunks = list(walk_chunks(curve, chord_mm, interp=interp, chunk_steps=_whole(curve,
+                                                                                   chord_mm)))
+    if len(chunks) == 1:
+        return chunks[0]
+    return join_samples(chunks)
+
+
+def _whole(curve: SubdividedCurve, chord_mm: float | FloatArray) -> int:
+    """A chunk size that holds the whole walk (an upper bound on its steps)."""
+    chord = float(np.min(np.asarray(chord_mm, dtype=np.float64)))
+    return int(np.ceil(curve.arc_mm[-1] / chord)) + 2 if chord > 0 else CHUNK_STEPS
+
+
+def join_samples(chunks: list[Samples]) -> Samples:
+    """Consecutive chunks of one walk as one :class:`Samples` (each chunk's first point is the
+    previous one's last)."""
+    points = np.vstack([chunks[0].points_mm, *[c.points_mm[1:] for c in chunks[1:]]])
+    seg = np.concatenate([chunks[0].segment, *[c.segment[1:] for c in chunks[1:]]])
+    arc = np.concatenate([chunks[0].arc_mm, *[c.arc_mm[1:] for c in chunks[1:]]])
+    chords = np.concatenate([c.chord_mm for c in chunks])
     for array in (points, seg, arc, chords):
         array.setflags(write=False)
     return Samples(points_mm=points, segment=seg, arc_mm=arc, chord_mm=chords)

@@ -1,10 +1,19 @@
-# subtraj machine profile: LinuxCNC (rs274ngc interpreter, 1 ms servo thread).
+# subtraj machine profile: LinuxCNC 2.9 (rs274ngc interpreter, trajectory planner, 1 ms servo).
 name: linuxcnc
-description: LinuxCNC with its default 1 ms servo period; reads everything rs274ngc reads.
-period: 1ms
+description: LinuxCNC with its default 1 ms servo thread; reads everything rs274ngc reads.
+period: 1ms             # the servo period Ts (a CSV servo table has one row per period)
 max_feed: null          # no cap beyond the program's own F words
-decimals: auto          # enough digits that rounding changes a chord by < 0.1 %
+decimals: auto          # enough for the chord and for the planner's kink test (see accel)
 max_line_length: 255    # rs274ngc's LINELEN
 max_digits: null
 codes: all
 refuse: []
+# How the planner wants its blocks (measured on LinuxCNC 2.9's planner, docs/machine.md):
+block_periods: 2        # a block of one period runs at F/1.02 (TP_MIN_SEGMENT_CYCLES)
+block_rate: 1000        # milltask hands over at most one motion command per servo period
+lookahead: 50           # ARC_BLEND_OPTIMIZATION_DEPTH: it must be able to stop within them
+accel: 1000mm/s^2       # the axis acceleration to plan for (the lookahead, the kink test)
+path_mode: G64 P{band} Q0   # before each run: blend within its share of the band, and Q0 so
+                            # that the naive-CAM detector does not merge the blocks again
+path_share: 0.5         # the planner's blending gets half of the band, the curve the rest
+default_mode: G64       # what LinuxCNC is in where a program sets no path mode
