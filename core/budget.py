@@ -81,8 +81,9 @@ def run_decimals(
     ``requested`` (``--decimals``) wins, else the profile's, else enough for the chord
     (:func:`decimals_for_chord`) and for the planner's kink rule (``least``).  Automatic
     decimals are lowered to fit the profile's digits per number and line length; requested
-    ones that do not fit, or a line that cannot fit at all, raise :class:`UsageError`.  max_abs : largest |coordinate| written (output units);
-    axes : words per block; feed_text : the longest F word a block carries.
+    ones that do not fit, or a line that cannot fit at all, raise :class:`UsageError`.
+    max_abs : largest |coordinate| written (output units); axes : words per block;
+    feed_text : the longest F word a block carries.
     """
     explicit = requested if requested is not None else profile.decimals
     automatic = max(decimals_for_chord(chord_mm, 3, unit_mm), least)
