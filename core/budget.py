@@ -37,7 +37,9 @@ class Budget:
     stage must prove (G-code: output to programmed polyline; points: polyline to curve).
     fit_mm : the curve's polyline-to-spline tolerance.  against : what the band is measured
     against: the programmed 'moves' (G-code) or the 'curve' through the points (point lists).
-    profile : the controller the output is for (its planner's block rules).
+    profile : the controller the output is for (its planner's block rules).  total_mm : the
+    whole tolerance (what is not proven used goes to the planner's blending).  merge_short :
+    G-code blocks (planned along the curve, no short first or last step).
     """
 
     decimals: int
@@ -47,6 +49,8 @@ class Budget:
     fit_mm: float
     against: Literal["moves", "curve"]
     profile: Profile
+    total_mm: float = 0.0
+    merge_short: bool = False
 
 def decimals_for_chord(chord_mm: float, dims: int, unit_mm: float = 1.0) -> int:
     """Digits needed so rounding changes a chord by less than 0.1 % of it.
@@ -128,6 +132,7 @@ def budget_for(
     planner = profile.path_share * tolerance if (
         job.output.kind == "gcode" and profile.path_mode) else 0.0
     kink = _kink_decimals(job, step_s, unit_mm)
+    blocks = job.output.kind == "gcode"
     if job.source == "points":
         decimals = job.output.decimals
         if decimals is None:
@@ -135,7 +140,7 @@ def budget_for(
         rounding = 0.5 * 10.0 ** (-decimals) * unit_mm * math.sqrt(dims)
         return Budget(decimals=decimals, unit_mm=unit_mm, rounding_mm=rounding,
                       band_mm=tolerance - planner, fit_mm=tolerance - planner, against="curve",
-                      profile=profile)
+                      profile=profile, total_mm=tolerance, merge_short=blocks)
     decimals = run_decimals(
         chord_mm=chord_mm, unit_mm=unit_mm, max_abs=(max_abs_mm + tolerance) / unit_mm,
         axes=dims, profile=profile, requested=job.output.decimals, feed_text=feed_text,
@@ -150,4 +155,5 @@ def budget_for(
             f"({rounding * 1000:.3g} um) and the planner's blending ({planner * 1000:.3g} um)"
         )
     return Budget(decimals=decimals, unit_mm=unit_mm, rounding_mm=rounding, band_mm=band,
-                  fit_mm=band * FIT_SHARE, against="moves", profile=profile)
+                  fit_mm=band * FIT_SHARE, against="moves", profile=profile,
+                  total_mm=tolerance, merge_short=blocks)

@@ -324,6 +324,10 @@ def make_job(
     if block_s is not None and kind != "gcode":
         raise UsageError("--block-period is for G-code output (a CSV table has a row per "
                          "servo period)")
+    if block_s is not None and block_s < period * (1.0 - 1e-9):
+        raise UsageError(f"the block period ({block_s * 1000:.6g} ms) must be at least the servo "
+                         f"period ({period * 1000:.6g} ms): a planner runs a shorter block "
+                         "slower than the feed")
     if not 0.0 < corner <= 180.0:
         raise UsageError(f"the corner angle must be above 0 and at most 180 degrees, got {corner}")
     if level is not None and not 0 <= level <= MAX_LEVEL:

@@ -25,6 +25,7 @@ import numpy as np
 from subtraj.core.budget import Budget, budget_for
 from subtraj.core.certify import certify, refine
 from subtraj.core.curves import build_curve
+from subtraj.core.curves.polyline import with_ramp_vertices
 from subtraj.core.errors import SubtrajError, UsageError
 from subtraj.core.feed import limited_curve
 from subtraj.core.feed.gouge import Gouge, gouges
@@ -142,7 +143,6 @@ def _certified(window: Window, job: Job, summary: Summary) -> Iterator[Piece]:
     run = window.run
     feed = job.run_feed_mm_min(run.feed_mm_min)
     budget = _budget(window, job, feed) if job.source == "gcode" else None
-    merge_short = job.output.kind == "gcode"
     work = [(window, 0)]
     while work:
         piece_window, rounds = work.pop()
@@ -150,7 +150,7 @@ def _certified(window: Window, job: Job, summary: Summary) -> Iterator[Piece]:
         stream = curve_of(piece_window.points_mm, piece_window.closed, job, feed_mm_min=feed,
                           fit_mm=fit_mm, lines=piece_window.lines, run=run)
         used = budget if budget is not None else _points_budget(stream, job)
-        verdict = certify(piece_window, stream, used, merge_short=merge_short)
+        verdict = certify(piece_window, stream, used)
         if verdict.pieces is not None:
             summary.add(stream, verdict.bound_mm + piece_window.reference_error_mm
                         + used.rounding_mm)
@@ -219,6 +219,7 @@ def curve_of(
     curve = build_curve(points_mm, closed, min_chord_mm=chord, tolerance_mm=fit_mm,
                         scheme=curve_options.scheme, adaptive=curve_options.adaptive,
                         level=curve_options.level, paper_rule=curve_options.paper_rule)
+    curve = with_ramp_vertices(curve, chord)
     chords = frozen(np.full(len(curve.vertices_mm), chord))
     feeds = frozen(np.full(len(curve.vertices_mm), feed_mm_min))
     nurbs = samples = None

@@ -32,10 +32,12 @@ def frozen(array: NDArray[_T]) -> NDArray[_T]:
 
 @dataclass(frozen=True)
 class Verbatim:
-    """A block written back verbatim: its original text (no line ending) and input line."""
+    """A block written back verbatim: its original text (no line ending), its input line, and
+    whether it moves the tool (a rapid, a move the pipeline leaves alone)."""
 
     text: str
     line: int = 0
+    moves: bool = False
 
 
 @dataclass(frozen=True)

@@ -63,16 +63,13 @@ def _blocks(job: Job) -> str:
             "/2 a second, enough for the planner's look-ahead")
 
 
-def path_mode_line(job: Job, unit_mm: float) -> str | None:
-    """The path mode line the profile asks for before each run, its ``{band}`` filled in with
-    the planner's share of the tolerance in program units (rounded down), or None."""
-    profile = job.output.profile
-    if profile.path_mode is None:
-        return None
-    band = profile.path_share * job.curve.tolerance_mm / unit_mm
+def path_mode_line(template: str, blend_mm: float, unit_mm: float) -> str:
+    """The profile's path mode line, its ``{band}`` filled in with ``blend_mm`` in program
+    units (rounded down to 1e-6 mm or 1e-7 in, so the planner never gets more)."""
     step = 1e-6 if unit_mm == 1.0 else 1e-7
-    text = fixed(math.floor(band / step) * step, 6 if unit_mm == 1.0 else 7)
-    return profile.path_mode.replace("{band}", text.rstrip("0").rstrip(".") or "0")
+    value = max(math.floor(blend_mm / unit_mm / step), 1) * step
+    text = fixed(value, 6 if unit_mm == 1.0 else 7)
+    return template.replace("{band}", text.rstrip("0").rstrip("."))
 
 
 def header_lines(version: str, parameters: Iterable[tuple[str, str]]) -> list[str]:
@@ -124,8 +121,9 @@ class GcodeWriter:
         self._header_done = False
         self._feed: str | None = None  # the F word in force (as written)
         self._at: FloatArray | None = None  # where the tool is after the last block
+        self._mode: str | None = None  # the path mode line we set (None: the program's own)
         self._restore: str | None = None  # the program's path mode, to write back before
-        # its next line that does something (None: our mode is not in force)
+        # its next line that does something
 
     def _line(self, text: str) -> None:
         self.out.write(text)
@@ -152,9 +150,9 @@ class GcodeWriter:
             self._header()
             return
         self._header()
-        if self._restore is not None and _acts(text):
+        if self._restore is not None and block.moves:
             self._line(self._restore)
-            self._restore = None
+            self._restore = self._mode = None
         self._line(text)
 
     def run_start(self, run: Run) -> None:
@@ -163,19 +161,16 @@ class GcodeWriter:
         self._header()
         if not self.standalone:
             self._feed = None
-        mode = path_mode_line(self.job, run.unit_mm)
-        if mode is not None and self._restore is None:
-            self._line(mode)
-        self._restore = None
+        self._restore = None  # our mode may still be in force: each piece sets the one it needs
         if run.incremental:
             self._line("G90")
 
     def run_end(self, run: Run) -> None:
         """After a run: G91 back for an incremental program; the program's own path mode is
-        written back before its next line that does something (not before comments)."""
+        written back before its next line that moves the tool."""
         if run.incremental:
             self._line("G91")
-        if path_mode_line(self.job, run.unit_mm) is not None:
+        if self._mode is not None:
             self._restore = run.path_mode or self.profile.default_mode
 
     def piece(self, piece: Piece) -> None:
@@ -183,6 +178,12 @@ class GcodeWriter:
         run = piece.run
         scale = 1.0 / run.unit_mm
         decimals = piece.decimals
+        template = self.profile.path_mode
+        if template is not None and piece.blend_mm is not None:
+            mode = path_mode_line(template, piece.blend_mm, run.unit_mm)
+            if mode != self._mode:  # the planner may round this piece's joins so much
+                self._line(mode)
+                self._mode = mode
         points = piece.points_mm * scale
         start, points = points[0], points[1:]
         if self.standalone and (self._at is None or not np.array_equal(self._at, start)):
@@ -221,9 +222,3 @@ class GcodeWriter:
         self._header()
         if self.standalone:
             self._line("M2")
-
-
-def _acts(text: str) -> bool:
-    """A line that does something (not blank, not only a comment or a tape marker)."""
-    body = text.strip()
-    return bool(body) and body[0] not in "(;%"

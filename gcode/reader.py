@@ -75,7 +75,7 @@ class _Reader:
                     or any(unknown[axis] for axis in plane)):
                 # the move starts or ends where the controller decides (after G28, ...):
                 # nothing to smooth, keep the line
-                return [*self.flush(), Verbatim(text=event.text, line=event.line)]
+                return [*self.flush(), Verbatim(text=event.text, line=event.line, moves=True)]
             # axes unknown at both ends are not moved by the line: 0 here, never written
             start = [0.0 if gone else value for gone, value in zip(unknown, start, strict=True)]
             end = [0.0 if gone else value for gone, value in zip(unknown, end, strict=True)]
@@ -205,7 +205,7 @@ def runs_of(events: Iterable[BatchedEvent], *, name: str = "<input>") -> Iterato
                 yield from done
         elif isinstance(event, VerbatimEvent):
             yield from reader.flush()
-            yield Verbatim(text=event.text, line=event.line)
+            yield Verbatim(text=event.text, line=event.line, moves=event.motion)
     yield from reader.flush()
 
 

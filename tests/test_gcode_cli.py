@@ -62,11 +62,16 @@ def test_g91_program_gets_absolute_blocks_wrapped(tmp_path: Path) -> None:
     assert run_main(["convert", str(src), "-o", str(out)]) == 0
     lines = out.read_text().splitlines()
     start = lines.index("G91")
-    # the run's own path mode, the absolute wrap, the blocks; then back to the program's
-    assert lines[start + 1 : start + 3] == ["G64 P0.0025 Q0", "G90"]
+    # the absolute wrap, the piece's path mode (what the proven bound leaves of the band for
+    # the planner's blending), the blocks; then back to incremental
+    assert lines[start + 1] == "G90"
+    mode = re.fullmatch(r"G64 P(0\.\d+) Q0", lines[start + 2])
+    assert mode is not None
+    bound_mm = 2.14e-3  # the summary's "within 2.14 um"
+    assert 5e-3 - bound_mm - 1e-5 <= float(mode.group(1)) <= 5e-3 - bound_mm
     assert lines[start + 3].startswith("G1 X")
-    assert lines[-4:] == ["G91", "G64", "G90", "M2"]
-    assert lines[-5] == "G1 X2.00000 Y0.30000"  # the last step lands on the end
+    assert lines[-3:] == ["G91", "G90", "M2"]
+    assert lines[-4] == "G1 X2.00000 Y0.30000"  # the last step lands on the end
 
 
 BAD = [

@@ -6,8 +6,8 @@ For each sample, at ``--tolerance 0.01mm --period 1ms`` and at the defaults:
 * the output reads with no error;
 * the sequence of non-motion canonical commands (spindle, tool, coolant, dwell, offsets,
   planes, units, program end, ...) and the rapid end points are identical, and so is the path
-  control mode in force at each of them (subtraj sets its own mode for its runs and puts the
-  program's back);
+  control mode in force at each rapid (subtraj sets its own mode for its runs and puts the
+  program's back before the program moves on its own);
 * the two feed paths (STRAIGHT_FEED / ARC_FEED, lines and arcs sampled densely) are within
   the tolerance of each other both ways, allowing for rs274's 4-decimal print.
 
@@ -66,8 +66,8 @@ _PLANES = {"CANON_PLANE_XY": (0, 1, 2), "CANON_PLANE_XZ": (2, 0, 1), "CANON_PLAN
 class Canon:
     """What rs274 printed, in mm: commands, rapid end points and densely sampled feed paths."""
 
-    commands: list[str] = field(default_factory=list)  # each with the path mode in force
-    rapids: list[tuple[object, ...]] = field(default_factory=list)
+    commands: list[str] = field(default_factory=list)
+    rapids: list[tuple[object, ...]] = field(default_factory=list)  # with the mode in force
     feeds: list[np.ndarray] = field(default_factory=list)  # one (K, 3) polyline per move
     inch: bool = False
 
@@ -157,7 +157,7 @@ def parse_canon(text: str, step_mm: float) -> Canon:
             canon.feeds.append(pts)
             position = pts[-1].copy()
         elif name not in _IGNORED:
-            canon.commands.append(f"{name}({args_text}) {in_force}")
+            canon.commands.append(f"{name}({args_text})")
     return canon
 
 

@@ -71,10 +71,12 @@ class _Output:
     feeds: FloatArray
 
 
-def certify(window: Window, stream: Stream, budget: Budget, *, merge_short: bool) -> Verdict:
+def certify(window: Window, stream: Stream, budget: Budget) -> Verdict:
     """The output ``window`` owns, if it is proven inside ``budget`` (else a refusal with the
-    bound per reference interval).  merge_short : fold a piece's too-short first and last step
-    into their neighbours (G-code blocks; a servo table keeps one row per period)."""
+    bound per reference interval).  For G-code blocks (``budget.merge_short``) the blocks are
+    planned to follow the curve, and a piece's too-short first and last step are folded into
+    their neighbours (a servo table keeps one row per period)."""
+    merge_short = budget.merge_short
     curve = stream.curve
     if stream.nurbs is None and curve.choice.capped:
         raise GeometryError(
@@ -106,15 +108,20 @@ def certify(window: Window, stream: Stream, budget: Budget, *, merge_short: bool
         return Verdict(None, polyline + worst, per_interval)
     bound = polyline + worst
     source: Iterable[_Output] = kept if kept is not None else output()
-    return Verdict(_pieces(source, stream, budget, bound), bound, per_interval)
+    return Verdict(_pieces(source, stream, budget, bound, window.reference_error_mm), bound,
+                   per_interval)
 
 
-def _pieces(chunks: Iterable[_Output], stream: Stream, budget: Budget,
-            bound: float) -> Iterator[Piece]:
+def _pieces(chunks: Iterable[_Output], stream: Stream, budget: Budget, bound: float,
+            reference_error_mm: float) -> Iterator[Piece]:
+    blend = None
+    if budget.profile.path_mode is not None and budget.merge_short:
+        blend = budget.total_mm - reference_error_mm - budget.rounding_mm - bound
     for chunk in chunks:
         if len(chunk.points) > 1:
             yield Piece(points_mm=chunk.points, feed_mm_min=chunk.feeds, bound_mm=bound,
-                        decimals=budget.decimals, run=stream.run, stream=stream)
+                        decimals=budget.decimals, run=stream.run, stream=stream,
+                        blend_mm=blend)
 
 
 def _curve_check(window: Window, stream: Stream) -> BandCheck:

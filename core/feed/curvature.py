@@ -68,10 +68,16 @@ def orientation(vertices_mm: FloatArray) -> float:
 
 
 def window_max(
-    values: FloatArray, arc_mm: FloatArray, half_width_mm: FloatArray, closed: bool
+    values: FloatArray,
+    arc_mm: FloatArray,
+    half_width_mm: FloatArray,
+    closed: bool,
+    *,
+    after_mm: FloatArray | None = None,
 ) -> FloatArray:
-    """For each vertex v, the largest ``values`` over the vertices within ``half_width_mm[v]``
-    of it by arc length (closed: across the seam).  (P,) arrays in, (P,) out.
+    """For each vertex v, the largest ``values`` over the vertices from ``half_width_mm[v]``
+    before it to ``after_mm[v]`` (default: ``half_width_mm[v]``) after it by arc length
+    (closed: across the seam).  (P,) arrays in, (P,) out.
 
     A range-maximum query answered with two overlapping power-of-two blocks; the blocks are
     built level by level, so memory stays O(P).
@@ -79,6 +85,8 @@ def window_max(
     vals = np.asarray(values, dtype=np.float64)
     arc = np.asarray(arc_mm, dtype=np.float64)
     half = np.broadcast_to(np.asarray(half_width_mm, dtype=np.float64), vals.shape)
+    ahead = half if after_mm is None else np.broadcast_to(
+        np.asarray(after_mm, dtype=np.float64), vals.shape)
     count = len(vals)
     if count == 0:
         return vals.copy()
@@ -90,8 +98,9 @@ def window_max(
         vals = np.concatenate([core_v, core_v, core_v, vals[-1:]])
         arc = np.concatenate([core_a - total, core_a, core_a + total, arc[-1:] + total])
         half = np.minimum(half, total)
+        ahead = np.minimum(ahead, total)
     lo: IntArray = np.searchsorted(arc, query_arc - half, side="left").astype(np.int64)
-    hi: IntArray = np.searchsorted(arc, query_arc + half, side="right").astype(np.int64) - 1
+    hi: IntArray = np.searchsorted(arc, query_arc + ahead, side="right").astype(np.int64) - 1
     lo = np.clip(lo, 0, len(vals) - 1)
     hi = np.clip(hi, lo, len(vals) - 1)
     length = hi - lo + 1

@@ -24,6 +24,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from subtraj.core.curves import SubdividedCurve, build_curve
+from subtraj.core.curves.polyline import with_ramp_vertices
 from subtraj.core.errors import UsageError
 from subtraj.core.feed.curvature import orientation, vertex_curvature, window_max
 from subtraj.core.job import ToolSide
@@ -145,19 +146,28 @@ def _tool_radius_of_curvature(
 def _chords_within(
     curve: SubdividedCurve, radius: FloatArray, chord_mm: float | FloatArray, delta_mm: float,
 ) -> tuple[FloatArray, FloatArray]:
-    """(P,) chords no longer than ``chord_mm`` whose sagitta on the sharpest bend within one
-    and a half chords is at most ``delta_mm``, and (P,) that sharpest radius.
+    """(P,) chords no longer than ``chord_mm`` whose sagitta on the sharpest bend from one
+    and a half chords before the vertex before to one and a half after the vertex after is at
+    most ``delta_mm``, and (P,) that sharpest radius.  (The walk interpolates the chord
+    between vertices, so a step from anywhere on the two segments of a vertex uses at most
+    that vertex's chord or its neighbour's.)
 
-    Pass 1: the local radius bounds each chord; pass 2: the sharpest bend within one and a
-    half of those chords (the chords only get shorter, so the window stays valid).
+    Pass 1: the local radius bounds each chord; pass 2: the sharpest bend in that window of
+    those chords (the chords only get shorter, so the window stays valid).
     """
     arc = curve.arc_mm
     seg = np.diff(arc)
-    around = np.concatenate([seg[:1], np.maximum(seg[:-1], seg[1:]), seg[-1:]])
+    if curve.closed and len(seg):
+        before = np.concatenate([seg[-1:], seg])
+        after = np.concatenate([seg, seg[:1]])
+    else:
+        before = np.concatenate([[0.0], seg])
+        after = np.concatenate([seg, [0.0]])
     with np.errstate(divide="ignore"):
         bend = 1.0 / radius
     chord = np.minimum(chord_mm, chord_limit_mm(radius, delta_mm))
-    sharpest = window_max(bend, arc, WINDOW_CHORDS * chord + 2.0 * around, curve.closed)
+    reach = WINDOW_CHORDS * chord
+    sharpest = window_max(bend, arc, reach + before, curve.closed, after_mm=reach + after)
     with np.errstate(divide="ignore"):
         window_radius = 1.0 / sharpest
     return np.minimum(chord, chord_limit_mm(window_radius, delta_mm)), window_radius
@@ -172,11 +182,12 @@ def block_chords(
     accel_mm_s2: float | None,
     block_rate: int | None,
 ) -> FloatArray:
-    """(P,) G-code block lengths: no longer than ``chord_mm`` (f T) and short enough that a
-    block strays at most ``delta_mm`` from the curve, but never so short that, at the speed
-    the machine can take the bend (``sqrt(a R)``, or the feed), more than half of
-    ``block_rate`` blocks a second are needed.  The feed stays the programmed one: a planner
-    slows down for the bend by itself, the block only has to follow it."""
+    """(P,) G-code block lengths: as long as a block may be and stray at most ``delta_mm``
+    from the curve (``chord_mm``, f T, at the most), but never so short that, at the
+    speed the machine can take the bend (``sqrt(a R)``, or the feed), more than half of
+    ``block_rate`` blocks a second are needed, nor shorter than ``chord_mm`` (f T) needs.
+    The feed stays the programmed one: a planner slows down for the bend by itself, the block
+    only has to follow it."""
     radius = 1.0 / np.maximum(vertex_curvature(curve.vertices_mm, curve.closed), 1e-300)
     chord, window_radius = _chords_within(curve, radius, chord_mm, delta_mm * DELTA_SAFETY)
     if block_rate and accel_mm_s2:
@@ -265,6 +276,7 @@ def limited_curve(
             adaptive=adaptive,
             paper_rule=paper_rule,
         )
+        curve = with_ramp_vertices(curve, feed_mm_min / 60.0 * period_s)
         budget = chord_error_mm - curve.choice.bound_mm
         if budget <= 0.0:  # only with a forced, too coarse level
             raise UsageError(
