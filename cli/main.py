@@ -1,25 +1,65 @@
 """The ``subtraj`` command: the only place that decides exit codes.
 
-Exit status: 0 done; 2 bad input or bad usage (``FILE:LINE:COL: message`` on stderr,
-no traceback); 1 an internal error (``SUBTRAJ_DEBUG=1`` shows its traceback).
+Exit status: 0 done; 2 bad input or bad usage (``FILE:LINE:COL: message`` on stderr, no
+traceback), an OS problem the user can fix (a missing folder, permission denied, a full disk,
+a read-only file system, a closed stdin or stdout: one line naming the path), or not enough
+memory; 1 an internal error (``SUBTRAJ_DEBUG=1`` shows its traceback); 128 + N when stopped by
+signal N (130 SIGINT, 143 SIGTERM, 129 SIGHUP, 131 SIGQUIT: :mod:`subtraj.cli.signals`).  A
+reader of stdout that goes away (``| head``) is not an error: exit 0.  :func:`failure` turns
+an exception into its exit status and message, for one run here and for each input of a
+batch (:mod:`subtraj.cli.batch`).
 """
 
 from __future__ import annotations
 
+import errno
 import importlib
 import os
+import signal
 import sys
 import traceback
 from typing import Any
 
 import click
 
+from subtraj.cli.signals import handle_stop_signals, signal_number
 from subtraj.cli.version import package_version
-from subtraj.core.errors import SubtrajError
+from subtraj.core.errors import BatchError, SubtrajError
 
 EXIT_OK = 0
 EXIT_INTERNAL = 1
 EXIT_BAD_INPUT = 2
+#: Exit status 128 + N: stopped by signal N.
+EXIT_SIGNAL_BASE = 128
+
+#: What an OS error means for the user, by errno; the message is ``subtraj: PATH: reason``.
+OS_REASONS = {
+    errno.ENOENT: "no such file or directory",
+    errno.EACCES: "permission denied",
+    errno.EPERM: "operation not permitted",
+    errno.ENOSPC: "no space left on the device (the disk is full)",
+    errno.EDQUOT: "disk quota exceeded",
+    errno.EFBIG: "the file is too large (for its file system, or the file size limit)",
+    errno.EROFS: "the file system is read-only",
+    errno.EBADF: "the stream is closed",
+    errno.EISDIR: "is a directory, not a file",
+    errno.ENOTDIR: "a part of the path is not a folder",
+    errno.ENAMETOOLONG: "the name is too long",
+    errno.ELOOP: "too many levels of symbolic links",
+    errno.EMFILE: "too many open files",
+    errno.ENFILE: "too many open files in the system",
+    errno.ENXIO: "no such device (or a socket, which cannot be written to)",
+    errno.ENODEV: "no such device",
+    errno.EIO: "input/output error",
+    errno.EBUSY: "the device or file is busy",
+    errno.ETXTBSY: "the file is busy",
+}
+#: The last line of defence against a run too big for the memory (the pipeline refuses
+#: oversized runs before they start).
+OUT_OF_MEMORY = (
+    "out of memory: this input needs more memory than is available; fewer servo steps need "
+    "less (a longer --period or a higher --feed), or split the program"
+)
 
 #: Subcommand -> (module, attribute): imported only when that subcommand runs (or for --help),
 #: so that ``subtraj convert`` never pays for the imports of ``subtraj bench``.
@@ -48,32 +88,62 @@ class SubtrajGroup(click.Group):
     def invoke(self, ctx: click.Context) -> Any:
         try:
             return super().invoke(ctx)
-        except SubtrajError as err:
-            # located errors read like a compiler's (FILE:LINE:COL: message), others are named
-            located = err.file is not None or err.line is not None
-            click.echo(str(err) if located else f"subtraj: {err}", err=True)
-            ctx.exit(EXIT_BAD_INPUT)
         except (click.exceptions.Exit, click.ClickException, click.exceptions.Abort):
             raise
         except BrokenPipeError:
             # the reader of our stdout went away (e.g. `| head`): not an error of ours
             _silence_stdout()
             ctx.exit(EXIT_OK)
-        except KeyboardInterrupt:
-            click.echo("subtraj: interrupted", err=True)
-            ctx.exit(130)
-        except Exception as err:  # an internal error: say so; the traceback is for debugging
+        except KeyboardInterrupt as stop:
             if os.environ.get("SUBTRAJ_DEBUG"):
+                traceback.print_exc()  # where it stopped
+            signum = signal_number(stop)
+            click.echo("subtraj: interrupted" if signum == signal.SIGINT
+                       else f"subtraj: stopped by {signal.Signals(signum).name}", err=True)
+            ctx.exit(EXIT_SIGNAL_BASE + signum)
+        except Exception as err:
+            status, message = failure(err)
+            if status == EXIT_INTERNAL and os.environ.get("SUBTRAJ_DEBUG"):
                 traceback.print_exc()
-            click.echo(f"subtraj: internal error: {type(err).__name__}: {err}", err=True)
-            ctx.exit(EXIT_INTERNAL)
+            click.echo(message, err=True)
+            ctx.exit(status)
+
+
+def failure(err: Exception, name: str | None = None) -> tuple[int, str]:
+    """The exit status and the one-line message for ``err``; ``name`` is the input it
+    happened to (a batch names each one), for messages that do not name a file."""
+    prefix = f"subtraj: {name}: " if name is not None else "subtraj: "
+    if isinstance(err, SubtrajError):
+        # located errors read like a compiler's (FILE:LINE:COL: message), others are named
+        located = err.file is not None or err.line is not None
+        status = EXIT_INTERNAL if isinstance(err, BatchError) and err.internal else EXIT_BAD_INPUT
+        return status, str(err) if located else prefix + str(err)
+    if isinstance(err, MemoryError):
+        return EXIT_BAD_INPUT, prefix + OUT_OF_MEMORY
+    if isinstance(err, OSError) and err.errno is not None:
+        return EXIT_BAD_INPUT, _os_message(err, prefix)
+    # an internal error: say so; the traceback is for debugging
+    return EXIT_INTERNAL, f"{prefix}internal error: {type(err).__name__}: {err}"
+
+
+def _os_message(err: OSError, prefix: str) -> str:
+    assert err.errno is not None
+    reason = OS_REASONS.get(err.errno) or (err.strerror or os.strerror(err.errno)).lower()
+    path = err.filename
+    if path is None:
+        return prefix + reason
+    path = os.fsdecode(path) if isinstance(path, (bytes, str)) else str(path)  # or an fd
+    folder = os.path.dirname(os.path.abspath(path)) if path not in ("stdin", "stdout") else ""
+    if err.errno == errno.ENOENT and folder and not os.path.isdir(folder):
+        reason = f"the folder {os.path.dirname(path) or folder} does not exist"
+    return f"subtraj: {path}: {reason}"
 
 
 def _silence_stdout() -> None:
     try:
         devnull = os.open(os.devnull, os.O_WRONLY)
         os.dup2(devnull, sys.stdout.fileno())
-    except (OSError, ValueError):  # pragma: no cover - stdout without a file descriptor
+    except (AttributeError, OSError, ValueError):  # pragma: no cover - stdout without a fd
         pass
 
 
@@ -86,6 +156,7 @@ def cli() -> None:
 
 def main() -> None:
     """Console-script entry point."""
+    handle_stop_signals()
     cli(prog_name="subtraj")
 
 

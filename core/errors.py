@@ -52,3 +52,12 @@ class UsageError(SubtrajError):
 
 class GeometryError(SubtrajError):
     """The geometry cannot be processed (e.g. fewer than two distinct points)."""
+
+
+class BatchError(SubtrajError):
+    """Some inputs of a batch failed (each one was reported on its own).  ``internal``: every
+    failure was an internal error (exit status 1), not one the user can fix (2)."""
+
+    def __init__(self, message: str, *, internal: bool = False) -> None:
+        super().__init__(message)
+        self.internal = internal
