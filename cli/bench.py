@@ -3,18 +3,14 @@ against the NURBS baseline (Newton, Taylor-1, Taylor-2), with their accuracy."""
 
 from __future__ import annotations
 
-import contextlib
-import io
 import json
-import os
-import tempfile
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 import click
 import numpy as np
 
-from subtraj.cli.output import atomic_text_output
+from subtraj.cli.output import atomic_bytes_output, atomic_text_output, check_output
 from subtraj.cli.params import FRACTION
 from subtraj.core.errors import InputError, UsageError
 from subtraj.core.toolpath import FloatArray
@@ -177,24 +173,11 @@ def write_plot(rows: list[BenchRow], path: str) -> None:
     fig.suptitle("Time per step of trajectory generation (small numbers: subdivision level)",
                  fontsize=10, x=0.01, ha="left")
     fig.tight_layout(rect=(0.0, 0.0, 1.0, 0.96))
-    buffer = io.BytesIO()
-    fig.savefig(buffer, format="png", dpi=110)
-    plt.close(fig)
-    _write_bytes_atomic(path, buffer.getvalue())
-
-
-def _write_bytes_atomic(path: str, data: bytes) -> None:
-    directory = os.path.dirname(os.path.abspath(path))
-    fd, tmp = tempfile.mkstemp(prefix=".subtraj-", suffix=".part", dir=directory)
     try:
-        with os.fdopen(fd, "wb") as handle:
-            handle.write(data)
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, path)
-    except BaseException:
-        with contextlib.suppress(FileNotFoundError):
-            os.unlink(tmp)
-        raise
+        with atomic_bytes_output(path) as out:
+            fig.savefig(out, format="png", dpi=110)
+    finally:
+        plt.close(fig)
 
 
 @click.command()
@@ -222,6 +205,9 @@ def bench(
     """Subdivision vs NURBS: time per step and accuracy on CURVES (default: the 4 samples)."""
     if plot_path is not None:
         _need_matplotlib()  # fail before the run, not after it
+    for path, what in ((json_path, "JSON report"), (plot_path, "plot")):
+        if path is not None:
+            check_output(path, curves, what=what)
     from rich.console import Console
 
     from subtraj.core.baseline.bench import run_bench

@@ -5,7 +5,9 @@ by :func:`~subtraj.cli.conversion.convert_input`, which builds its
 :class:`~subtraj.core.job.Job`, reads it (:mod:`subtraj.gcode.reader` or
 :mod:`subtraj.gcode.points`), runs the pipeline (:mod:`subtraj.core.pipeline`) and writes the
 result (:mod:`subtraj.gcode.gcode_writer`, :mod:`subtraj.gcode.csv_writer`).  Several inputs
-go into a directory (:mod:`subtraj.cli.batch`).
+go into a directory (:mod:`subtraj.cli.batch`).  Outputs are written safely
+(:mod:`subtraj.cli.output`): an output that is the input, or whose folder is missing, is
+refused before anything is read.
 """
 
 from __future__ import annotations
@@ -17,6 +19,7 @@ import click
 
 from subtraj.cli.conversion import convert_input, output_kind, summary_line, warn_gouges
 from subtraj.cli.options import CommandLine, job_options
+from subtraj.cli.output import check_output
 from subtraj.cli.version import package_version
 from subtraj.core.errors import UsageError
 from subtraj.core.pipeline import Recorder
@@ -58,6 +61,9 @@ def convert(input_paths: tuple[str, ...], output: str, to: str | None,
                          "and -o DIR/")
     if output != "-" and os.path.isdir(output):
         raise UsageError(f"{output} is a directory; give a file name (or DIR/ for a batch)")
+    check_output(output, input_paths)
+    if metrics_path is not None:
+        check_output(metrics_path, input_paths, what="metrics report")
     recorder = Recorder() if metrics_path is not None else None
     outcome = convert_input(input_paths[0], output, line, kind=kind, version=package_version(),
                             recorder=recorder)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import contextlib
+import errno
 import io
 import os
 import sys
@@ -10,6 +11,7 @@ from collections.abc import Iterator
 from dataclasses import dataclass
 from typing import IO
 
+from subtraj.cli.output import NamedFile
 from subtraj.core.errors import InputError, UsageError
 from subtraj.core.job import Source
 from subtraj.gcode.points import POINT_SUFFIXES, looks_like_points
@@ -18,6 +20,8 @@ __all__ = ["Input", "open_input", "kind_by_name"]
 
 #: Bytes of a file's head read to decide its kind by content.
 _SNIFF_BYTES = 4096
+#: The UTF-8 byte-order mark that some editors put first; skipped (inputs are latin-1 text).
+BOM = b"\xef\xbb\xbf"
 #: The input buffer (its first fill is peeked to decide the kind and the line ending).
 _BUFFER_BYTES = 1 << 16
 
@@ -46,7 +50,7 @@ def kind_by_name(path: str, kind: str | None) -> Source | None:
 
 def _open(path: str) -> io.BufferedReader:
     try:
-        handle = open(path, "rb", buffering=0)  # closed by open_input
+        handle = NamedFile(path, "rb", label=path)  # closed by open_input
     except FileNotFoundError:
         raise UsageError(f"no such file: {path}") from None
     except IsADirectoryError:
@@ -59,13 +63,16 @@ def _open(path: str) -> io.BufferedReader:
 def _stdin() -> io.BufferedReader:
     """stdin as a buffered byte stream that can be peeked (read whole when it has no file
     descriptor, as under a test runner)."""
+    if sys.stdin is None:  # the shell closed it (`<&-`)
+        raise OSError(errno.EBADF, os.strerror(errno.EBADF), "stdin")
     try:
         fd = sys.stdin.fileno()
     except (AttributeError, OSError, ValueError):
         data = sys.stdin.buffer.read() if hasattr(sys.stdin, "buffer") else sys.stdin.read()
         raw = io.BytesIO(data if isinstance(data, bytes) else data.encode("latin-1"))
         return io.BufferedReader(raw, buffer_size=_BUFFER_BYTES)
-    return io.BufferedReader(io.FileIO(fd, closefd=False), buffer_size=_BUFFER_BYTES)
+    named = NamedFile(fd, "rb", label="stdin", closefd=False)
+    return io.BufferedReader(named, buffer_size=_BUFFER_BYTES)
 
 
 @contextlib.contextmanager
@@ -74,7 +81,7 @@ def open_input(path: str, kind: str | None = None) -> Iterator[Input]:
     else the content (rows of numbers are a point list, anything else is G-code).
 
     Nothing is read ahead but the first buffer (peeked, not consumed), so pipes, FIFOs and
-    stdin stream like files.
+    stdin stream like files.  A UTF-8 byte-order mark at the start is skipped.
     """
     if path == "-":
         raw = _stdin()
@@ -88,6 +95,9 @@ def open_input(path: str, kind: str | None = None) -> Iterator[Input]:
         except OSError:
             size = 0
         head = raw.peek(_BUFFER_BYTES)[:_BUFFER_BYTES]
+        if head.startswith(BOM):  # a UTF-8 byte-order mark is not part of the text
+            raw.read(len(BOM))
+            head = head[len(BOM):] or raw.peek(_BUFFER_BYTES)[:_BUFFER_BYTES]
         if not head.strip() and len(head) < _BUFFER_BYTES:
             raise InputError("the input is empty", file=name)
         text = head[:_SNIFF_BYTES].decode("latin-1")

@@ -14,6 +14,7 @@ import click
 
 from subtraj.cli.conversion import convert_input, warn_gouges
 from subtraj.cli.options import CommandLine, job_options
+from subtraj.cli.output import check_output
 from subtraj.cli.version import package_version
 from subtraj.core.errors import UsageError
 from subtraj.core.pipeline import Recorder
@@ -23,11 +24,13 @@ __all__ = ["metrics", "PLOT_SUFFIXES"]
 PLOT_SUFFIXES = (".png", ".svg", ".pdf")
 
 
-def _check_plot(path: str | None) -> None:
+def _check_plot(path: str | None, input_path: str) -> None:
+    """Refuse a plot that could not be written before the run, not after it."""
     if path is None:
         return
     if os.path.splitext(path)[1].lower() not in PLOT_SUFFIXES:
         raise UsageError(f"--plot {path}: the file must end in {', '.join(PLOT_SUFFIXES)}")
+    check_output(path, [input_path], what="plot")
     from subtraj.cli.plots import require_matplotlib
 
     require_matplotlib()
@@ -43,7 +46,7 @@ def _check_plot(path: str | None) -> None:
 def metrics(input_path: str, json_stdout: bool, plot_path: str | None, **values: Any) -> None:
     """Report eps1..eps5, the chord error and gouge warnings for INPUT (the options of convert;
     the program itself is not written)."""
-    _check_plot(plot_path)
+    _check_plot(plot_path, input_path)
     line = CommandLine.take(values)
     recorder = Recorder()
     outcome = convert_input(input_path, None, line, kind="gcode", version=package_version(),

@@ -8,11 +8,13 @@ several bubble sizes (Figs. 7, 8); (e) eps1, eps2, eps3 against feed for the cho
 
 from __future__ import annotations
 
+import os
 from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
 
+from subtraj.cli.output import atomic_bytes_output
 from subtraj.core.errors import UsageError
 from subtraj.core.job import Job
 from subtraj.core.paper.metrics import RunMetrics
@@ -144,8 +146,7 @@ def plot_report(
     fig.suptitle(f"subtraj metrics: {stream.run.label or 'run 1'}")
     fig.tight_layout()
     try:
-        fig.savefig(path, dpi=110)
-    except OSError as err:
-        raise UsageError(f"cannot write the plot {path}: {err.strerror or err}") from None
+        with atomic_bytes_output(path) as out:
+            fig.savefig(out, format=os.path.splitext(path)[1][1:].lower(), dpi=110)
     finally:
         plt.close(fig)
