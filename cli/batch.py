@@ -1,33 +1,203 @@
-"""Several inputs converted into a directory, in parallel processes.
+"""Several inputs converted into a directory, each in a worker process of its own.
 
-Each input is converted on its own (:func:`~subtraj.cli.conversion.convert_input`) and
-written atomically to ``DIR/<its name>``; an input that fails is reported and leaves no file,
-the others are written, and the exit status is 2.
+Each input is converted (:func:`~subtraj.cli.conversion.convert_input`) by a worker into a
+temporary file that the parent made beside ``DIR/<its name>`` (:func:`~subtraj.cli.output.stage`);
+the parent renames it into place when the worker reports success.  So:
+
+* a failure of one input, whatever it is (bad input, an OS error, an internal error, a worker
+  that was killed or ran out of memory), costs that input only: it is reported by name and
+  leaves no file, the others are written, and the exit status is 2 (1 when every failure was
+  an internal error);
+* a stop signal to the parent kills its workers and removes their temporary files before it
+  exits (128 + N); on Linux a worker also gets SIGTERM when its parent dies without cleaning
+  up, and since only the parent renames, no output appears once the parent is gone.
+
+``--jobs`` (default: one per CPU) is capped at the number of inputs and of CPUs this process
+may run on.
 """
 
 from __future__ import annotations
 
+import collections
+import contextlib
+import multiprocessing
+import multiprocessing.connection
 import os
-from concurrent.futures import ProcessPoolExecutor
+import signal
+import sys
+from collections.abc import Iterable
+from dataclasses import dataclass
+from typing import Any
 
 import click
 
 from subtraj.cli.conversion import convert_input, output_kind, summary_line
+from subtraj.cli.main import EXIT_BAD_INPUT, EXIT_INTERNAL, EXIT_OK, EXIT_SIGNAL_BASE, failure
 from subtraj.cli.options import CommandLine
+from subtraj.cli.output import Staged, check_output, commit, discard, stage
+from subtraj.cli.signals import deferred, forked, signal_number
 from subtraj.cli.version import package_version
-from subtraj.core.errors import SubtrajError, UsageError
+from subtraj.core.errors import BatchError, UsageError
 
-__all__ = ["convert_batch", "batch_outputs"]
+__all__ = ["convert_batch", "batch_outputs", "usable_cpus"]
+
+#: prctl(2): the signal a process gets when its parent dies.
+_PR_SET_PDEATHSIG = 1
+
+#: How often a worker that is done checks that its parent is still there (seconds).
+_PARENT_CHECK_S = 0.5
+
+#: What one input came to: an exit status (0 done) and the line that says so.
+Result = tuple[int, str]
 
 
-def _one(path: str, output: str, line: CommandLine, kind: str) -> tuple[str, str | None]:
-    """Worker: (summary line, None) on success, (path, error) on a user error."""
+def usable_cpus() -> int:
+    """The CPUs this process may run on (its affinity mask where the system has one)."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except (AttributeError, OSError):  # pragma: no cover - not Linux
+        return os.cpu_count() or 1
+
+
+def convert_one(path: str, output: str, line: CommandLine, kind: str) -> Result:
+    """Convert one input of a batch; every failure becomes its exit status and message."""
     try:
         outcome = convert_input(path, output, line, kind=kind, version=package_version(),
                                 show=False)
-    except SubtrajError as err:
-        return path, str(err.located(file=path))
-    return summary_line(outcome), None
+    except Exception as err:  # each input reports its own failure, whatever it is
+        return failure(err, path)
+    return EXIT_OK, summary_line(outcome)
+
+
+def _die_with(parent: int) -> None:
+    """Linux: SIGTERM this worker when its parent dies, however it dies."""
+    if sys.platform != "linux":  # pragma: no cover
+        return
+    with contextlib.suppress(Exception):  # best effort: the parent stops its workers itself
+        import ctypes
+
+        ctypes.CDLL(None, use_errno=True).prctl(_PR_SET_PDEATHSIG, signal.SIGTERM)
+    if os.getppid() != parent:  # the parent died before prctl took effect
+        os.kill(os.getpid(), signal.SIGTERM)
+
+
+def _work(conn: Any, parent: int, path: str, output: str, line: CommandLine,
+          kind: str) -> None:
+    """A worker process: convert one input into its staged file, send back the result and
+    wait until the parent has renamed (or removed) the file; if the parent is gone instead,
+    remove the file, so that nothing is left behind."""
+    try:
+        forked()  # the parent forked it while holding the stop signals back
+        _die_with(parent)
+        conn.send(convert_one(path, output, line, kind))
+        while not conn.poll(_PARENT_CHECK_S) and os.getppid() == parent:
+            pass
+        if os.getppid() == parent:
+            return
+    except KeyboardInterrupt as stop:
+        discard(output)
+        sys.exit(EXIT_SIGNAL_BASE + signal_number(stop))
+    discard(output)
+
+
+@dataclass
+class _Task:
+    path: str
+    output: str
+    kind: str
+
+
+@dataclass
+class _Running:
+    index: int  # the task's place among the inputs
+    task: _Task
+    output: str  # a Staged path, or the path itself for a device or FIFO
+    process: Any  # multiprocessing's process object
+    conn: Any  # the parent's end of the pipe to it (the result, then the parent's word)
+
+
+def _death(exitcode: int | None) -> str:
+    if exitcode is not None and exitcode < 0:
+        name = signal.Signals(-exitcode).name
+        hint = "; out of memory?" if -exitcode == signal.SIGKILL else ""
+        return f"worker died (signal {-exitcode}, {name}{hint})"
+    if exitcode is not None and exitcode > EXIT_SIGNAL_BASE:
+        with contextlib.suppress(ValueError):
+            return f"worker stopped by {signal.Signals(exitcode - EXIT_SIGNAL_BASE).name}"
+    return f"worker died (exit status {exitcode})"
+
+
+def _finish(done: _Running) -> Result:
+    """The result of a worker that is done or dead: its file renamed into place, or removed."""
+    result: Result | None = None
+    with contextlib.suppress(EOFError, OSError):  # a worker that died sent nothing
+        if done.conn.poll():
+            result = done.conn.recv()
+    path = done.task.path
+    if result is not None and result[0] == EXIT_OK and isinstance(done.output, Staged):
+        try:
+            commit(done.output)
+        except OSError as err:
+            result = failure(err, path)
+    if result is None or result[0] != EXIT_OK:
+        discard(done.output)
+    with contextlib.suppress(OSError):
+        done.conn.send(True)  # the file is in place or gone: the worker may end
+    done.conn.close()
+    done.process.join()
+    return result or (EXIT_BAD_INPUT, f"subtraj: {path}: {_death(done.process.exitcode)}")
+
+
+def _stop_all(running: Iterable[_Running]) -> None:
+    """Kill the workers still running, wait for them and remove their staged files."""
+    with deferred():
+        for one in running:
+            if one.process.is_alive():
+                one.process.kill()
+        for one in running:
+            one.process.join()
+            one.conn.close()
+            discard(one.output)
+
+
+def _run(tasks: list[_Task], line: CommandLine, workers: int) -> list[Result]:
+    """Every task in a worker process, ``workers`` at a time; results in the tasks' order."""
+    context: Any = multiprocessing.get_context("fork" if sys.platform == "linux" else "spawn")
+    waiting = collections.deque(enumerate(tasks))
+    running: dict[int, _Running] = {}
+    results: dict[int, Result] = {}
+    try:
+        while waiting or running:
+            while waiting and len(running) < workers:
+                index, task = waiting.popleft()
+                with deferred():  # a stop now would leave a worker or a file unrecorded
+                    try:
+                        output = stage(task.output)
+                    except OSError as err:
+                        results[index] = failure(err, task.path)
+                        continue
+                    conn, child_conn = context.Pipe()
+                    process = context.Process(
+                        target=_work, daemon=True, name=f"subtraj-{os.path.basename(task.path)}",
+                        args=(child_conn, os.getpid(), task.path, output, line, task.kind))
+                    try:
+                        process.start()
+                    except BaseException:
+                        discard(output)
+                        raise
+                    finally:
+                        child_conn.close()
+                    running[index] = _Running(index, task, output, process, conn)
+            ready = multiprocessing.connection.wait(
+                [one.conn for one in running.values()]
+                + [one.process.sentinel for one in running.values()])
+            for index, one in list(running.items()):
+                if one.conn in ready or one.process.sentinel in ready:
+                    with deferred():
+                        results[index] = _finish(running.pop(index))
+    finally:
+        _stop_all(list(running.values()))
+    return [results[index] for index in range(len(tasks))]
 
 
 def batch_outputs(inputs: tuple[str, ...], directory: str) -> list[str]:
@@ -39,9 +209,8 @@ def batch_outputs(inputs: tuple[str, ...], directory: str) -> list[str]:
         outputs.append(os.path.join(directory, os.path.basename(path)))
     if len(set(outputs)) != len(outputs):
         raise UsageError("two inputs have the same name; their outputs would collide")
-    for path, out in zip(inputs, outputs, strict=True):
-        if os.path.exists(out) and os.path.samefile(path, out):
-            raise UsageError(f"{out} would overwrite its input {path}")
+    for out in outputs:
+        check_output(out, inputs)
     return outputs
 
 
@@ -55,21 +224,14 @@ def convert_batch(
     if not os.path.isdir(directory):
         raise UsageError(f"{directory} is not a directory (several inputs need -o DIR/)")
     outputs = batch_outputs(inputs, directory)
-    workers = min(jobs if jobs is not None else os.cpu_count() or 1, len(inputs))
-    kinds = [output_kind(to, out) for out in outputs]
-    if workers == 1:
-        results = [_one(i, o, line, k) for i, o, k in zip(inputs, outputs, kinds, strict=True)]
-    else:
-        with ProcessPoolExecutor(max_workers=workers) as pool:
-            futures = [pool.submit(_one, i, o, line, k)
-                       for i, o, k in zip(inputs, outputs, kinds, strict=True)]
-            results = [f.result() for f in futures]
-    failed = 0
-    for message, error in results:
-        if error is None:
-            click.echo(message, err=True)
-        else:
-            failed += 1
-            click.echo(f"subtraj: {error}", err=True)
+    cpus = usable_cpus()
+    workers = min(jobs if jobs is not None else cpus, cpus, len(inputs))
+    tasks = [_Task(i, o, output_kind(to, o)) for i, o in zip(inputs, outputs, strict=True)]
+    results = _run(tasks, line, workers)
+    failed = [status for status, _ in results if status != EXIT_OK]
+    for _, message in results:
+        click.echo(message, err=True)
     if failed:
-        raise UsageError(f"{failed} of {len(inputs)} inputs failed (no output written for them)")
+        internal = all(status == EXIT_INTERNAL for status in failed)
+        raise BatchError(f"{len(failed)} of {len(inputs)} inputs failed "
+                         "(no output written for them)", internal=internal)
