@@ -26,10 +26,6 @@ __all__ = ["job_options", "CommandLine", "CORE_OPTIONS", "FEED_OPTIONS"]
 CORE_OPTIONS: list[Callable[[Callable[..., Any]], Callable[..., Any]]] = [
     click.option("--period", type=DURATION, show_default="1ms, or the profile's",
                  help="Servo sampling period Ts: 1ms, 250us, 0.001s."),
-    click.option("--block-period", type=DURATION,
-                 show_default="the profile's rule (linuxcnc: 2ms up to F3000)",
-                 help="G-code output: how long one block lasts at the feed: 4ms.  Longer "
-                      "blocks make a smaller file; a servo table has one row per period."),
     click.option("--feed", type=SPEED,
                  help="Feed, overriding the programmed one: 600mm/min, 10mm/s."),
     click.option("--tolerance", type=LENGTH, show_default="5um G-code, 0.25um point lists",
@@ -83,9 +79,9 @@ FEED_OPTIONS: list[Callable[[Callable[..., Any]], Callable[..., Any]]] = [
     click.option("--seed", type=int, default=0, show_default=True,
                  help="Seed of the simulated machine's errors."),
 ]
-_NAMES = ("period", "block_period", "feed", "tolerance", "from_", "interp", "closed", "level",
-          "scheme", "adaptive", "curve_kind", "corner_angle", "profile", "chord_error",
-          "tool_radius", "tool_side", "max_accel", "strict", "simulate_error", "seed", "decimals")
+_NAMES = ("period", "feed", "tolerance", "from_", "interp", "closed", "level", "scheme",
+          "adaptive", "curve_kind", "corner_angle", "profile", "chord_error", "tool_radius",
+          "tool_side", "max_accel", "strict", "simulate_error", "seed", "decimals")
 
 
 def job_options(func: Callable[..., Any]) -> Callable[..., Any]:
@@ -134,8 +130,6 @@ class CommandLine:
         v = self.values
         if output != "gcode":
             self._refuse("profile", "applies to G-code output only")
-            self._refuse("block_period", "applies to G-code output only (a servo table has "
-                                         "one row per period)")
         if not metrics:
             self._refuse("simulate_error", "only changes the metrics: give --metrics FILE.json "
                                            "(or use subtraj metrics)")
@@ -152,7 +146,6 @@ class CommandLine:
         return make_job(
             source,
             period_s=v.get("period"),
-            block_s=v.get("block_period"),
             feed_mm_min=v.get("feed"),
             tolerance_mm=v.get("tolerance"),
             corner_angle_deg=v.get("corner_angle"),

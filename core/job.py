@@ -211,13 +211,11 @@ class FeedLimit:
 @dataclass(frozen=True)
 class Output:
     """What is written: kind ('gcode' blocks or a 'csv' servo table), decimals (None:
-    automatic), the controller's profile, the block period (None: the profile's rule; G-code
-    only) and the version named in the header."""
+    automatic), the controller's profile and the version named in the header."""
 
     kind: OutputKind = "gcode"
     decimals: int | None = None
     profile: Profile = field(default_factory=Profile)
-    block_s: float | None = None
     version: str = ""
 
 
@@ -247,12 +245,11 @@ class Job:
     simulation: Simulation = field(default_factory=Simulation)
 
     def step_s(self, feed_mm_min: float) -> float:
-        """How long one output step lasts: the servo period for a CSV servo table, one
-        G-code block (``--block-period``, else the profile's rule) for G-code."""
+        """How long one output step lasts: the servo period for a CSV servo table; for
+        G-code the profile's shortest block (blocks at one feed are as long as the band
+        allows; a feed profile is written in blocks of this period)."""
         if self.output.kind == "csv":
             return self.period_s
-        if self.output.block_s is not None:
-            return self.output.block_s
         return self.output.profile.block_s(self.period_s, feed_mm_min)
 
     def chord_mm(self, feed_mm_min: float) -> float:
@@ -302,7 +299,6 @@ def make_job(
     kind: OutputKind = "gcode",
     decimals: int | None = None,
     profile: Profile | None = None,
-    block_s: float | None = None,
     version: str = "",
     bubble: float | None = None,
     seed: int = 0,
@@ -320,14 +316,6 @@ def make_job(
     _positive(tolerance, "the tolerance", "mm")
     _positive(chord_error_mm, "the chord error", "mm")
     _positive(max_accel_mm_s2, "the acceleration", "mm/s^2")
-    _positive(block_s, "the block period", "s")
-    if block_s is not None and kind != "gcode":
-        raise UsageError("--block-period is for G-code output (a CSV table has a row per "
-                         "servo period)")
-    if block_s is not None and block_s < period * (1.0 - 1e-9):
-        raise UsageError(f"the block period ({block_s * 1000:.6g} ms) must be at least the servo "
-                         f"period ({period * 1000:.6g} ms): a planner runs a shorter block "
-                         "slower than the feed")
     if not 0.0 < corner <= 180.0:
         raise UsageError(f"the corner angle must be above 0 and at most 180 degrees, got {corner}")
     if level is not None and not 0 <= level <= MAX_LEVEL:
@@ -379,7 +367,6 @@ def make_job(
             max_accel_mm_s2=max_accel_mm_s2, max_feed_mm_min=min(caps) if caps else None,
             strict=strict,
         ),
-        output=Output(kind=kind, decimals=decimals, profile=machine, block_s=block_s,
-                      version=version),
+        output=Output(kind=kind, decimals=decimals, profile=machine, version=version),
         simulation=Simulation(bubble=bubble, seed=seed),
     )

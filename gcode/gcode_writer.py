@@ -53,14 +53,14 @@ def header_parameters(job: Job, source_name: str) -> list[tuple[str, str]]:
 
 
 def _blocks(job: Job) -> str:
-    """How long one generated block lasts (the header's words)."""
-    if job.output.block_s is not None:
-        return f"{job.output.block_s * 1000:.6g} ms each"
+    """What the generated blocks are (the header's words)."""
+    if job.feed.chord_error_mm is None:
+        return "as long as the band allows; the planner blends their joins"
     profile = job.output.profile
     if profile.block_periods == 1 and not profile.block_rate:
-        return "one per period"
-    return (f"at least {profile.block_periods} periods, at most {profile.block_rate or 'any'}"
-            "/2 a second, enough for the planner's look-ahead")
+        return "one per period of the feed profile"
+    return (f"of the feed profile, at least {profile.block_periods} periods, at most "
+            f"{profile.block_rate or 'any'}/2 a second")
 
 
 def path_mode_line(template: str, blend_mm: float, unit_mm: float) -> str:

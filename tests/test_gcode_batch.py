@@ -181,5 +181,8 @@ def test_laser_sample_converts_without_z(tmp_path: Path) -> None:
     assert result.exit_code == 0, result.output
     blocks = [line for line in out.read_text().splitlines() if line.startswith("G1 ")]
     source = (SAMPLES / "sheetcam_laser.ngc").read_text().splitlines()
-    assert len(blocks) > 2 * len(source)  # smoothed into servo-period blocks, not passed through
+    moves = [line for line in source if line.startswith(("G1 ", "G01 ", "X"))]
+    assert "1 runs" not in result.stderr and " 0 runs" not in result.stderr
+    # smoothed, not passed through: generated blocks (5 decimals) in place of the moves
+    assert len(blocks) > 100 and not set(blocks) & set(moves)
     assert not any("Z" in line for line in blocks)

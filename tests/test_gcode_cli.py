@@ -55,7 +55,9 @@ def test_verbatim_lines_come_back_byte_for_byte_in_order(tmp_path: Path) -> None
     assert not any(line.startswith(b"N") for line in generated)
 
 
-def test_g91_program_gets_absolute_blocks_wrapped(tmp_path: Path) -> None:
+def test_g91_program_gets_absolute_blocks_wrapped(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
     src = tmp_path / "p.nc"
     src.write_text("G21 G90\nG0 X0 Y0 Z0\nG91\nG1 X1 Y0.1 F600\nX1 Y0.2\nG90\nM2\n")
     out = tmp_path / "o.nc"
@@ -63,12 +65,14 @@ def test_g91_program_gets_absolute_blocks_wrapped(tmp_path: Path) -> None:
     lines = out.read_text().splitlines()
     start = lines.index("G91")
     # the absolute wrap, the piece's path mode (what the proven bound leaves of the band for
-    # the planner's blending), the blocks; then back to incremental
+    # the planner's blending, less the rounding), the blocks; then back to incremental
     assert lines[start + 1] == "G90"
     mode = re.fullmatch(r"G64 P(0\.\d+) Q0", lines[start + 2])
     assert mode is not None
-    bound_mm = 2.14e-3  # the summary's "within 2.14 um"
-    assert 5e-3 - bound_mm - 1e-5 <= float(mode.group(1)) <= 5e-3 - bound_mm
+    within = re.search(r"within ([0-9.]+) um", capsys.readouterr().err)
+    assert within is not None
+    bound_mm = float(within.group(1)) * 1e-3
+    assert 5e-3 - bound_mm - 2e-5 <= float(mode.group(1)) <= 5e-3 - bound_mm + 1e-5
     assert lines[start + 3].startswith("G1 X")
     assert lines[-3:] == ["G91", "G90", "M2"]
     assert lines[-4] == "G1 X2.00000 Y0.30000"  # the last step lands on the end

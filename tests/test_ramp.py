@@ -119,20 +119,33 @@ M2
 """
 
 
-def test_long_line_between_small_bends_gets_full_blocks() -> None:
-    """The blocks on the pad's line are full length (f Tb) but for a few mm at either end."""
+def _blocks_on_the_line(**options: object) -> tuple[np.ndarray, float]:
+    """(lengths of the blocks along the pad's line, the full block f Tb)."""
     runs = [i for i in read_gcode(PAD.splitlines(keepends=True)) if isinstance(i, Run)]
     feed = 360.0 * 25.4
-    options = {"kind": "gcode", "tolerance_mm": 0.01, "profile": load_profile("linuxcnc")}
+    options = {"kind": "gcode", "tolerance_mm": 0.01, "profile": load_profile("linuxcnc"),
+               **options}
     job = make_job("gcode", **options)  # type: ignore[arg-type]
     pieces = pieces_of(runs[-1], **options)
     points = np.vstack([pieces[0].points_mm] + [p.points_mm[1:] for p in pieces[1:]])
     block = np.linalg.norm(np.diff(points, axis=0), axis=1)
     y_mm = -4.22461 * 25.4
     on_line = (np.abs(points[:-1, 1] - y_mm) < 1e-9) & (np.abs(points[1:, 1] - y_mm) < 1e-9)
-    full = feed / 60.0 * job.step_s(feed)
-    assert block[on_line].max() <= full * (1 + 1e-9)
-    assert np.isclose(block[on_line], full, rtol=1e-6).sum() * full > 30.0  # of 39.4 mm
+    return block[on_line], feed / 60.0 * job.step_s(feed)
+
+
+def test_long_line_between_small_bends_is_one_block() -> None:
+    """At one feed the blocks are as long as the band allows: the line is one block."""
+    blocks, _ = _blocks_on_the_line()
+    assert len(blocks) == 1 and blocks[0] > 38.0
+
+
+def test_long_line_between_small_bends_gets_full_blocks() -> None:
+    """With a feed profile the blocks are f Tb long on the line but for a few mm at its ends
+    (the chord window of a vertex reaches its neighbours, not whole segment lengths)."""
+    blocks, full = _blocks_on_the_line(chord_error_mm=0.005)
+    assert blocks.max() <= full * (1 + 1e-9)
+    assert np.isclose(blocks, full, rtol=1e-6).sum() * full > 30.0  # of 39.4 mm
 
 
 def test_ramp_lets_the_chord_grow_along_a_long_segment() -> None:

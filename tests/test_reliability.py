@@ -13,6 +13,7 @@ import sys
 import threading
 from pathlib import Path
 
+import numpy as np
 import pytest
 from click.testing import CliRunner, Result
 
@@ -234,7 +235,7 @@ def test_a_memory_error_is_exit_2_with_advice(monkeypatch: pytest.MonkeyPatch,
     def exhausted(*_args: object, **_kwargs: object) -> None:
         raise MemoryError
 
-    monkeypatch.setattr(pipeline, "walk_points", exhausted)
+    monkeypatch.setattr(pipeline, "curve_of", exhausted)
     target = tmp_path / "o.nc"
     target.write_text("old\n")
     result = convert_points(target)
@@ -245,16 +246,18 @@ def test_a_memory_error_is_exit_2_with_advice(monkeypatch: pytest.MonkeyPatch,
 
 @installed
 def test_running_out_of_memory_for_real_is_exit_2(tmp_path: Path) -> None:
-    line = tmp_path / "line.xy"
-    line.write_text("0 0\n1000 0\n")  # 60 million steps at 1 mm/min
+    spiral = tmp_path / "spiral.xy"  # two million points, read whole
+    turns = np.linspace(0.0, 200.0 * np.pi, 2_000_000)
+    np.savetxt(spiral, np.column_stack([np.cos(turns), np.sin(turns)]) * (10.0 + turns[:, None]),
+               fmt="%.6f")
     target = tmp_path / "o.nc"
     target.write_text("old\n")
-    limit = 1536 << 20
+    limit = 300 << 20  # a small program converts in this (samples/gears.csv)
 
     def small_memory() -> None:
         resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
 
-    done = command("convert", str(line), "--feed", "1mm/min", "-o", str(target),
+    done = command("convert", str(spiral), "--feed", "6000mm/min", "-o", str(target),
                    preexec_fn=small_memory, env=dict(os.environ, SUBTRAJ_JIT="0"))
     assert done.returncode == 2, done.stderr
     one_line(done)
@@ -320,7 +323,7 @@ def test_a_batch_reports_every_failure_and_writes_the_others(
     def broken(*_args: object, **_kwargs: object) -> None:
         raise RuntimeError("simulated bug")
 
-    monkeypatch.setattr(pipeline, "walk_points", broken)  # the workers inherit it
+    monkeypatch.setattr(pipeline, "curve_of", broken)  # the workers inherit it
     points = [str(SAMPLES / "gears.csv"), str(SAMPLES / "spiral.csv")]
     result = run("convert", *points, "-o", f"{tmp_path / 'pts'}/", "--feed", "600")
     assert result.exit_code == 1  # internal errors only

@@ -1,7 +1,9 @@
 """Certify: every piece written is proven to stay inside the band, or its window is refined.
 
 G-code (the band is around the programmed moves).  The output is a walk along the curve's
-polyline P, so its distance from the programmed polyline R is at most
+polyline P, or chords of it (the longest blocks that keep P within what the band leaves, at
+one feed: :mod:`subtraj.core.walk.blocks`), so its distance from the programmed polyline R is
+at most
 
     Fréchet(P, R)  +  max over steps of the distance of P from the step's chord,
 
@@ -35,6 +37,7 @@ from subtraj.core.geometry import cumulative_length, point_segment_distance
 from subtraj.core.prepare.windows import Window
 from subtraj.core.stream import Piece, Stream
 from subtraj.core.toolpath import FloatArray, IntArray
+from subtraj.core.walk.blocks import block_vertices
 
 __all__ = ["Verdict", "certify", "refine", "DENSIFY_ROUNDS", "KEEP_STEPS"]
 
@@ -42,6 +45,9 @@ __all__ = ["Verdict", "certify", "refine", "DENSIFY_ROUNDS", "KEEP_STEPS"]
 DENSIFY_ROUNDS = 2
 #: A window's owned output up to this many steps is kept and written once certified.
 KEEP_STEPS = 1 << 20
+#: G-code blocks keep the polyline within this share of what the band leaves them (rounding
+#: in the distance test must not make the band proof fail).
+BLOCK_SAFETY = 0.999
 #: Projections of a chord's polyline vertices may step back by this share of the chord.
 _BACKTRACK = 1e-9
 
@@ -85,6 +91,11 @@ def certify(window: Window, stream: Stream, budget: Budget) -> Verdict:
         )
     polyline = 0.0
     intervals: FloatArray | None = None
+    if merge_short and stream.nurbs is None and _straight(window):
+        # one block from data point to data point: the programmed segment itself
+        chunk = next(_owned(window, stream, merge_short))
+        return Verdict(_pieces([chunk], stream, budget, 0.0, window.reference_error_mm), 0.0,
+                       None)
     if budget.against == "moves" and not window.closed:
         check = _curve_check(window, stream)
         if not check.distance_mm <= budget.band_mm:
@@ -92,15 +103,20 @@ def certify(window: Window, stream: Stream, budget: Budget) -> Verdict:
         polyline, intervals = check.distance_mm, check.interval_mm
     elif stream.nurbs is None:
         polyline = curve.choice.bound_mm
-    if merge_short and stream.nurbs is None:  # G-code blocks: short enough to follow the curve
-        profile = budget.profile
-        chords = block_chords(curve, stream.chord_mm, stream.feed_mm_min_v,
-                              delta_mm=budget.band_mm - polyline,
-                              accel_mm_s2=profile.accel_mm_s2, block_rate=profile.block_rate)
-        stream = replace(stream, chord_mm=chords)
+    blocks_mm = None
+    if merge_short and stream.nurbs is None:
+        if stream.profile is None:  # one feed: the longest blocks that follow the curve
+            blocks_mm = (budget.band_mm - polyline) * BLOCK_SAFETY
+        else:  # a feed profile: blocks of the profile's period at the feed wanted there
+            profile = budget.profile
+            chords = block_chords(curve, stream.chord_mm, stream.feed_mm_min_v,
+                                  delta_mm=budget.band_mm - polyline,
+                                  accel_mm_s2=profile.accel_mm_s2,
+                                  block_rate=profile.block_rate)
+            stream = replace(stream, chord_mm=chords)
 
     def output() -> Iterator[_Output]:
-        return _owned(window, stream, merge_short)
+        return _owned(window, stream, merge_short, blocks_mm)
 
     kept, worst, per_interval = _chord_check(window, stream, output(), budget, polyline,
                                              intervals)
@@ -114,14 +130,33 @@ def certify(window: Window, stream: Stream, budget: Budget) -> Verdict:
 
 def _pieces(chunks: Iterable[_Output], stream: Stream, budget: Budget, bound: float,
             reference_error_mm: float) -> Iterator[Piece]:
+    """The certified chunks as pieces, each with the path tolerance left for the planner's
+    blending: what the band leaves after the proven bound, the arc sampling and the rounding
+    (its worst case, or what rounding really moves a piece that comes in one chunk: a corner
+    the program gives in the output's digits is not moved at all)."""
     blend = None
     if budget.profile.path_mode is not None and budget.merge_short:
         blend = budget.total_mm - reference_error_mm - budget.rounding_mm - bound
-    for chunk in chunks:
+    source = iter(chunks)
+    first = next(source, None)
+    if first is None:
+        return
+    second = next(source, None)
+    if blend is not None and second is None:
+        blend += budget.rounding_mm - _rounding_mm(first.points, budget)
+    for chunk in (first, second, *source) if second is not None else (first,):
         if len(chunk.points) > 1:
             yield Piece(points_mm=chunk.points, feed_mm_min=chunk.feeds, bound_mm=bound,
                         decimals=budget.decimals, run=stream.run, stream=stream,
                         blend_mm=blend)
+
+
+def _rounding_mm(points_mm: FloatArray, budget: Budget) -> float:
+    """How far writing ``points_mm`` (K, D) with the budget's decimals moves any of them."""
+    step = 10.0 ** (-budget.decimals)
+    scaled = points_mm / budget.unit_mm
+    moved = (np.round(scaled / step) * step - scaled) * budget.unit_mm
+    return float(np.sqrt((moved**2).sum(axis=1)).max())
 
 
 def _curve_check(window: Window, stream: Stream) -> BandCheck:
@@ -144,13 +179,16 @@ def _curve_check(window: Window, stream: Stream) -> BandCheck:
     return band_bound(poly, reference, out_hint, ref_hint, window=1)
 
 
-def _owned(window: Window, stream: Stream, merge_short: bool) -> Iterator[_Output]:
+def _owned(window: Window, stream: Stream, merge_short: bool,
+           blocks_mm: float | None = None) -> Iterator[_Output]:
     """The window's owned output, chunk by chunk, from data point ``own[0]`` exactly to data
     point ``own[1]`` exactly (a closed window: around the whole curve), the walk's points in
     between; each chunk starts with the point the previous one ended on.
 
     merge_short : a first or last step shorter than the chord is folded into its neighbour
-    (the walk meets a data point wherever it is, so the steps next to it are short)."""
+    (the walk meets a data point wherever it is, so the steps next to it are short).
+    blocks_mm : instead of the walk, the longest blocks whose chords keep the polyline within
+    this distance (:func:`~subtraj.core.walk.blocks.block_vertices`), in one chunk."""
     curve = stream.curve
     if stream.nurbs is not None:  # the baseline's walk, whole
         samples = stream.samples
@@ -170,6 +208,12 @@ def _owned(window: Window, stream: Stream, merge_short: bool) -> Iterator[_Outpu
         yield _with_feeds(np.array([first_point, last_point]),
                           np.array([min(v0, last_seg), min(v1, last_seg)], dtype=np.int64),
                           np.array([lo, hi]), stream)
+        return
+    if blocks_mm is not None:
+        ends = block_vertices(curve, v0, v1, blocks_mm)
+        points = x[ends].copy()
+        points[0], points[-1] = first_point, last_point  # the data points, exactly
+        yield _with_feeds(points, np.minimum(ends, last_seg), s[ends], stream)
         return
     min_step = float(stream.chord_mm.min())
     eps = 1e-9 * min_step
