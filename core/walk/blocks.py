@@ -34,29 +34,22 @@ def plan_blocks(x: np.ndarray, v0: int, v1: int, delta: float, out: np.ndarray) 
     n = 1
     i = v0
     while i < v1:
-        good = i + 1
-        step = 2
-        bad = -1
-        while good < v1:  # doubling: the first span that fails, or the end
-            k = i + step
-            if k > v1:
-                k = v1
-            fits = True
-            # squared length of the chord i -> k
+        good = i + 1  # the farthest end known to fit (a single segment always does)
+        bad = v1 + 1  # the nearest end known not to (none yet)
+        while bad - good > 1 and good < v1:
+            # double the span until one fails, then bisect
+            k = min(i + 2 * (good - i), v1) if bad > v1 else (good + bad) // 2
             len2 = 0.0
             for d in range(dim):
                 e = x[k, d] - x[i, d]
                 len2 += e * e
-            for j in range(i + 1, k):
-                # distance of vertex j from the segment i -> k
+            fits = True
+            for j in range(i + 1, k):  # the distance of vertex j from the chord i -> k
                 dot = 0.0
                 for d in range(dim):
                     dot += (x[j, d] - x[i, d]) * (x[k, d] - x[i, d])
                 t = dot / len2 if len2 > 0.0 else 0.0
-                if t < 0.0:
-                    t = 0.0
-                elif t > 1.0:
-                    t = 1.0
+                t = min(max(t, 0.0), 1.0)
                 dist2 = 0.0
                 for d in range(dim):
                     e = x[i, d] + t * (x[k, d] - x[i, d]) - x[j, d]
@@ -66,41 +59,8 @@ def plan_blocks(x: np.ndarray, v0: int, v1: int, delta: float, out: np.ndarray) 
                     break
             if fits:
                 good = k
-                step *= 2
             else:
                 bad = k
-                break
-        if bad > good + 1:  # bisection between the last span that fits and the first that fails
-            lo = good
-            hi = bad
-            while hi - lo > 1:
-                k = (lo + hi) // 2
-                len2 = 0.0
-                for d in range(dim):
-                    e = x[k, d] - x[i, d]
-                    len2 += e * e
-                fits = True
-                for j in range(i + 1, k):
-                    dot = 0.0
-                    for d in range(dim):
-                        dot += (x[j, d] - x[i, d]) * (x[k, d] - x[i, d])
-                    t = dot / len2 if len2 > 0.0 else 0.0
-                    if t < 0.0:
-                        t = 0.0
-                    elif t > 1.0:
-                        t = 1.0
-                    dist2 = 0.0
-                    for d in range(dim):
-                        e = x[i, d] + t * (x[k, d] - x[i, d]) - x[j, d]
-                        dist2 += e * e
-                    if dist2 > delta * delta:
-                        fits = False
-                        break
-                if fits:
-                    lo = k
-                else:
-                    hi = k
-            good = lo
         out[n] = good
         n += 1
         i = good
