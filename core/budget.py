@@ -7,7 +7,8 @@ The band of a G-code run is ``tolerance = arc sampling + output rounding + certi
 * the rest is the band the certify stage proves between the walked output and the programmed
   polyline, and the curve's own polyline gets :data:`FIT_SHARE` of that.
 
-A point list's band is the tolerance itself, between the walked polyline and the curve.
+A point list's band is the tolerance less the output rounding (automatic decimals take at
+most :data:`ROUNDING_SHARE` of it), between the walked polyline and the curve.
 """
 
 from __future__ import annotations
@@ -26,6 +27,8 @@ __all__ = ["Budget", "budget_for", "decimals_for_chord", "run_decimals", "ARC_SH
 ARC_SHARE = 0.125
 #: Share of the certified band given to the walked polyline's distance from the spline.
 FIT_SHARE = 0.25
+#: Share of a point list's tolerance automatic decimals may take by rounding.
+ROUNDING_SHARE = 0.125
 
 
 @dataclass(frozen=True)
@@ -109,6 +112,30 @@ def run_decimals(
     return fit
 
 
+def _decimals_within(rounding_mm: float, dims: int, unit_mm: float) -> int:
+    """The fewest decimals whose rounding (``sqrt(D)/2 10^-d`` output units) is at most
+    ``rounding_mm``."""
+    if not rounding_mm > 0.0:
+        return MAX_DECIMALS + 1
+    return max(0, math.ceil(math.log10(0.5 * math.sqrt(dims) * unit_mm / rounding_mm) - 1e-12))
+
+
+#: Coordinates are resolved to this share of their size (float64 carries 2.2e-16; the fit,
+#: the subdivision and the proofs each lose some of it).
+RESOLUTION = 1e-12
+
+
+def _check_resolution(tolerance_mm: float, max_abs_mm: float) -> None:
+    """Refuse a tolerance finer than float64 resolves at coordinates up to ``max_abs_mm``."""
+    floor = RESOLUTION * max(max_abs_mm, 1.0)
+    if not tolerance_mm > 100.0 * floor:
+        raise UsageError(
+            f"the tolerance {tolerance_mm * 1000:.4g} um is below what float64 arithmetic "
+            f"resolves at coordinates up to {max(max_abs_mm, 1.0):.6g} mm "
+            f"(about {100.0 * floor * 1000:.2g} um): loosen --tolerance"
+        )
+
+
 def _kink_decimals(job: Job, step_s: float, unit_mm: float) -> int:
     """The fewest digits (output units) whose rounding the planner does not see as kinks
     (G-code for a profile that names its acceleration; 0 otherwise)."""
@@ -133,14 +160,28 @@ def budget_for(
         job.output.kind == "gcode" and profile.path_mode) else 0.0
     kink = _kink_decimals(job, step_s, unit_mm)
     blocks = job.output.kind == "gcode"
+    _check_resolution(tolerance, max_abs_mm)
     if job.source == "points":
-        decimals = job.output.decimals
-        if decimals is None:
-            decimals = min(max(decimals_for_chord(chord_mm, dims, unit_mm), kink), MAX_DECIMALS)
+        requested = job.output.decimals
+        decimals = requested
+        if decimals is None:  # enough for the chord, the planner and an eighth of the band
+            decimals = min(max(decimals_for_chord(chord_mm, dims, unit_mm), kink,
+                               _decimals_within(ROUNDING_SHARE * tolerance, dims, unit_mm)),
+                           MAX_DECIMALS)
         rounding = 0.5 * 10.0 ** (-decimals) * unit_mm * math.sqrt(dims)
+        band = tolerance - planner - rounding
+        if not band > 0:
+            least = _decimals_within(tolerance - planner, dims, unit_mm) + 1
+            raise UsageError(
+                f"{decimals} output decimals move a point by up to {rounding * 1000:.4g} um, "
+                f"which leaves nothing of the tolerance {tolerance * 1000:.4g} um"
+                + (f" (the planner's share: {planner * 1000:.4g} um)" if planner else "")
+                + (f": give --decimals {least} or more" if requested is not None
+                   and least <= MAX_DECIMALS else "")
+            )
         return Budget(decimals=decimals, unit_mm=unit_mm, rounding_mm=rounding,
-                      band_mm=tolerance - planner, fit_mm=tolerance - planner, against="curve",
-                      profile=profile, total_mm=tolerance, merge_short=blocks)
+                      band_mm=band, fit_mm=band, against="curve", profile=profile,
+                      total_mm=tolerance, merge_short=blocks)
     decimals = run_decimals(
         chord_mm=chord_mm, unit_mm=unit_mm, max_abs=(max_abs_mm + tolerance) / unit_mm,
         axes=dims, profile=profile, requested=job.output.decimals, feed_text=feed_text,

@@ -16,20 +16,20 @@ reader's bounded part of a long run), whatever the size of the input.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Iterable, Iterator
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Protocol
 
 import numpy as np
 
-from subtraj.core.budget import Budget, budget_for
+from subtraj.core.budget import Budget, budget_for, decimals_for_chord
 from subtraj.core.certify import certify, refine
 from subtraj.core.curves import build_curve
-from subtraj.core.curves.polyline import with_ramp_vertices
 from subtraj.core.errors import SubtrajError, UsageError
 from subtraj.core.feed import limited_curve
 from subtraj.core.feed.gouge import Gouge, gouges
-from subtraj.core.job import Job
+from subtraj.core.job import MAX_DECIMALS, Job
 from subtraj.core.prepare import Preparer, RunEnd, Window
 from subtraj.core.stream import Piece, Stream
 from subtraj.core.toolpath import FloatArray, IntArray, Item, Run, Verbatim, frozen
@@ -143,13 +143,15 @@ def _certified(window: Window, job: Job, summary: Summary) -> Iterator[Piece]:
     run = window.run
     feed = job.run_feed_mm_min(run.feed_mm_min)
     budget = _budget(window, job, feed) if job.source == "gcode" else None
+    points = budget is None
     work = [(window, 0)]
     while work:
         piece_window, rounds = work.pop()
-        fit_mm = budget.fit_mm if budget is not None else _points_fit(job)
+        if budget is None:  # a point list: digits first, the curve gets what they leave
+            budget = _points_budget(piece_window, job, feed)
         stream = curve_of(piece_window.points_mm, piece_window.closed, job, feed_mm_min=feed,
-                          fit_mm=fit_mm, lines=piece_window.lines, run=run)
-        used = budget if budget is not None else _points_budget(stream, job)
+                          fit_mm=budget.fit_mm, lines=piece_window.lines, run=run)
+        used = budget if job.source == "gcode" else _finer_for(stream, budget, job)
         verdict = certify(piece_window, stream, used)
         if verdict.pieces is not None:
             summary.add(stream, verdict.bound_mm + piece_window.reference_error_mm
@@ -159,7 +161,7 @@ def _certified(window: Window, job: Job, summary: Summary) -> Iterator[Piece]:
                 summary.steps += piece.steps
                 yield piece
             continue
-        assert budget is not None  # point lists are certified by construction
+        assert not points  # point lists are certified by construction
         pieces = refine(piece_window, verdict, budget, rounds)
         work.extend((w, rounds + 1) for w in reversed(pieces))
 
@@ -175,18 +177,24 @@ def _budget(window: Window, job: Job, feed: float) -> Budget:
     )
 
 
-def _points_fit(job: Job) -> float:
-    """A point list's curve tolerance: the band, less the planner's share of it."""
-    profile = job.output.profile
-    share = profile.path_share if job.output.kind == "gcode" and profile.path_mode else 0.0
-    return job.curve.tolerance_mm * (1.0 - share)
+def _points_budget(window: Window, job: Job, feed: float) -> Budget:
+    """A point list's budget: digits for the programmed chord and the tolerance."""
+    return budget_for(job, chord_mm=job.chord_mm(feed), step_s=job.step_s(feed),
+                      max_abs_mm=float(np.abs(window.points_mm).max()),
+                      dims=window.run.dims, unit_mm=1.0, reference_error_mm=0.0, feed_text="")
 
 
-def _points_budget(stream: Stream, job: Job) -> Budget:
-    """A point list's budget: digits for the shortest chord the walk asks for."""
+def _finer_for(stream: Stream, budget: Budget, job: Job) -> Budget:
+    """``budget`` with more automatic decimals if the feed limit asks for shorter chords
+    (rounding only shrinks, so the curve's share stays valid)."""
+    if job.output.decimals is not None:
+        return budget
     shortest = float(stream.chord_mm.min())
-    return budget_for(job, chord_mm=shortest, step_s=stream.step_s, max_abs_mm=0.0,
-                      dims=stream.run.dims, unit_mm=1.0, reference_error_mm=0.0, feed_text="")
+    need = min(decimals_for_chord(shortest, stream.run.dims, 1.0), MAX_DECIMALS)
+    if need <= budget.decimals:
+        return budget
+    rounding = 0.5 * 10.0 ** (-need) * math.sqrt(stream.run.dims)
+    return replace(budget, decimals=need, rounding_mm=rounding)
 
 
 def curve_of(
@@ -219,7 +227,6 @@ def curve_of(
     curve = build_curve(points_mm, closed, min_chord_mm=chord, tolerance_mm=fit_mm,
                         scheme=curve_options.scheme, adaptive=curve_options.adaptive,
                         level=curve_options.level, paper_rule=curve_options.paper_rule)
-    curve = with_ramp_vertices(curve, chord)
     chords = frozen(np.full(len(curve.vertices_mm), chord))
     feeds = frozen(np.full(len(curve.vertices_mm), feed_mm_min))
     nurbs = samples = None

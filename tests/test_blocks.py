@@ -12,38 +12,64 @@ from subtraj.core.walk.jit import compiled
 
 
 def blocks(x: np.ndarray, delta: float, v0: int = 0, v1: int | None = None,
-           kernel=plan_blocks) -> list[int]:  # type: ignore[no-untyped-def]
+           kernel=plan_blocks) -> tuple[np.ndarray, np.ndarray, np.ndarray]:  # type: ignore[no-untyped-def]
+    """(end points (B, D), their segments, their arc lengths)."""
     last = len(x) - 1 if v1 is None else v1
-    out = np.empty(last - v0 + 1, dtype=np.int64)
-    return out[: kernel(x, v0, last, delta, out)].tolist()
+    s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(x, axis=0), axis=1))])
+    size = last - v0 + 2
+    out_p, out_seg, out_arc = np.empty((size, x.shape[1])), np.empty(size, np.int64), np.empty(size)
+    count = kernel(x, s, v0, last, delta, out_p, out_seg, out_arc)
+    return out_p[:count], out_seg[:count], out_arc[:count]
+
+
+def check_blocks(x: np.ndarray, delta: float, points: np.ndarray, segment: np.ndarray) -> None:
+    """Every block end lies on its segment, in order, and every vertex inside a block is
+    within delta of its chord."""
+    for p, j in zip(points, segment, strict=True):
+        if j < len(x) - 1:
+            dist, _ = point_segment_distance(p[None, :], x[j], x[j + 1])
+            assert dist[0] <= 1e-9
+    assert np.all(np.diff(segment) >= 0)
+    for a in range(len(points) - 1):
+        inside = x[segment[a] + 1 : segment[a + 1] + 1]
+        if len(inside):
+            dist, _ = point_segment_distance(inside, points[a], points[a + 1])
+            assert dist.max() <= delta * (1 + 1e-9)
 
 
 def test_a_straight_polyline_is_one_block() -> None:
     x = np.column_stack([np.linspace(0.0, 10.0, 11), np.zeros(11)])
-    assert blocks(x, 1e-9) == [0, 10]
-    assert blocks(x, 1e-9, 3, 7) == [3, 7]
+    points, segment, arc = blocks(x, 1e-9)
+    assert segment.tolist() == [0, 10] and arc.tolist() == [0.0, 10.0]
+    np.testing.assert_array_equal(points, x[[0, 10]])
+    assert blocks(x, 1e-9, 3, 7)[1].tolist() == [3, 7]
 
 
-def test_a_zigzag_higher_than_delta_keeps_every_vertex() -> None:
+def test_a_zigzag_higher_than_delta_ends_blocks_just_past_each_peak() -> None:
     x = np.array([[0.0, 0.0], [1.0, 0.1], [2.0, 0.0], [3.0, 0.1], [4.0, 0.0]])
-    assert blocks(x, 0.01) == [0, 1, 2, 3, 4]
-    assert blocks(x, 0.2) == [0, 4]
+    points, segment, _ = blocks(x, 0.01)
+    check_blocks(x, 0.01, points, segment)
+    # every block holds one vertex and ends a little way into the next segment
+    assert segment.tolist() == [0, 1, 2, 3, 4]
+    assert np.all(points[1:-1, 0] > x[1:-1, 0]) and np.all(points[1:-1, 0] < x[1:-1, 0] + 0.5)
+    assert blocks(x, 0.2)[1].tolist() == [0, 4]
 
 
 def test_a_circle_gets_chords_of_its_sagitta() -> None:
-    """On a circle of radius R a chord spanning vertices strays by R (1 - cos(phi / 2)); the
-    blocks are the longest that stay within delta."""
+    """On a circle of radius R, a chord of angle phi passes R (1 - cos(phi / 2)) inside the
+    vertex at its middle; the blocks are as long as delta allows, to a vertex spacing."""
     radius, count = 10.0, 3601
     angle = np.linspace(0.0, np.pi, count)
     x = radius * np.column_stack([np.cos(angle), np.sin(angle)])
     delta = 0.005
-    ends = blocks(x, delta)
-    span = np.diff(angle[ends])
+    points, segment, _ = blocks(x, delta)
+    check_blocks(x, delta, points, segment)
+    span = np.abs(np.diff(np.arctan2(points[:, 1], points[:, 0])))[:-1]  # but the last
     step = angle[1] - angle[0]
-    # the vertex at the middle of a chord of angle phi is R (1 - cos(phi / 2)) from it
-    assert np.all(radius * (1 - np.cos(span / 2)) <= delta * (1 + 1e-12))
-    # and one vertex more would stray too far (every block but the last is maximal)
-    assert np.all(radius * (1 - np.cos((span[:-1] + 2 * step) / 2)) > delta)
+    # the deviation is bounded at the vertices: between two of them the circle may be
+    # farther off by the sagitta of one vertex step
+    assert np.all(radius * (1 - np.cos(span / 2)) <= delta + radius * step**2 / 8 + 1e-12)
+    assert np.all(radius * (1 - np.cos((span + 2 * step) / 2)) > delta)
 
 
 @settings(max_examples=80, deadline=None)
@@ -53,12 +79,11 @@ def test_a_circle_gets_chords_of_its_sagitta() -> None:
 def test_every_vertex_lies_within_delta_of_its_block(points: list[tuple[float, float, float]],
                                                      delta: float) -> None:
     x = np.array(points)
-    ends = blocks(x, delta)
-    assert ends[0] == 0 and ends[-1] == len(x) - 1 and np.all(np.diff(ends) > 0)
-    for a, b in zip(ends[:-1], ends[1:], strict=True):
-        if b > a + 1:
-            dist, _ = point_segment_distance(x[a + 1 : b], x[a], x[b])
-            assert dist.max() <= delta * (1 + 1e-9)
+    ends, segment, arc = blocks(x, delta)
+    np.testing.assert_array_equal(ends[0], x[0])
+    np.testing.assert_array_equal(ends[-1], x[-1])
+    assert segment[0] == 0 and segment[-1] == len(x) - 1 and np.all(np.diff(arc) >= 0)
+    check_blocks(x, delta, ends, segment)
 
 
 def test_compiled_and_python_kernels_agree() -> None:
@@ -67,4 +92,5 @@ def test_compiled_and_python_kernels_agree() -> None:
     rng = np.random.default_rng(7)
     x = np.cumsum(rng.normal(size=(500, 3)) * 0.01 + [0.02, 0.0, 0.0], axis=0)
     for delta in (1e-4, 1e-3, 1e-2):
-        assert blocks(x, delta, kernel=fast) == blocks(x, delta)
+        for mine, theirs in zip(blocks(x, delta, kernel=fast), blocks(x, delta), strict=True):
+            np.testing.assert_array_equal(mine, theirs)

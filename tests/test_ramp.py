@@ -135,9 +135,13 @@ def _blocks_on_the_line(**options: object) -> tuple[np.ndarray, float]:
 
 
 def test_long_line_between_small_bends_is_one_block() -> None:
-    """At one feed the blocks are as long as the band allows: the line is one block."""
-    blocks, _ = _blocks_on_the_line()
-    assert len(blocks) == 1 and blocks[0] > 38.0
+    """At one feed the blocks are as long as the band allows: one block spans the line."""
+    runs = [i for i in read_gcode(PAD.splitlines(keepends=True)) if isinstance(i, Run)]
+    pieces = pieces_of(runs[-1], kind="gcode", tolerance_mm=0.01,
+                       profile=load_profile("linuxcnc"))
+    points = np.vstack([p.points_mm for p in pieces])
+    block = np.linalg.norm(np.diff(points, axis=0), axis=1)
+    assert block.max() > (7.0 - 5.45) * 25.4 - 0.5
 
 
 def test_long_line_between_small_bends_gets_full_blocks() -> None:

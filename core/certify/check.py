@@ -37,7 +37,7 @@ from subtraj.core.geometry import cumulative_length, point_segment_distance
 from subtraj.core.prepare.windows import Window
 from subtraj.core.stream import Piece, Stream
 from subtraj.core.toolpath import FloatArray, IntArray
-from subtraj.core.walk.blocks import block_vertices
+from subtraj.core.walk import blocks
 
 __all__ = ["Verdict", "certify", "refine", "DENSIFY_ROUNDS", "KEEP_STEPS"]
 
@@ -188,7 +188,7 @@ def _owned(window: Window, stream: Stream, merge_short: bool,
     merge_short : a first or last step shorter than the chord is folded into its neighbour
     (the walk meets a data point wherever it is, so the steps next to it are short).
     blocks_mm : instead of the walk, the longest blocks whose chords keep the polyline within
-    this distance (:func:`~subtraj.core.walk.blocks.block_vertices`), in one chunk."""
+    this distance (:func:`~subtraj.core.walk.blocks.plan`), in one chunk."""
     curve = stream.curve
     if stream.nurbs is not None:  # the baseline's walk, whole
         samples = stream.samples
@@ -210,10 +210,9 @@ def _owned(window: Window, stream: Stream, merge_short: bool,
                           np.array([lo, hi]), stream)
         return
     if blocks_mm is not None:
-        ends = block_vertices(curve, v0, v1, blocks_mm)
-        points = x[ends].copy()
+        points, segment, arc = blocks.plan(curve, v0, v1, blocks_mm)
         points[0], points[-1] = first_point, last_point  # the data points, exactly
-        yield _with_feeds(points, np.minimum(ends, last_seg), s[ends], stream)
+        yield _with_feeds(points, np.minimum(segment, last_seg), arc, stream)
         return
     min_step = float(stream.chord_mm.min())
     eps = 1e-9 * min_step

@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from subtraj.core.curves.adaptive import build_adaptive_curve
-from subtraj.core.curves.levels import LevelChoice
+from subtraj.core.curves.levels import MAX_VERTICES, LevelChoice
 from subtraj.core.curves.nonuniform import build_nonuniform_curve
 from subtraj.core.curves.polyline import SubdividedCurve
 from subtraj.core.curves.uniform import build_uniform_curve
@@ -58,6 +58,15 @@ def build_curve(
     if len(q) < need:
         kind = "closed" if closed else "open"
         raise GeometryError(f"an {kind} run needs at least {need} distinct points, got {len(q)}")
+    if level is not None:
+        intervals = len(q) if closed else len(q) - 1
+        need = intervals * 2**level + 1
+        if need > MAX_VERTICES:
+            most = int(np.floor(np.log2((MAX_VERTICES - 1) / intervals)))
+            raise UsageError(
+                f"--level {level} needs {need:,} polyline vertices for {len(q)} points, more "
+                f"than the limit of {MAX_VERTICES:,}: choose --level {most} or less (or none)"
+            )
     if scheme == "uniform":
         return build_uniform_curve(q, kept, closed, min_chord_mm=min_chord_mm,
                                    tolerance_mm=tolerance_mm, level=level)
