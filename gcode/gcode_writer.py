@@ -65,9 +65,10 @@ def _blocks(job: Job) -> str:
 
 def path_mode_line(template: str, blend_mm: float, unit_mm: float) -> str:
     """The profile's path mode line, its ``{band}`` filled in with ``blend_mm`` in program
-    units (rounded down to 1e-6 mm or 1e-7 in, so the planner never gets more)."""
+    units, rounded down to 1e-6 mm or 1e-7 in (to float precision: 0.01 stays 0.01), so the
+    planner never gets more."""
     step = 1e-6 if unit_mm == 1.0 else 1e-7
-    value = max(math.floor(blend_mm / unit_mm / step), 1) * step
+    value = max(math.floor(blend_mm / unit_mm / step * (1.0 + 1e-12)), 1) * step
     text = fixed(value, 6 if unit_mm == 1.0 else 7)
     return template.replace("{band}", text.rstrip("0").rstrip("."))
 

@@ -219,3 +219,15 @@ def test_batch_makes_the_folder_that_a_trailing_slash_names(tmp_path: Path) -> N
     not_a_dir = tmp_path / "plain"
     assert run_main(["convert", *inputs, "-o", str(not_a_dir), "--period", "5ms"]) == 2
     assert not not_a_dir.exists()
+
+
+@pytest.mark.parametrize(("blend_mm", "unit_mm", "line"), [
+    (0.01, 1.0, "G64 P0.01 Q0"),            # not 0.009999: 0.01 / 1e-6 is 9999.999... in float
+    (0.0050349, 1.0, "G64 P0.005034 Q0"),   # rounded down
+    (0.01, 25.4, "G64 P0.0003937 Q0"),      # inch: 1e-7 in steps, down
+    (1e-9, 1.0, "G64 P0.000001 Q0"),        # never 0 (P0 is LinuxCNC's "no limit")
+])
+def test_path_mode_line(blend_mm: float, unit_mm: float, line: str) -> None:
+    from subtraj.gcode.gcode_writer import path_mode_line
+
+    assert path_mode_line("G64 P{band} Q0", blend_mm, unit_mm) == line
