@@ -29,9 +29,9 @@ from subtraj.core.baseline.nurbs_sampler import NurbsMethod, compiled_nurbs, max
 from subtraj.core.curves import SubdividedCurve, build_curve
 from subtraj.core.errors import UsageError
 from subtraj.core.geometry import nearest_on_polyline, unit_ball
+from subtraj.core.jit import compiled
 from subtraj.core.toolpath import FloatArray
 from subtraj.core.walk import kernel
-from subtraj.core.walk.jit import compiled
 
 __all__ = [
     "METHODS",

@@ -1,6 +1,6 @@
 """Fixed-chord sampling of the NURBS baseline: the kernels of
 :mod:`subtraj.core.baseline.nurbs_walk`, compiled with numba exactly like the subdivision walk
-and chosen by the same rule (:func:`subtraj.core.walk.jit.use_compiled`).
+and chosen by the same rule (:func:`subtraj.core.jit.use_compiled`).
 """
 
 from __future__ import annotations
@@ -14,8 +14,8 @@ import numpy as np
 from subtraj.core.baseline import nurbs_walk
 from subtraj.core.baseline.nurbs_fit import NurbsCurve
 from subtraj.core.errors import GeometryError
+from subtraj.core.jit import compiled, use_compiled
 from subtraj.core.toolpath import FloatArray, IntArray
-from subtraj.core.walk.jit import compiled, use_compiled
 from subtraj.core.walk.sampler import Samples
 
 __all__ = [
