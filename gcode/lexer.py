@@ -1,63 +1,69 @@
-"""G-code tokenizer: one line of text into a :class:`Block` of words, one left-to-right scan.
+"""G-code lexing: the kernel's tables (:mod:`subtraj.gcode.lex_kernel`, the one recogniser of
+the line grammar) as :class:`Block` objects and :class:`~subtraj.core.errors.InputError`\\ s.
 
-The grammar is LinuxCNC's (rs274ngc): a word is a letter (either case) and a real number;
-spaces and tabs may stand anywhere between and inside words (``G 1 X 1 . 5`` is ``G1 X1.5``,
-``N210G1X.796Y.6845`` needs none); ``( ... )`` comments (not nested) and ``;`` comments to the
-end of the line; ``(MSG, ...)``-style active comments; an ``N`` number first; ``/`` block delete
-as the first character; a ``%`` tape marker alone on its line; and, beyond rs274ngc, a
-RepRap-style ``*NN`` checksum at the end (checked).  Every word keeps its 1-based column, so
-that errors can point at it.  Characters outside ASCII are allowed only inside comments.
-
-Refused here, with file, line and column: ``#`` parameters, ``[ ]`` expressions, O-words
-(subroutines, loops; a bare ``O1001`` program-number line is allowed, as in LinuxCNC),
-polar ``@ ^`` words, malformed or infinite numbers, unclosed or nested comments, control
-bytes and any other character that is not G-code.
+:func:`tokenize` reads one line of text; :func:`lex_buffer` the lines of a byte buffer, a
+:class:`Chunk` of tables at a time, which the interpreter reads directly (its fast paths) or as
+blocks (:meth:`Chunk.block`).  Every word keeps its 1-based column, so that errors point at it.
+The grammar and what is refused are in :mod:`~subtraj.gcode.lex_kernel`'s docstring; refused
+here too: ``#`` parameters, ``[ ]`` expressions, O-words (a bare ``O1001`` program-number line
+is allowed, as in LinuxCNC), polar ``@ ^`` words, malformed or infinite numbers, unclosed or
+nested comments, control bytes and any other character that is not G-code.
 """
 
 from __future__ import annotations
 
 import math
-import re
+from collections.abc import Callable, Iterator
+from typing import Any
+
+import numpy as np
 
 from subtraj.core.errors import InputError
+from subtraj.gcode import lex_kernel as k
+from subtraj.gcode.lex_kernel import ACTIVE_COMMENTS, lex
 
-__all__ = ["Block", "tokenize", "ACTIVE_COMMENTS"]
+__all__ = ["Block", "Chunk", "tokenize", "lex_text", "lex_buffer", "warm_up",
+           "ACTIVE_COMMENTS", "CHUNK_LINES"]
 
-# Active comments: LinuxCNC acts on these (messages, logs, probe files).
-ACTIVE_COMMENTS = ("MSG,", "DEBUG,", "PRINT,", "LOG,", "LOGOPEN,", "LOGAPPEND,", "LOGCLOSE",
-                   "PROBEOPEN", "PROBECLOSE")
+#: Lines per chunk of :func:`lex_buffer` (its tables: about 110 bytes a line, 56 a word).
+CHUNK_LINES = 16384
 
-# Fast path: a line made only of letter+number words (no spaces inside a word) and comments
-# without control bytes; one fullmatch to accept the line, one findall to cut it.
-# (at most 30 digits a side: no number overflows; longer ones take the general scanner)
-_WORD_RE = r"[A-NP-Za-np-z][-+]?(?:[0-9]{1,30}(?:\.[0-9]{0,30})?|\.[0-9]{1,30})"
-_COMMENT_BODY = r"[^()\x00-\x08\x0a-\x1f\x7f]*"
-_TAIL_BODY = r"[^\x00-\x08\x0a-\x1f\x7f]*"
-_SIMPLE_LINE = re.compile(
-    rf"(?:[ \t]*(?:{_WORD_RE}|\({_COMMENT_BODY}\)))*[ \t]*(?:;{_TAIL_BODY})?"
-)
-_SIMPLE_UPPER_WORD = re.compile(r"([A-Z])([-+]?[0-9.]+)")
-_SIMPLE_TOKEN = re.compile(
-    rf"([A-Za-z])([-+]?[0-9.]+)|\(({_COMMENT_BODY})\)|;({_TAIL_BODY})"
-)
-# Slow path pieces, matched at the scan position (never on a slice).
-_BLANK = re.compile(r"[ \t]*")
-_NUMBER = re.compile(r"[ \t]*([-+]?)[ \t]*([0-9.][0-9. \t]*)?")
-_VALID_NUMBER = re.compile(r"[-+]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)")
-_PROGRAM_NUMBER = re.compile(r"[Oo]([0-9]{1,9})(?=[ \t]*(?:$|[(;]))")
-_CHECKSUM = re.compile(r"\*[ \t]*([0-9]+)[ \t]*(?:;.*)?")
-_WHITESPACE = str.maketrans("", "", " \t")
 _REFUSED = {
-    "#": "'#' parameters are not supported (subtraj reads plain G-code only)",
-    "[": "'[ ]' expressions are not supported (subtraj reads plain G-code only)",
-    "]": "'[ ]' expressions are not supported (subtraj reads plain G-code only)",
-    "@": "polar coordinates ('@' distance) are not supported",
-    "^": "polar coordinates ('^' angle) are not supported",
+    k.ERR_PARAMETER: "'#' parameters are not supported (subtraj reads plain G-code only)",
+    k.ERR_EXPRESSION: "'[ ]' expressions are not supported (subtraj reads plain G-code only)",
+    k.ERR_POLAR_DISTANCE: "polar coordinates ('@' distance) are not supported",
+    k.ERR_POLAR_ANGLE: "polar coordinates ('^' angle) are not supported",
+}
+# The message of each error code.  {q}: the quoted text; {qs}: from there to the line end,
+# stripped; {qr}: the quoted text, trailing blanks dropped; {line}: the line stripped; {aux}:
+# the kernel's L_ERROR_AUX; {char}, {code}: the character at the error and its code; {letter}.
+_MESSAGES: dict[int, str] = {
+    k.ERR_PERCENT_TEXT: "text after the '%' tape marker: {q}",
+    k.ERR_UNCLOSED_COMMENT: "unclosed comment: {q}",
+    k.ERR_NESTED_COMMENT: "nested comment: {q}",
+    k.ERR_COMMENT_CONTROL: "control character {code:#04x} in a comment (binary data?)",
+    k.ERR_CHECKSUM_FORMAT: "bad checksum (want '*NN' at the end): {q}",
+    k.ERR_CHECKSUM_MISMATCH:
+        "checksum {q} does not match the line (XOR of its characters is {aux})",
+    k.ERR_O_WORD: "O-words (subroutines, loops) are not supported: {qs}",
+    **{code: text + ": {qs}" for code, text in _REFUSED.items()},
+    k.ERR_BAD_NUMBER: "bad number in {qr}",
+    k.ERR_OUT_OF_RANGE: "number out of range in {q}",
+    k.ERR_BAD_CODE: "unknown {letter} code {q}",
+    k.ERR_REPEATED: "{q}: more than one {letter} word on the line",
+    k.ERR_N_NOT_FIRST: "{q}: the N line number must come first",
+    k.ERR_N_NEGATIVE: "{q}: negative line number",
+    k.ERR_BLOCK_DELETE_POSITION: "'/' block delete must be the first character of the line",
+    k.ERR_PERCENT_POSITION: "'%' tape marker must stand alone on its line",
+    k.ERR_CONTROL: "control character {code:#04x} (binary data?)",
+    k.ERR_NON_ASCII: "character {char!r} ({code:#04x}) outside a comment (only ASCII there)",
+    k.ERR_BAD_CHARACTER: "bad character {char!r}",
+    k.ERR_PROGRAM_LINE: "a program number line ('O{aux}') holds nothing else: {line}",
 }
 
 
 class Block:
-    """One tokenized line.
+    """One line's words.
 
     line : 1-based line number; text : the line without its ending.
     g, m : G and M codes as integer tenths (``G59.1`` is 591, ``G1`` 10), in line order.
@@ -66,7 +72,7 @@ class Block:
     active : the line holds an active comment (MSG, DEBUG, PRINT, LOG..., PROBE...).
     block_delete : the line starts with '/'.  percent : the line is a '%' tape marker.
     number : the N word (None without).  program : a bare ``O1001`` program number line.
-    Columns: :meth:`where` (computed on demand).
+    Columns: :meth:`where` (the line lexed again, on demand: errors only).
     """
 
     __slots__ = ("line", "text", "name", "g", "m", "words", "comments", "active",
@@ -85,7 +91,6 @@ class Block:
         self.percent = False
         self.number: int | None = None
         self.program: int | None = None
-        # key ('X', 'G10', 'M3') -> (col, text); None until asked for (fast path)
         self._spans: dict[str, tuple[int, str]] | None = None
 
     @property
@@ -96,7 +101,7 @@ class Block:
     def where(self, key: str) -> tuple[int, str]:
         """(1-based column, text as written) of the word ``key``: 'X', 'G10' (G1), 'M3'."""
         if self._spans is None:
-            self._spans = _scan(self.text, self.name, self.line, Block(0, "", "")).spans()
+            self._spans = _one_line(self.text, self.line).spans(0)
         return self._spans.get(key, (1, self.text.strip()))
 
     def error(self, key: str, message: str) -> InputError:
@@ -112,200 +117,224 @@ class Block:
             raise self.error(letter, f"{letter} needs an integer value")
         return nearest
 
-    def spans(self) -> dict[str, tuple[int, str]]:
-        return self._spans or {}
+
+class Chunk:
+    """Lexed lines ``first_line ..`` (1-based) of ``data``: the kernel's tables.
+
+    data : the bytes; source : the same as text (latin-1: one character a byte, so offsets
+    agree).  lines (L, LINE_COLUMNS), words (W, WORD_COLUMNS), comments (C, COMMENT_COLUMNS) :
+    int64 tables; values (W,) float64 (see :mod:`~subtraj.gcode.lex_kernel`).
+    """
+
+    __slots__ = ("data", "source", "first_line", "lines", "words", "values", "comments",
+                 "_texts", "_rows")
+
+    def __init__(self, data: bytes, source: str, first_line: int, tables: tuple[np.ndarray, ...]
+                 ) -> None:
+        self.data = data
+        self.source = source
+        self.first_line = first_line
+        self.lines, self.words, self.values, self.comments = tables
+        self._texts: list[str] | None = None
+        self._rows: tuple[list[list[int]], list[list[int]], list[float], str] | None = None
+
+    def __len__(self) -> int:
+        return len(self.lines)
+
+    def texts(self) -> list[str]:
+        """(L,) every line's text, without its ending."""
+        if self._texts is None:
+            start, end = int(self.lines[0, k.L_START]), int(self.lines[-1, k.L_END])
+            if len(self.lines) == 1:  # maybe one line holding an LF (tokenize)
+                self._texts = [self.source[start:end]]
+            else:  # consecutive lines: the text between two is the line end, CRs and LF
+                self._texts = self.source[start:end].split("\n")
+                if "\r" in self.source[start:end]:
+                    self._texts = [text.rstrip("\r") for text in self._texts]
+        return self._texts
+
+    def _table_rows(self) -> tuple[list[list[int]], list[list[int]], list[float], str]:
+        """The tables as Python lists (made once, for the lines read as blocks)."""
+        if self._rows is None:
+            letters = bytes(self.words[:, k.W_LETTER].astype(np.uint8)).decode("ascii")
+            self._rows = (self.lines.tolist(), self.words.tolist(), self.values.tolist(),
+                          letters)
+        return self._rows
+
+    def block(self, index: int, name: str) -> Block:
+        """Line ``index`` as a :class:`Block`; raises its InputError if it has one."""
+        error = self.error(index, name)
+        if error is not None:
+            raise error
+        lines, _, values, letters = self._table_rows()
+        row = lines[index]
+        source = self.source
+        block = Block(self.first_line + index, source[row[k.L_START]:row[k.L_END]], name)
+        words = block.words
+        for w in range(row[k.L_FIRST_WORD], row[k.L_FIRST_WORD] + row[k.L_WORDS]):
+            letter = letters[w]
+            if letter == "G":
+                block.g.append(round(values[w] * 10))
+            elif letter == "M":
+                block.m.append(round(values[w] * 10))
+            elif letter == "N":
+                block.number = int(values[w])
+            else:
+                words[letter] = values[w]
+        if row[k.L_COMMENTS]:
+            first = row[k.L_FIRST_COMMENT]
+            block.comments = [source[start:end] for _, start, end
+                              in self.comments[first : first + row[k.L_COMMENTS]].tolist()]
+        flags = row[k.L_FLAGS]
+        block.active = bool(flags & k.LF_ACTIVE)
+        block.block_delete = bool(flags & k.LF_BLOCK_DELETE)
+        block.percent = bool(flags & k.LF_PERCENT)
+        if flags & k.LF_PROGRAM:
+            block.program = row[k.L_PROGRAM]
+        return block
+
+    def spans(self, index: int) -> dict[str, tuple[int, str]]:
+        """{'X' | 'G10' | 'N': (1-based column, text as written)} of line ``index``'s words
+        (a G or M code: its first)."""
+        self.error(index, "")  # converts the slow words
+        lines, words, values, letters = self._table_rows()
+        first, count = lines[index][k.L_FIRST_WORD], lines[index][k.L_WORDS]
+        spans: dict[str, tuple[int, str]] = {}
+        for w in range(first, first + count):
+            letter = letters[w]
+            span = (words[w][k.W_COL], self.source[words[w][k.W_START]:words[w][k.W_END]])
+            if letter in "GM":
+                spans.setdefault(f"{letter}{round(values[w] * 10)}", span)
+            else:
+                spans[letter] = span
+        return spans
+
+    def error(self, index: int, name: str) -> InputError | None:
+        """Line ``index``'s first error (None: none), its slow words converted.
+
+        The kernel leaves to Python the numbers it cannot convert exactly (``WF_SLOW``) and
+        the checks that depend on their value: out of range (``float()`` gives inf), G/M codes
+        that are not multiples of 0.1 and negative line numbers.  Those words come before the
+        kernel's own error on the line (it stops there), so they are reported first."""
+        row = self.lines[index]
+        flags = int(row[k.L_FLAGS])
+        if flags & k.LF_SLOW:
+            first = int(row[k.L_FIRST_WORD])
+            for w in range(first, first + int(row[k.L_WORDS])):
+                start, end, col, letter, slow = (
+                    int(v) for v in self.words[w, [k.W_START, k.W_END, k.W_COL, k.W_LETTER,
+                                                   k.W_FLAGS]])
+                if not slow & k.WF_SLOW:
+                    continue
+                value = float(self._number(start, end))
+                if math.isinf(value):
+                    return self._error(index, name, k.ERR_OUT_OF_RANGE, col, (start, end))
+                if letter in (71, 77):
+                    tenths = value * 10  # inf beyond 1.8e307: an unknown code too
+                    if math.isinf(tenths) or abs(tenths - round(tenths)) > 1e-6:
+                        return self._error(index, name, k.ERR_BAD_CODE, col, (start, end))
+                elif letter == 78 and value < 0:
+                    return self._error(index, name, k.ERR_N_NEGATIVE, col, (start, end))
+                self.values[w] = value
+                if self._rows is not None:
+                    self._rows[2][w] = value
+        if row[k.L_ERROR] == k.ERR_NONE:
+            return None
+        start, end = int(row[k.L_ERROR_START]), int(row[k.L_ERROR_END])
+        if flags & k.LF_ERROR_AT_SLOW and math.isinf(float(self._number(start, end))):
+            # out of range comes before the kernel's word error
+            return self._error(index, name, k.ERR_OUT_OF_RANGE, int(row[k.L_ERROR_COL]),
+                               (start, end))
+        return self._error(index, name, int(row[k.L_ERROR]), int(row[k.L_ERROR_COL]),
+                           (start, end))
+
+    def _number(self, start: int, end: int) -> str:
+        """The number of the word at ``start:end``, blanks dropped (``float()`` reads it)."""
+        return self.source[start + 1:end].replace(" ", "").replace("\t", "")
+
+    def _error(self, index: int, name: str, code: int, col: int, span: tuple[int, int]
+               ) -> InputError:
+        """Error ``code`` of line ``index`` at ``col``, quoting ``span``."""
+        row = self.lines[index]
+        line_start = int(row[k.L_START])
+        text = self.source[line_start:int(row[k.L_END])]
+        a, b = span[0] - line_start, span[1] - line_start
+        quoted = text[a:b]
+        char = text[col - 1] if 0 < col <= len(text) else ""
+        message = _MESSAGES[code].format(
+            q=repr(quoted), qs=repr(text[a:].strip()), qr=repr(quoted.rstrip(" \t")),
+            line=repr(text.strip()), aux=int(row[k.L_ERROR_AUX]), char=char,
+            code=ord(char) if char else 0, letter=text[a:a + 1].upper(),
+        )
+        return InputError(message, file=name, line=self.first_line + index, col=col)
 
 
 def tokenize(text: str, *, name: str = "<input>", line: int = 1) -> Block:
-    """Tokenize one line (no line ending; a trailing CR is allowed).  Raises InputError."""
-    if text.endswith("\r"):
-        text = text[:-1]
-    block = Block(line, text, name)
-    if _SIMPLE_LINE.fullmatch(text) is None:
-        return _scan(text, name, line, block)
-    words = block.words
-    first_word = True
-    if "(" in text or ";" in text:
-        tokens = _SIMPLE_TOKEN.findall(text)
-    else:  # words only: upper-case the line once
-        tokens = _SIMPLE_UPPER_WORD.findall(text.upper())
-    for letter, number, *comment in tokens:
-        if not letter:
-            _note_comment(block, comment[0] or comment[1])
-            continue
-        up = letter.upper()
-        value = float(number)
-        if up == "N" and first_word and value >= 0:
-            block.number = int(value)
-        elif up == "G" or up == "M":
-            code = round(value * 10)
-            if abs(value * 10 - code) > 1e-6:
-                return _scan(text, name, line, Block(line, text, name))
-            (block.g if up == "G" else block.m).append(code)
-        elif up in words or up == "N":
-            # repeated word, misplaced line number: the scanner says where and why
-            return _scan(text, name, line, Block(line, text, name))
-        else:
-            words[up] = value
-        first_word = False
-    return block
+    """Tokenize one line (no line ending; trailing CRs are allowed).  Raises InputError."""
+    return _one_line(text, line).block(0, name)
 
 
-def _error(name: str, line: int, col: int, message: str) -> InputError:
-    return InputError(message, file=name, line=line, col=col)
+def _one_line(text: str, line: int) -> Chunk:
+    """``text`` lexed as one line (an LF in it is a control character) by the plain-Python
+    kernel."""
+    data = _bytes(text)
+    bound = len(data) // 2 + 1  # every word and comment takes two bytes, but one ';'
+    lines, words, values, comments = k.new_tables(1, bound, bound)
+    _, n_words, n_comments, _ = lex(data, 0, len(data), True, lines, words, values, comments)
+    return Chunk(data, text, line, (lines, words[:n_words], values[:n_words],
+                                    comments[:n_comments]))
 
 
-def _scan(text: str, name: str, line: int, block: Block) -> Block:
-    """The general scanner: every construct, every column, every error."""
-    spans: dict[str, tuple[int, str]] = {}
-    block._spans = spans
-    size = len(text)
-    pos = _BLANK.match(text, 0).end()  # type: ignore[union-attr]
-    first_word = True
-    if pos < size and text[pos] == "/":
-        block.block_delete = True
-        pos = _BLANK.match(text, pos + 1).end()  # type: ignore[union-attr]
-    program = _PROGRAM_NUMBER.match(text, pos)
-    if program is not None:  # 'O1001' alone: a program number, as LinuxCNC allows
-        block.program = int(program.group(1))
-        pos = program.end()
-    if pos < size and text[pos] == "%":
-        rest = _BLANK.match(text, pos + 1).end()  # type: ignore[union-attr]
-        if rest < size and text[rest] not in "(;":
-            raise _error(name, line, rest + 1, f"text after the '%' tape marker: {text[rest:]!r}")
-        block.percent = True
-        pos = rest
+def lex_text(lines: list[str], first_line: int) -> Iterator[Chunk]:
+    """Lines of text (without their endings) lexed by the plain-Python kernel: one chunk,
+    but a line holding an LF is lexed alone (the LF is a control character in it)."""
+    if any("\n" in text for text in lines):
+        for index, text in enumerate(lines):
+            yield _one_line(text, first_line + index)
+        return
+    text = "\n".join(lines) + "\n"  # the last line may be empty
+    yield from lex_buffer(_bytes(text), first_line, lines=len(lines), source=text)
+
+
+def _bytes(text: str) -> bytes:
+    try:
+        return text.encode("latin-1")
+    except UnicodeEncodeError:  # not G-code, but say where: 0x80 is refused as non-ASCII
+        return bytes(min(ord(char), 0x80) for char in text)
+
+
+def lex_buffer(data: bytes, first_line: int, kernel: Callable[..., Any] = lex,
+               lines: int = CHUNK_LINES, source: str | None = None) -> Iterator[Chunk]:
+    """The lines of ``data`` (whole lines: the last one ends at its end), ``lines`` at a time.
+
+    kernel : :func:`~subtraj.gcode.lex_kernel.lex` (plain Python, reads ``bytes``) or its
+    compiled form (reads a read-only np.uint8 view, no copy).  source : ``data`` as text
+    (default: decoded as latin-1).  Each chunk has tables of its own, grown for lines with
+    many words or comments."""
+    buf: Any = data if kernel is lex else np.frombuffer(data, dtype=np.uint8)
+    if source is None:
+        source = data.decode("latin-1")
+    pos, size = 0, len(data)
+    words_per_line, comments_per_line = 6, 1
     while pos < size:
-        char = text[pos]
-        if char == " " or char == "\t":
-            pos += 1
+        tables = k.new_tables(lines, lines * words_per_line, lines * comments_per_line)
+        n_lines, n_words, n_comments, after = kernel(buf, pos, size, False, *tables)
+        if n_lines == 0:  # one line with more words or comments than the tables hold
+            words_per_line *= 4
+            comments_per_line *= 4
             continue
-        if char == "(":
-            close = text.find(")", pos + 1)
-            if close < 0:
-                raise _error(name, line, pos + 1, f"unclosed comment: {text[pos:]!r}")
-            nested = text.find("(", pos + 1, close)
-            if nested >= 0:
-                raise _error(name, line, nested + 1,
-                             f"nested comment: {text[pos:close + 1]!r}")
-            body = text[pos + 1:close]
-            _check_comment(body, name, line, pos + 2)
-            _note_comment(block, body)
-            pos = close + 1
-            continue
-        if char == ";":
-            body = text[pos + 1:]
-            _check_comment(body, name, line, pos + 2)
-            _note_comment(block, body)
-            break
-        if char == "*":
-            pos = _checksum(text, pos, name, line)
-            break
-        if ("A" <= char <= "Z") or ("a" <= char <= "z"):
-            pos = _word(text, pos, name, line, block, spans, first_word)
-            first_word = False
-            continue
-        raise _bad_character(text, pos, name, line)
-    if block.program is not None and not block.empty:
-        raise _error(name, line, text.upper().index("O") + 1,
-                     f"a program number line ('O{block.program}') holds nothing else: "
-                     f"{text.strip()!r}")
-    return block
+        table, words, values, comments = tables
+        yield Chunk(data, source, first_line,
+                    (table[:n_lines], words[:n_words], values[:n_words], comments[:n_comments]))
+        first_line += n_lines
+        pos = after
 
 
-def _word(text: str, pos: int, name: str, line: int, block: Block,
-          spans: dict[str, tuple[int, str]], first_word: bool) -> int:
-    """Read the word at ``pos`` into ``block``; returns the position after it."""
-    letter = text[pos].upper()
-    col = pos + 1
-    if letter == "O":
-        raise _error(name, line, col, f"O-words (subroutines, loops) are not supported: "
-                                      f"{text[pos:].strip()!r}")
-    match = _NUMBER.match(text, pos + 1)
-    assert match is not None  # the pattern matches the empty string
-    end = match.end()
-    written = text[pos:end].rstrip(" \t")
-    if end < len(text) and text[end] in _REFUSED and not match.group(2):
-        raise _error(name, line, end + 1, f"{_REFUSED[text[end]]}: {text[pos:].strip()!r}")
-    number = match.group(1) + (match.group(2) or "").translate(_WHITESPACE)
-    if _VALID_NUMBER.fullmatch(number) is None:
-        # show the whole malformed run: 'X1..2', 'X-', 'X'
-        stop = end
-        while stop < len(text) and text[stop] in "0123456789.+-":
-            stop += 1
-        shown = text[pos:stop].rstrip(" \t") or letter
-        raise _error(name, line, col, f"bad number in {shown!r}")
-    value = float(number)
-    if math.isinf(value):
-        raise _error(name, line, col, f"number out of range in {written!r}")
-    if letter == "G" or letter == "M":
-        code = round(value * 10)
-        if abs(value * 10 - code) > 1e-6:
-            raise _error(name, line, col, f"unknown {letter} code {written!r}")
-        key = f"{letter}{code}"
-        spans.setdefault(key, (col, written))
-        (block.g if letter == "G" else block.m).append(code)
-        return end
-    if letter in block.words or (letter == "N" and block.number is not None):
-        raise _error(name, line, col, f"{written!r}: more than one {letter} word on the line")
-    if letter == "N":
-        if not first_word:
-            raise _error(name, line, col, f"{written!r}: the N line number must come first")
-        if value < 0:
-            raise _error(name, line, col, f"{written!r}: negative line number")
-        block.number = int(value)
-        spans["N"] = (col, written)
-        return end
-    block.words[letter] = value
-    spans[letter] = (col, written)
-    return end
+def warm_up() -> None:
+    """Load the compiled lexer's machine code (:func:`subtraj.core.jit.preload`)."""
+    from subtraj.core.jit import compiled
 
-
-def _note_comment(block: Block, body: str) -> None:
-    block.comments.append(body)
-    head = body.lstrip(" \t").upper().replace(" ", "")
-    if head.startswith(ACTIVE_COMMENTS):
-        block.active = True
-
-
-def _check_comment(body: str, name: str, line: int, col: int) -> None:
-    """Comments may hold any printable character, latin-1 included; no control bytes."""
-    for offset, char in enumerate(body):
-        code = ord(char)
-        if (code < 32 and char != "\t") or code == 127:
-            raise _error(name, line, col + offset,
-                         f"control character {code:#04x} in a comment (binary data?)")
-
-
-def _checksum(text: str, pos: int, name: str, line: int) -> int:
-    """``*NN`` at the end: NN must be the XOR of every character before the '*'."""
-    match = _CHECKSUM.fullmatch(text, pos)
-    if match is None:
-        raise _error(name, line, pos + 1, f"bad checksum (want '*NN' at the end): "
-                                          f"{text[pos:]!r}")
-    expected = 0
-    for char in text[:pos]:
-        expected ^= ord(char)
-    if int(match.group(1)) != expected:
-        raise _error(name, line, pos + 1,
-                     f"checksum {text[pos:match.end(1)]!r} does not match the line "
-                     f"(XOR of its characters is {expected})")
-    return len(text)
-
-
-def _bad_character(text: str, pos: int, name: str, line: int) -> InputError:
-    char = text[pos]
-    code = ord(char)
-    col = pos + 1
-    if char in _REFUSED:
-        return _error(name, line, col, f"{_REFUSED[char]}: {text[pos:].strip()!r}")
-    if char == "/":
-        return _error(name, line, col, "'/' block delete must be the first character of the line")
-    if char == "%":
-        return _error(name, line, col, "'%' tape marker must stand alone on its line")
-    if code < 32 or code == 127:
-        return _error(name, line, col, f"control character {code:#04x} (binary data?)")
-    if code > 127:
-        return _error(name, line, col,
-                      f"character {char!r} ({code:#04x}) outside a comment (only ASCII there)")
-    return _error(name, line, col, f"bad character {char!r}")
+    fast = compiled(lex)
+    if fast is not None:
+        data = np.frombuffer(b"G1 X1\n", dtype=np.uint8)  # read-only, as lex_buffer passes it
+        fast(data, 0, len(data), False, *k.new_tables(1, 4, 1))

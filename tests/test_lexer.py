@@ -3,16 +3,9 @@
 from __future__ import annotations
 
 import pytest
-from hypothesis import given, settings
-from hypothesis import strategies as st
 
 from subtraj.core.errors import InputError
-from subtraj.gcode.lexer import Block, _scan, tokenize
-
-
-def _fields(block: Block) -> tuple:
-    return (block.g, block.m, block.words, block.number, block.comments, block.active,
-            block.block_delete, block.percent)
+from subtraj.gcode.lexer import tokenize
 
 
 def test_words_without_spaces_keep_their_columns() -> None:
@@ -134,32 +127,3 @@ def test_refusals_name_line_and_column(text: str, col: int, fragment: str) -> No
     assert (err.value.file, err.value.line, err.value.col) == ("bad.nc", 7, col)
     assert fragment in err.value.message
     assert str(err.value).startswith(f"bad.nc:7:{col}: ")
-
-
-_number = st.one_of(
-    st.integers(-99999, 99999).map(str),
-    st.builds(lambda a, b: f"{a}.{b}", st.integers(-999, 999), st.integers(0, 9999)),
-    st.integers(0, 9999).map(lambda b: f".{b}"),
-    st.integers(0, 999).map(lambda a: f"{a}."),
-)
-_letter = st.sampled_from("GXYZFIJKRSPMNxyzgfn")
-_gap = st.sampled_from(["", " ", "\t", " (c) ", "(MSG, x)", "()"])
-
-
-@settings(max_examples=150, deadline=None)
-@given(st.lists(st.tuples(_letter, _number, _gap), min_size=1, max_size=6),
-       st.sampled_from(["", " ; tail", ";(x"]))
-def test_fast_path_agrees_with_the_general_scanner(words: list[tuple[str, str, str]],
-                                                   tail: str) -> None:
-    text = "".join(f"{letter}{number}{gap}" for letter, number, gap in words) + tail
-    try:
-        fast = tokenize(text)
-    except InputError as error:
-        with pytest.raises(InputError) as slow_error:
-            _scan(text, "<input>", 1, Block(1, text, "<input>"))
-        assert slow_error.value.col == error.col
-        return
-    slow = _scan(text, "<input>", 1, Block(1, text, "<input>"))
-    assert _fields(fast) == _fields(slow)
-    for letter in fast.words:
-        assert fast.where(letter) == slow.where(letter)
