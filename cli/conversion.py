@@ -12,9 +12,9 @@ import contextlib
 import os
 import sys
 import threading
-from collections.abc import Iterable, Iterator
+from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass
-from typing import TextIO
+from typing import IO, TextIO
 
 import click
 
@@ -22,20 +22,20 @@ from subtraj.cli.inputs import Input, open_input
 from subtraj.cli.options import CommandLine
 from subtraj.cli.output import atomic_text_output
 from subtraj.core.errors import SubtrajError, UsageError
+from subtraj.core.jit import preload, use_compiled
 from subtraj.core.job import Job
 from subtraj.core.pipeline import Recorder, Sink, Summary, convert
 from subtraj.core.toolpath import Item
-from subtraj.core.walk.jit import preload, use_compiled
+from subtraj.core.walk import jit as walk_jit
+from subtraj.gcode import lexer
 from subtraj.gcode.csv_writer import CsvWriter
 from subtraj.gcode.gcode_writer import GcodeWriter
 from subtraj.gcode.points import read_points
 from subtraj.gcode.reader import read_gcode
+from subtraj.gcode.source import BYTES_PER_STEP
 
 __all__ = ["Outcome", "convert_input", "output_kind", "summary_line"]
 
-#: Bytes of a typical CAM line (``X12.345 Y-6.789``): a program of B bytes takes about B / 20
-#: servo steps, so a big one loads the compiled walk ahead, in a thread, while it is read.
-BYTES_PER_STEP = 20
 #: Inputs at least this big show a progress bar (by bytes read) when stderr is a terminal.
 PROGRESS_MIN_BYTES = 1 << 20
 #: Codes the generated blocks use; the profile must accept them.
@@ -80,8 +80,8 @@ def convert_input(
         _check_profile(job)
         loader = _preload(source.size) if source.kind == "gcode" else None
         try:
-            with _lines(source, show) as lines, _named(source.name):
-                items = _items(source, lines, job)
+            with _progress(source, show) as advance, _named(source.name):
+                items = _items(source, job, advance)
                 if output is None:
                     assert recorder is not None
                     summary = convert(items, job, recorder)
@@ -113,10 +113,13 @@ def _check_profile(job: Job) -> None:
                              "which the converted program needs")
 
 
-def _items(source: Input, lines: Iterable[str], job: Job) -> Iterable[Item]:
+def _items(source: Input, job: Job, advance: Callable[[int], None] | None) -> Iterable[Item]:
+    """The input's items (``advance``: called with the bytes read, for a progress bar)."""
     if source.kind == "points":
+        lines = source.stream if advance is None else _counted(source.stream, advance)
         return read_points(lines, name=source.name, closed=job.curve.closed)
-    return read_gcode(lines, name=source.name)
+    binary = source.binary if advance is None else _Counted(source.binary, advance)
+    return read_gcode(binary, name=source.name, size=source.size)
 
 
 def _write(items: Iterable[Item], job: Job, source: Input, out: TextIO, kind: str,
@@ -134,20 +137,47 @@ def _write(items: Iterable[Item], job: Job, source: Input, out: TextIO, kind: st
 
 
 def _preload(size_bytes: int) -> threading.Thread | None:
-    """A big input walks compiled: load the kernel in a thread while the first runs are read
-    and fitted (numba's import and cache load overlap with them)."""
+    """A big input runs compiled: load the kernels in a thread, in the order they are needed
+    (the lexer, the walk), while the input is opened and its first runs are read and fitted
+    (numba's import and cache load overlap with them)."""
     if not use_compiled(size_bytes // BYTES_PER_STEP) or os.environ.get("SUBTRAJ_JIT") == "0":
         return None
-    loader = threading.Thread(target=preload, name="subtraj-kernel-loader", daemon=True)
+    loader = threading.Thread(target=preload, args=(lexer.warm_up, walk_jit.warm_up),
+                              name="subtraj-kernel-loader", daemon=True)
     loader.start()
     return loader
 
 
+class _Counted:
+    """A byte stream that tells ``advance`` how many bytes each read gave."""
+
+    def __init__(self, stream: IO[bytes], advance: Callable[[int], None]) -> None:
+        self.stream = stream
+        self.advance = advance
+
+    def read(self, size: int = -1) -> bytes:
+        data = self.stream.read(size)
+        self.advance(len(data))
+        return data
+
+
+def _counted(lines: Iterable[str], advance: Callable[[int], None]) -> Iterator[str]:
+    """``lines``, telling ``advance`` the characters (bytes) read every 4096 lines."""
+    done = 0
+    for number, text in enumerate(lines):
+        done += len(text)
+        if number % 4096 == 4095:
+            advance(done)
+            done = 0
+        yield text
+
+
 @contextlib.contextmanager
-def _lines(source: Input, show: bool) -> Iterator[Iterable[str]]:
-    """The input's lines, advancing a transient progress bar on a terminal for big inputs."""
+def _progress(source: Input, show: bool) -> Iterator[Callable[[int], None] | None]:
+    """A transient progress bar by bytes read, on a terminal for big inputs: a function that
+    advances it by so many bytes (None: no bar)."""
     if not (show and sys.stderr.isatty() and source.size >= PROGRESS_MIN_BYTES):
-        yield source.stream
+        yield None
         return
     from rich.console import Console  # only for a terminal: rich costs 50 ms to import
     from rich.progress import BarColumn, DownloadColumn, Progress, TextColumn, TimeElapsedColumn
@@ -158,16 +188,7 @@ def _lines(source: Input, show: bool) -> Iterator[Iterable[str]]:
     )
     with bar:
         task = bar.add_task("reading", total=source.size)
-
-        def counted(lines: Iterable[str]) -> Iterator[str]:
-            done = 0
-            for number, text in enumerate(lines):
-                done += len(text)
-                if number % 4096 == 0:
-                    bar.update(task, completed=done)
-                yield text
-
-        yield counted(source.stream)
+        yield lambda count: bar.advance(task, count)
 
 
 def summary_line(outcome: Outcome) -> str:

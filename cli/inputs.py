@@ -24,14 +24,16 @@ _BUFFER_BYTES = 1 << 16
 
 @dataclass
 class Input:
-    """An opened input: its name, kind, size in bytes (0 = unknown), line ending, and a text
-    stream of its lines (latin-1, so every byte round-trips; line endings kept)."""
+    """An opened input: its name, kind, size in bytes (0 = unknown), line ending, a text
+    stream of its lines (latin-1, so every byte round-trips; line endings kept), and the same
+    input as a byte stream (``binary``: the G-code reader reads it a buffer at a time)."""
 
     name: str
     kind: Source
     size: int
     newline: str
     stream: IO[str]
+    binary: IO[bytes]
 
 
 def kind_by_name(path: str, kind: str | None) -> Source | None:
@@ -98,6 +100,7 @@ def open_input(path: str, kind: str | None = None) -> Iterator[Input]:
         newline = "\r\n" if end > 0 and text[end - 1] == "\r" else "\n"
         stream = io.TextIOWrapper(raw, encoding="latin-1", newline="")
         try:
-            yield Input(name=name, kind=decided, size=size, newline=newline, stream=stream)
+            yield Input(name=name, kind=decided, size=size, newline=newline, stream=stream,
+                        binary=raw)
         finally:
             stream.detach()

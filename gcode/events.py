@@ -93,7 +93,7 @@ class Verbatim:
 
 @dataclass(frozen=True)
 class FeedLines:
-    """Consecutive plain ``G1`` lines (``interpret(..., batches=True)``), one array for all.
+    """Consecutive plain ``G1`` lines (the batched interpreter), one array for all.
 
     Stands for exactly the :class:`Feed` events of lines ``first_line .. first_line + K - 1``
     (see :meth:`events`): line i goes from ``ends_mm[i - 1]`` (``start_mm`` for i = 0) to

@@ -39,7 +39,6 @@ from subtraj.gcode.codes import (
     word_name,
 )
 from subtraj.gcode.events import Event, Feed, Modal, Plane, Vec3, Verbatim, vec
-from subtraj.gcode.fastpath import FAST_MOVE, fast_move
 from subtraj.gcode.lexer import Block, tokenize
 from subtraj.gcode.numbers import fixed
 
@@ -133,18 +132,14 @@ class Machine:
 
     # ------------------------------------------------------------------ a line
     def line(self, raw: str, number: int) -> Event:
-        """The event of one input line."""
-        text = raw.rstrip("\r\n")  # LF, CRLF (and CR-only files split by the caller)
+        """The event of one input line, read by the general path (tokenize and step)."""
+        text = raw.rstrip("\r\n")  # LF, CRLF, CR CR LF
         if self.ended:
             return self.after_end(text, number)
-        match = FAST_MOVE.fullmatch(text)
-        if match is not None:
-            event = fast_move(self, match.groups(), number, text)
-            if event is not None:
-                return event
         return self.step(tokenize(text, name=self.name, line=number))
 
     def step(self, block: Block) -> Event:
+        """The event of one line's block (the general path: every code, every check)."""
         if block.empty:
             if block.percent:
                 if not self.seen_text:

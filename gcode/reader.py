@@ -21,7 +21,8 @@ from subtraj.core.errors import InputError
 from subtraj.core.toolpath import Arcs, Item, Run, Verbatim, frozen
 from subtraj.gcode.events import BatchedEvent, Feed, FeedLines, Modal
 from subtraj.gcode.events import Verbatim as VerbatimEvent
-from subtraj.gcode.interpreter import interpret_batched
+from subtraj.gcode.interpreter import interpret_chunks
+from subtraj.gcode.source import ByteStream, lexed_chunks
 
 __all__ = ["read_gcode", "runs_of", "PLANE_AXES", "PART_MOVES"]
 
@@ -209,6 +210,8 @@ def runs_of(events: Iterable[BatchedEvent], *, name: str = "<input>") -> Iterato
     yield from reader.flush()
 
 
-def read_gcode(lines: Iterable[str], *, name: str = "<input>") -> Iterator[Item]:
-    """The items of a G-code program read line by line (line endings are stripped)."""
-    return runs_of(interpret_batched(lines, name=name), name=name)
+def read_gcode(stream: ByteStream, *, name: str = "<input>", size: int = 0) -> Iterator[Item]:
+    """The items of a G-code program read from a byte stream a buffer at a time (``size``:
+    its bytes, 0 = unknown: see :mod:`subtraj.gcode.source` for the line ends and the
+    lexer kernel)."""
+    return runs_of(interpret_chunks(lexed_chunks(stream, size=size), name=name), name=name)

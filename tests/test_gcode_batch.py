@@ -79,7 +79,6 @@ def test_samples_same_events_and_runs(path: Path, monkeypatch: pytest.MonkeyPatc
     assert _runs(interpret_batched(lines, name="b.nc")) == _runs(interpret(lines, name="b.nc"))
     monkeypatch.setattr(fastpath, "BATCH_LINES", 7)  # batches cut at chunk ends too
     monkeypatch.setattr(fastpath, "BATCH_MIN_LINES", 1)
-    monkeypatch.setattr(fastpath, "BATCH_PAUSE_CHUNKS", 2)  # and paused after poor chunks
     _assert_same_events(lines)
     assert _runs(interpret_batched(lines, name="b.nc")) == _runs(interpret(lines, name="b.nc"))
 
