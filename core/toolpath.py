@@ -32,10 +32,15 @@ def frozen(array: NDArray[_T]) -> NDArray[_T]:
 
 @dataclass(frozen=True)
 class Verbatim:
-    """A block written back verbatim: its original text (no line ending) and input line."""
+    """A block written back verbatim: its original text (no line ending) and input line.
+
+    codes : its G codes, then its M codes, as names ('G0', 'G59.1', 'M3'), for the profile
+    check; None where the reader did not read them (the check then reads the text).
+    """
 
     text: str
     line: int = 0
+    codes: tuple[str, ...] | None = None
 
 
 @dataclass(frozen=True)

@@ -81,6 +81,8 @@ class Verbatim:
     position_mm : (3,) tool position after the line (NaN where unknown).
     motion : the line moves the tool (rapid, or a feed move mixed with other words).
     breaks_run : always True today: any verbatim line ends a run.
+    codes : the line's G codes, then its M codes, as names ('G1', 'G59.1', 'M3'), for the
+    profile check; None where the line was not read (after the program end).
     """
 
     line: int
@@ -89,6 +91,7 @@ class Verbatim:
     modal: Modal
     motion: bool = False
     breaks_run: bool = True
+    codes: tuple[str, ...] | None = None
 
 
 @dataclass(frozen=True)

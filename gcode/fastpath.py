@@ -160,7 +160,8 @@ def fast_move(machine: Machine, row: list[float], line: int, text: str) -> Event
         # an unknown axis that the line does not name stays unknown and is not touched
         if known or ((x != x or sx == sx) and (y != y or sy == sy) and (z != z or sz == sz)):
             return _line_feed(line, text, start, end, machine.modal)
-        return Verbatim(line, text, end, machine.modal, True)
+        codes = ("G1",) if g == g else ()
+        return Verbatim(line, text, end, machine.modal, True, codes=codes)
     if not known:
         return None
     try:

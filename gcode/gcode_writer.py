@@ -146,7 +146,7 @@ class GcodeWriter:
     def verbatim(self, block: Verbatim) -> None:
         """A line exactly as it came (a leading ``%`` goes before the header)."""
         text = block.text[:-1] if block.text.endswith("\r") else block.text
-        check_line(self.profile, text, file=self.name, line=block.line)
+        check_line(self.profile, text, file=self.name, line=block.line, codes=block.codes)
         if not self._header_done and text.strip() == "%":
             self._line(text)
             self._header()

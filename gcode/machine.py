@@ -20,6 +20,7 @@ from collections.abc import Callable
 from typing import Literal
 
 from subtraj.core.errors import InputError
+from subtraj.core.job import code_name
 from subtraj.gcode.arc_centres import ArcProblem, arc_ijk, arc_r
 from subtraj.gcode.codes import (
     ALL_AXES,
@@ -120,7 +121,10 @@ class Machine:
                                feed_mm_min=self.feed_mm_min, path_mode=self.path_mode)
 
     def _verbatim(self, block: Block, motion: bool) -> Verbatim:
-        return Verbatim(block.line, block.text, self.position(), self.modal, motion)
+        codes = tuple(code_name("G", code) for code in block.g) + tuple(
+            code_name("M", code) for code in block.m)
+        return Verbatim(block.line, block.text, self.position(), self.modal, motion,
+                        codes=codes)
 
     def after_end(self, text: str, line: int) -> Verbatim:
         """Lines after M2/M30 or the closing '%': not executed, written back as they are."""

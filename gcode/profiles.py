@@ -56,8 +56,12 @@ PROFILE_KEYS: dict[str, str] = {
 }
 
 
-def check_line(profile: Profile, text: str, *, file: str, line: int) -> None:
-    """Raise InputError if a verbatim line breaks the profile (length or a refused code)."""
+def check_line(profile: Profile, text: str, *, file: str, line: int,
+               codes: tuple[str, ...] | None = None) -> None:
+    """Raise InputError if a verbatim line breaks the profile (length or a refused code).
+
+    codes : the line's G codes, then its M codes ('G0', 'M3'), where the reader knows them
+    (:class:`~subtraj.core.toolpath.Verbatim`); None: the line is tokenized for them."""
     stripped = text.strip()
     if profile.max_line_length is not None and len(stripped) > profile.max_line_length:
         raise InputError(
@@ -67,16 +71,16 @@ def check_line(profile: Profile, text: str, *, file: str, line: int) -> None:
         )
     if profile.codes is None and not profile.refuse:
         return
-    block = tokenize(text, name=file, line=line)
-    for letter, codes in (("G", block.g), ("M", block.m)):
-        for tenths in codes:
-            name = code_name(letter, tenths)
-            if not profile.accepts(name):
-                col, written = block.where(f"{letter}{tenths}")
-                raise InputError(
-                    f"{written!r}: profile {profile.name!r} does not accept {name}",
-                    file=file, line=line, col=col,
-                )
+    if codes is None:
+        block = tokenize(text, name=file, line=line)
+        codes = tuple(code_name("G", tenths) for tenths in block.g) + tuple(
+            code_name("M", tenths) for tenths in block.m)
+    for name in codes:
+        if not profile.accepts(name):
+            tenths = round(float(name[1:]) * 10)
+            col, written = tokenize(text, name=file, line=line).where(f"{name[0]}{tenths}")
+            raise InputError(f"{written!r}: profile {profile.name!r} does not accept {name}",
+                             file=file, line=line, col=col)
 
 
 def builtin_profiles() -> list[str]:

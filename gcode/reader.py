@@ -206,7 +206,7 @@ def runs_of(events: Iterable[BatchedEvent], *, name: str = "<input>") -> Iterato
                 yield from done
         elif isinstance(event, VerbatimEvent):
             yield from reader.flush()
-            yield Verbatim(text=event.text, line=event.line)
+            yield Verbatim(text=event.text, line=event.line, codes=event.codes)
     yield from reader.flush()
 
 
