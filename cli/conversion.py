@@ -27,7 +27,7 @@ from subtraj.core.job import Job
 from subtraj.core.pipeline import Recorder, Sink, Summary, convert
 from subtraj.core.toolpath import Item
 from subtraj.core.walk import jit as walk_jit
-from subtraj.gcode import lexer
+from subtraj.gcode import formatting, lexer
 from subtraj.gcode.csv_writer import CsvWriter
 from subtraj.gcode.gcode_writer import GcodeWriter
 from subtraj.gcode.points import read_points
@@ -138,11 +138,12 @@ def _write(items: Iterable[Item], job: Job, source: Input, out: TextIO, kind: st
 
 def _preload(size_bytes: int) -> threading.Thread | None:
     """A big input runs compiled: load the kernels in a thread, in the order they are needed
-    (the lexer, the walk), while the input is opened and its first runs are read and fitted
-    (numba's import and cache load overlap with them)."""
+    (the lexer, the walk, the formatter), while the first runs are read and fitted (numba's
+    import and cache load overlap with them)."""
     if not use_compiled(size_bytes // BYTES_PER_STEP) or os.environ.get("SUBTRAJ_JIT") == "0":
         return None
-    loader = threading.Thread(target=preload, args=(lexer.warm_up, walk_jit.warm_up),
+    loader = threading.Thread(target=preload,
+                              args=(lexer.warm_up, walk_jit.warm_up, formatting.warm_up),
                               name="subtraj-kernel-loader", daemon=True)
     loader.start()
     return loader

@@ -13,7 +13,7 @@ import numpy as np
 
 from subtraj.core.stream import Piece
 from subtraj.core.toolpath import FloatArray, Run, Verbatim
-from subtraj.gcode.numbers import fixed
+from subtraj.gcode.formatting import FIXED, PLAIN, Layout, format_table
 
 __all__ = ["CsvWriter", "CSV_COLUMNS"]
 
@@ -53,16 +53,16 @@ class CsvWriter:
         delta[1:] = np.diff(xyz, axis=0)
         if start == 0 and self._last is not None:
             delta[0] = xyz[0] - self._last
-        decimals = piece.decimals
-        write = self.out.write
-        for index in range(start, len(xyz)):
-            cells = [f"{self._tick * self.period_s:.{self.time_decimals}f}"]
-            cells += [fixed(v, decimals) for v in xyz[index].tolist()]
-            cells += [fixed(v, decimals) for v in delta[index].tolist()]
-            cells.append(f"{feeds[index]:.3f}")
-            write(",".join(cells))
-            write("\n")
-            self._tick += 1
+        rows = len(xyz) - start
+        table = np.empty((rows, 8))
+        table[:, 0] = np.arange(self._tick, self._tick + rows, dtype=np.float64) * self.period_s
+        table[:, 1:4] = xyz[start:]
+        table[:, 4:7] = delta[start:]
+        table[:, 7] = feeds[start:]
+        layout = Layout("", ("", *[","] * 7), (self.time_decimals, *[piece.decimals] * 6, 3),
+                        (PLAIN, *[FIXED] * 6, PLAIN), "\n")
+        self.out.write(format_table(table, layout))
+        self._tick += rows
         self._last = xyz[-1]
 
     def close(self) -> None:

@@ -20,15 +20,14 @@ import numpy as np
 
 from subtraj.core.job import Job
 from subtraj.core.stream import Piece
-from subtraj.core.toolpath import FloatArray, Run, Verbatim
+from subtraj.core.toolpath import FloatArray, IntArray, Run, Verbatim
+from subtraj.gcode.formatting import ROUNDED, Layout, format_table
 from subtraj.gcode.numbers import feed_text, fixed
 from subtraj.gcode.profiles import check_line
 
 __all__ = ["GcodeWriter", "header_lines", "header_parameters", "format_moves", "path_mode_line"]
 
 _AXES = "XYZ"
-#: Rows formatted per ``%`` operation in :func:`format_moves`.
-_FORMAT_CHUNK = 8192
 
 
 def header_parameters(job: Job, source_name: str) -> list[tuple[str, str]]:
@@ -85,22 +84,18 @@ def header_lines(version: str, parameters: Iterable[tuple[str, str]]) -> list[st
 
 
 def format_moves(
-    points: FloatArray, axes: Sequence[int], decimals: int, newline: str = "\n"
+    points: FloatArray, axes: Sequence[int], decimals: int, newline: str = "\n",
+    feeds: Sequence[str] = (), feed_of_row: IntArray | None = None,
 ) -> str:
-    """``G1 X.. Y..`` blocks, one per row of ``points`` (K, >= max(axes) + 1), output units.
-
-    Values are rounded once with numpy, a negative zero becomes zero, and the whole chunk is
-    formatted by one ``%`` operation (the hot loop of a conversion).
-    """
-    if len(points) == 0:
-        return ""
-    values = np.round(points[:, list(axes)], decimals) + 0.0
-    row = "G1" + "".join(f" {_AXES[a]}%.{decimals}f" for a in axes) + newline
-    parts = []
-    for lo in range(0, len(values), _FORMAT_CHUNK):
-        chunk = values[lo : lo + _FORMAT_CHUNK]
-        parts.append((row * len(chunk)) % tuple(chunk.ravel().tolist()))
-    return "".join(parts)
+    """``G1 X.. Y..`` blocks, one per row of ``points`` (K, >= max(axes) + 1), output units:
+    the numbers rounded as ``np.round`` does, no ``-0`` (the hot loop of a conversion, by the
+    formatting kernel: :mod:`subtraj.gcode.formatting`).  feeds : F values as written
+    ('600.0'); feed_of_row : (K,) int64, the F word that ends each block (index into
+    ``feeds``), -1 (or None): none."""
+    layout = Layout("G1", tuple(f" {_AXES[a]}" for a in axes), (decimals,) * len(axes),
+                    (ROUNDED,) * len(axes), newline)
+    return format_table(points[:, list(axes)], layout, [f" F{feed}" for feed in feeds],
+                        feed_of_row)
 
 
 class GcodeWriter:
@@ -196,23 +191,17 @@ class GcodeWriter:
             points = points[-1:]
         feeds = np.asarray(piece.feed_mm_min[-len(points):]) * scale
         digits = self.profile.max_digits
-        words = [feed_text(f, digits) for f in np.unique(feeds).tolist()]
-        write, newline = self.out.write, self.newline
-        if len(words) == 1 and words[0] == self._feed:
-            write(format_moves(points, axes, decimals, newline))
-        elif len(words) == 1:
-            write(f"{format_moves(points[:1], axes, decimals, '')} F{words[0]}{newline}")
-            write(format_moves(points[1:], axes, decimals, newline))
-            self._feed = words[0]
-        else:  # a feed-limited piece: F wherever the written feed changes
-            rows = format_moves(points, axes, decimals, "\n").splitlines()
-            for row, feed in zip(rows, feeds.tolist(), strict=True):
-                text = feed_text(feed, digits)
-                if text != self._feed:
-                    write(f"{row} F{text}{newline}")
-                    self._feed = text
-                else:
-                    write(f"{row}{newline}")
+        distinct, which = np.unique(feeds, return_inverse=True)
+        words = [feed_text(f, digits) for f in distinct.tolist()]
+        # F where the written feed changes (feeds that write the same word are one)
+        first = {word: index for index, word in reversed(list(enumerate(words)))}
+        word_of_row = np.array([first[word] for word in words])[which.ravel()]
+        change = np.ones(len(points), dtype=bool)
+        change[0] = words[word_of_row[0]] != self._feed
+        change[1:] = word_of_row[1:] != word_of_row[:-1]
+        self.out.write(format_moves(points, axes, decimals, self.newline, words,
+                                    np.where(change, word_of_row, -1)))
+        self._feed = words[word_of_row[-1]]
         self.blocks += len(points)
         self._at = piece.points_mm[-1] * scale
 

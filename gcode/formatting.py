@@ -1,0 +1,266 @@
+"""Fixed-decimal text of number tables: the writers' G1 blocks and CSV rows, never ``%g``.
+
+A :class:`Layout` says what a row is: a prefix, one label and number per column, an optional
+tail (an F word, chosen per row) and the row end.  Each column's numbers are written with a
+fixed count of decimals in one of three modes:
+
+``ROUNDED`` (G1 blocks) — ``'%.{d}f' % (np.round(v, d) + 0.0)``: ``np.round`` computes
+    ``rint(v * 10.0**d) / 10.0**d``; the kernel writes the integer ``n = rint(v * 10.0**d)``
+    (the same product, ties to even) with the point put in.  That is the same text while
+    ``|n| < 2**52``: r = fl(n / 10**d) is within half an ulp of n / 10**d, less than half a
+    unit of the last digit, so ``%.{d}f`` of r is n / 10**d again.  ``+ 0.0``: no ``-0``.
+``FIXED`` (:func:`~subtraj.gcode.numbers.fixed`, CSV coordinates) — ``'%.{d}f' % v`` (v's
+    exact binary value rounded, ties to even), no ``-`` on a zero.  ``rint(fl(v * 10**d))``
+    is wrong where the product's rounding lands on a half (``0.615 * 100`` is 61.5 though
+    ``'%.2f' % 0.615`` is ``0.61``), so there the kernel takes the product's exact error
+    (Dekker's two-product) into account: exact for ``|v * 10**d| < 2**52``.
+``PLAIN`` (CSV time and feed) — ``'%.{d}f' % v``, the sign of a negative zero kept.
+
+:func:`format_rows` is the kernel: plain Python that numba compiles unchanged, writing bytes
+into a buffer with integer arithmetic.  :func:`format_table` runs it compiled for big outputs
+(the one rule, :func:`subtraj.core.jit.use_compiled`, a row a step); small outputs are
+written by Python's own ``%`` over the same layout, which the kernel reproduces byte for byte
+(the plain-Python kernel is about 17 times slower than ``%``: 9 us a G1 row).  Rows the kernel
+refuses (``|v| * 10**d >= 4.5e15``, inf, NaN) are written by ``%`` too.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from subtraj.core.jit import compiled, use_compiled
+
+__all__ = ["Layout", "format_table", "format_rows", "warm_up", "ROUNDED", "FIXED", "PLAIN"]
+
+ROUNDED = 0  #: G1 blocks: np.round(v, d) + 0.0, then %.{d}f
+FIXED = 1  #: numbers.fixed: %.{d}f of v, no '-' on a zero
+PLAIN = 2  #: %.{d}f of v, '-' kept on -0.0 and on negatives that round to zero
+
+STATUS_DONE = 0  #: every row asked for is written
+STATUS_FULL = 1  #: the buffer is full: rows up to the returned row are written
+STATUS_RANGE = 2  #: the returned row holds a value the kernel does not write (not written)
+
+#: |v| * 10**d must stay below this (< 2**52: every integer up to it is an exact double).
+LIMIT = 4.5e15
+_SPLIT = 134217729.0  # 2**27 + 1, Dekker's splitting constant for doubles
+_DIGITS = 16  # digits of an integer below LIMIT
+_BUFFER_BYTES = 1 << 20
+_PERCENT_ROWS = 4096  # rows per % operation
+
+
+@dataclass(frozen=True)
+class Layout:
+    """What one row is: ``prefix``, then per column ``labels[c]`` and its number (``modes[c]``
+    with ``decimals[c]`` digits after the point, 0..22), then the row's tail, then ``end``."""
+
+    prefix: str
+    labels: tuple[str, ...]
+    decimals: tuple[int, ...]
+    modes: tuple[int, ...]
+    end: str
+
+
+def format_rows(
+    values: np.ndarray,
+    decimals: np.ndarray,
+    modes: np.ndarray,
+    text: Any,
+    text_ends: np.ndarray,
+    tails: Any,
+    tail_ends: np.ndarray,
+    tail_of_row: np.ndarray,
+    out: Any,
+    row0: int,
+    row1: int,
+) -> tuple[int, int, int]:
+    """Write rows ``row0 .. row1 - 1`` of a number table into ``out`` from byte 0.
+
+    values : (R, C) float64.  decimals, modes : (C,) int64 per column.
+    text : (T,) uint8 (``bytes`` for plain Python): the labels back to back; text_ends :
+        (C + 2,) int64, the ends of the prefix, of each column's label and of the row end.
+    tails : (U,) uint8 (or ``bytes``): the tails back to back, tail t ending at
+        ``tail_ends[t]`` ((N,) int64; tail 0 starts at 0); tail_of_row : (R,) int64, the tail
+        of each row, -1 for none.
+    out : (B,) uint8 buffer (``bytearray`` for plain Python).
+    Returns (row, n_bytes, status): the first row not written, the bytes written (whole rows)
+    and ``STATUS_DONE``, ``STATUS_FULL`` (flush and call again) or ``STATUS_RANGE`` (``row``
+    holds a value the kernel does not write).
+    """
+    n_cells = len(decimals)
+    capacity = len(out)
+    pow10 = np.empty(23)
+    tens = np.empty(17, dtype=np.int64)
+    p = 1.0
+    for k in range(23):  # exact: every power up to 1e22 is a double
+        pow10[k] = p
+        if k < 17:
+            tens[k] = 10**k
+        p *= 10.0
+    longest = 0
+    for t in range(len(tail_ends)):
+        longest = max(longest, tail_ends[t] - (tail_ends[t - 1] if t > 0 else 0))
+    bound = text_ends[n_cells + 1] + longest
+    for c in range(n_cells):
+        bound += 2 + max(_DIGITS, decimals[c] + 1)
+    pos = 0
+    row = row0
+    while row < row1:
+        if pos + bound > capacity:
+            return row, pos, STATUS_FULL
+        start = pos
+        for k in range(text_ends[0]):
+            out[pos] = text[k]
+            pos += 1
+        for c in range(n_cells):
+            for k in range(text_ends[c], text_ends[c + 1]):
+                out[pos] = text[k]
+                pos += 1
+            v = float(values[row, c])
+            d = decimals[c]
+            scale = float(pow10[d])
+            x = v * scale
+            if not abs(x) < LIMIT:
+                return row, start, STATUS_RANGE
+            n = int(np.rint(x))  # ties to even, as np.round
+            mode = modes[c]
+            if mode != ROUNDED:
+                half = x - n
+                if half == 0.5 or half == -0.5:
+                    # x is at a half: the exact v * scale = x + y decides (Dekker)
+                    cv = _SPLIT * v
+                    vh = cv - (cv - v)
+                    vl = v - vh
+                    cs = _SPLIT * scale
+                    sh = cs - (cs - scale)
+                    sl = scale - sh
+                    y = ((vh * sh - x) + vh * sl + vl * sh) + vl * sl
+                    if half == 0.5 and y > 0.0:
+                        n += 1
+                    elif half == -0.5 and y < 0.0:
+                        n -= 1
+            negative = n < 0
+            if mode == PLAIN:
+                negative = v < 0.0 or (v == 0.0 and math.copysign(1.0, v) < 0.0)
+            if n < 0:
+                n = -n
+            if negative:
+                out[pos] = 45
+                pos += 1
+            width = 1  # digits of n, at least d + 1, and the point
+            while width < _DIGITS and n >= tens[width]:
+                width += 1
+            if width < d + 1:
+                width = d + 1
+            if d > 0:
+                width += 1
+            k = pos + width - 1
+            for _ in range(d):
+                out[k] = 48 + n % 10
+                n //= 10
+                k -= 1
+            if d > 0:
+                out[k] = 46
+                k -= 1
+            while k >= pos:
+                out[k] = 48 + n % 10
+                n //= 10
+                k -= 1
+            pos += width
+        tail = tail_of_row[row]
+        if tail >= 0:
+            for k in range(tail_ends[tail - 1] if tail > 0 else 0, tail_ends[tail]):
+                out[pos] = tails[k]
+                pos += 1
+        for k in range(text_ends[n_cells], text_ends[n_cells + 1]):
+            out[pos] = text[k]
+            pos += 1
+        row += 1
+    return row, pos, STATUS_DONE
+
+
+def format_table(values: np.ndarray, layout: Layout, tails: Sequence[str] = (),
+                 tail_of_row: np.ndarray | None = None) -> str:
+    """The rows of ``values`` ((R, C) float64, one column per label) as ``layout`` says.
+
+    tails : texts a row may end with (before ``layout.end``; ASCII); tail_of_row : (R,)
+    int64 index into ``tails`` per row, -1 (or None for all rows): no tail."""
+    rows = len(values)
+    tail_index = (np.full(rows, -1, dtype=np.int64) if tail_of_row is None
+                  else np.ascontiguousarray(tail_of_row, dtype=np.int64))
+    kernel = compiled(format_rows) if use_compiled(rows) else None
+    if kernel is None or rows == 0:
+        return _percent(values, layout, tails, tail_index)
+    text = "".join([layout.prefix, *layout.labels, layout.end]).encode("ascii")
+    text_ends = np.cumsum([len(part) for part in (layout.prefix, *layout.labels, layout.end)])
+    tail_text = "".join(tails).encode("ascii")
+    tail_ends = np.cumsum([len(tail) for tail in tails], dtype=np.int64)
+    args = (np.ascontiguousarray(values, dtype=np.float64),
+            np.array(layout.decimals, dtype=np.int64), np.array(layout.modes, dtype=np.int64),
+            np.frombuffer(text, dtype=np.uint8), text_ends.astype(np.int64),
+            np.frombuffer(tail_text, dtype=np.uint8), tail_ends, tail_index)
+    row_bytes = (len(text) + max((len(tail) for tail in tails), default=0)
+                 + sum(2 + max(_DIGITS, places + 1) for places in layout.decimals))
+    out = np.empty(min(_BUFFER_BYTES, rows * row_bytes) + row_bytes, dtype=np.uint8)
+    parts = []
+    row = 0
+    while row < rows:
+        row, size, status = kernel(*args, out, row, rows)
+        parts.append(out[:size].tobytes().decode("ascii"))
+        if status == STATUS_RANGE:
+            parts.append(_percent(values[row : row + 1], layout, tails, tail_index[row:]))
+            row += 1
+    return "".join(parts)
+
+
+def _percent(values: np.ndarray, layout: Layout, tails: Sequence[str],
+             tail_of_row: np.ndarray) -> str:
+    """:func:`format_table` by Python's ``%`` (what the kernel reproduces)."""
+    columns = []
+    for c, (places, mode) in enumerate(zip(layout.decimals, layout.modes, strict=True)):
+        column = values[:, c]
+        if mode == ROUNDED:
+            column = np.round(column, places) + 0.0
+        elif mode == FIXED:
+            column = _no_negative_zero(column, places)
+        columns.append(column)
+    row = layout.prefix + "".join(f"{label}%.{places}f" for label, places
+                                  in zip(layout.labels, layout.decimals, strict=True))
+    if len(tails) and (tail_of_row >= 0).any():  # one more cell per row: its tail, or ''
+        row += "%s"
+        columns.append(np.array(["", *tails], dtype=object)[tail_of_row + 1])
+    row += layout.end
+    parts = []
+    for lo in range(0, len(values), _PERCENT_ROWS):
+        table = np.empty((min(_PERCENT_ROWS, len(values) - lo), len(columns)),
+                         dtype=object if len(columns) > len(layout.labels) else np.float64)
+        for c, column in enumerate(columns):
+            table[:, c] = column[lo : lo + len(table)]
+        parts.append((row * len(table)) % tuple(table.ravel().tolist()))
+    return "".join(parts)
+
+
+def _no_negative_zero(column: np.ndarray, places: int) -> np.ndarray:
+    """``column`` with +0.0 where ``%.{places}f`` would write ``-0.00..``."""
+    small = (np.signbit(column)) & (np.abs(column) < 10.0 ** -places)
+    if not small.any():
+        return column
+    column = column.copy()
+    for index in np.flatnonzero(small).tolist():
+        if not f"{column[index]:.{places}f}".strip("-0."):
+            column[index] = 0.0
+    return column
+
+
+def warm_up() -> None:
+    """Load the compiled formatter's machine code (:func:`subtraj.core.jit.preload`)."""
+    fast = compiled(format_rows)
+    if fast is not None:
+        text = np.frombuffer(b"G1 X\n", dtype=np.uint8)
+        fast(np.zeros((1, 1)), np.array([4]), np.array([ROUNDED]), text,
+             np.array([2, 4, 5]), np.frombuffer(b" F1", dtype=np.uint8), np.array([3]),
+             np.array([0]), np.empty(128, dtype=np.uint8), 0, 1)
