@@ -26,7 +26,7 @@ __all__ = ["Block", "Chunk", "tokenize", "lex_text", "lex_buffer", "warm_up",
            "ACTIVE_COMMENTS", "CHUNK_LINES"]
 
 #: Lines per chunk of :func:`lex_buffer` (its tables: about 110 bytes a line, 56 a word).
-CHUNK_LINES = 16384
+CHUNK_LINES = 8192
 
 _REFUSED = {
     k.ERR_PARAMETER: "'#' parameters are not supported (subtraj reads plain G-code only)",
@@ -127,7 +127,7 @@ class Chunk:
     """
 
     __slots__ = ("data", "source", "first_line", "lines", "words", "values", "comments",
-                 "_texts", "_rows")
+                 "_texts")
 
     def __init__(self, data: bytes, source: str, first_line: int, tables: tuple[np.ndarray, ...]
                  ) -> None:
@@ -136,7 +136,6 @@ class Chunk:
         self.first_line = first_line
         self.lines, self.words, self.values, self.comments = tables
         self._texts: list[str] | None = None
-        self._rows: tuple[list[list[int]], list[list[int]], list[float], str] | None = None
 
     def __len__(self) -> int:
         return len(self.lines)
@@ -153,34 +152,32 @@ class Chunk:
                     self._texts = [text.rstrip("\r") for text in self._texts]
         return self._texts
 
-    def _table_rows(self) -> tuple[list[list[int]], list[list[int]], list[float], str]:
-        """The tables as Python lists (made once, for the lines read as blocks)."""
-        if self._rows is None:
-            letters = bytes(self.words[:, k.W_LETTER].astype(np.uint8)).decode("ascii")
-            self._rows = (self.lines.tolist(), self.words.tolist(), self.values.tolist(),
-                          letters)
-        return self._rows
+    def _words(self, row: list[int]) -> tuple[list[list[int]], list[float], str]:
+        """The word rows, values and letters of the line whose row of ``lines`` is ``row``."""
+        first, last = row[k.L_FIRST_WORD], row[k.L_FIRST_WORD] + row[k.L_WORDS]
+        words = self.words[first:last]
+        return (words.tolist(), self.values[first:last].tolist(),
+                bytes(words[:, k.W_LETTER].astype(np.uint8)).decode("ascii"))
 
     def block(self, index: int, name: str) -> Block:
         """Line ``index`` as a :class:`Block`; raises its InputError if it has one."""
         error = self.error(index, name)
         if error is not None:
             raise error
-        lines, _, values, letters = self._table_rows()
-        row = lines[index]
+        row = self.lines[index].tolist()
         source = self.source
         block = Block(self.first_line + index, source[row[k.L_START]:row[k.L_END]], name)
         words = block.words
-        for w in range(row[k.L_FIRST_WORD], row[k.L_FIRST_WORD] + row[k.L_WORDS]):
-            letter = letters[w]
+        _, values, letters = self._words(row)
+        for letter, value in zip(letters, values, strict=True):
             if letter == "G":
-                block.g.append(round(values[w] * 10))
+                block.g.append(round(value * 10))
             elif letter == "M":
-                block.m.append(round(values[w] * 10))
+                block.m.append(round(value * 10))
             elif letter == "N":
-                block.number = int(values[w])
+                block.number = int(value)
             else:
-                words[letter] = values[w]
+                words[letter] = value
         if row[k.L_COMMENTS]:
             first = row[k.L_FIRST_COMMENT]
             block.comments = [source[start:end] for _, start, end
@@ -197,14 +194,11 @@ class Chunk:
         """{'X' | 'G10' | 'N': (1-based column, text as written)} of line ``index``'s words
         (a G or M code: its first)."""
         self.error(index, "")  # converts the slow words
-        lines, words, values, letters = self._table_rows()
-        first, count = lines[index][k.L_FIRST_WORD], lines[index][k.L_WORDS]
         spans: dict[str, tuple[int, str]] = {}
-        for w in range(first, first + count):
-            letter = letters[w]
-            span = (words[w][k.W_COL], self.source[words[w][k.W_START]:words[w][k.W_END]])
+        for word, value, letter in zip(*self._words(self.lines[index].tolist()), strict=True):
+            span = (word[k.W_COL], self.source[word[k.W_START]:word[k.W_END]])
             if letter in "GM":
-                spans.setdefault(f"{letter}{round(values[w] * 10)}", span)
+                spans.setdefault(f"{letter}{round(value * 10)}", span)
             else:
                 spans[letter] = span
         return spans
@@ -236,8 +230,6 @@ class Chunk:
                 elif letter == 78 and value < 0:
                     return self._error(index, name, k.ERR_N_NEGATIVE, col, (start, end))
                 self.values[w] = value
-                if self._rows is not None:
-                    self._rows[2][w] = value
         if row[k.L_ERROR] == k.ERR_NONE:
             return None
         start, end = int(row[k.L_ERROR_START]), int(row[k.L_ERROR_END])
@@ -315,7 +307,7 @@ def lex_buffer(data: bytes, first_line: int, kernel: Callable[..., Any] = lex,
     if source is None:
         source = data.decode("latin-1")
     pos, size = 0, len(data)
-    words_per_line, comments_per_line = 6, 1
+    words_per_line, comments_per_line = 4, 1
     while pos < size:
         tables = k.new_tables(lines, lines * words_per_line, lines * comments_per_line)
         n_lines, n_words, n_comments, after = kernel(buf, pos, size, False, *tables)
