@@ -130,7 +130,7 @@ def fast_move(machine: Machine, row: list[float], line: int, text: str) -> Event
         if i == i or j == j or r == r:
             return None
     elif motion == 20 or motion == 30:
-        if (r == r) == (i != i and j != j) or machine.plane != "G17":
+        if (r != r) == (i != i and j != j) or machine.plane != "G17":
             return None
     else:
         return None

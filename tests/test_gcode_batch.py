@@ -182,3 +182,23 @@ def test_laser_sample_converts_without_z(tmp_path: Path) -> None:
     source = (SAMPLES / "sheetcam_laser.ngc").read_text().splitlines()
     assert len(blocks) > 2 * len(source)  # smoothed into servo-period blocks, not passed through
     assert not any("Z" in line for line in blocks)
+
+
+def test_the_fast_paths_take_the_cam_lines(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Plain G1 runs, single G1 lines and G17 arcs (IJ or R) never need a block."""
+    from subtraj.gcode.machine import Machine
+
+    head = ["G21 G90 G17", "G0 X0 Y0 Z0", "G1 F600"]
+    moves = [*(f"X{i * 0.1:.3f} Y{i % 3 * 0.01:.3f}" for i in range(1, 30)),
+             "G2 X3.9 Y-0.98 I0 J-1 (arc)", "N7 G3 X4.9 Y0.02 R1", "G1 X5.4 F300",
+             "G1 X5.9 Y0.2 F600", "G01 Z-0.1", "x6.5 y0.3 ; tail"]
+    general = Machine.step
+    stepped: list[int] = []
+
+    def step(machine: Machine, block: object) -> object:
+        stepped.append(block.line)  # type: ignore[attr-defined]
+        return general(machine, block)  # type: ignore[arg-type]
+
+    monkeypatch.setattr(Machine, "step", step)
+    list(interpret_batched([*head, *moves], name="b.nc"))
+    assert stepped == [1, 2, 3]
