@@ -1,10 +1,12 @@
-"""Benchmark: the G-code tokenizer + modal interpreter alone, lines per second, in one run.
+"""Benchmark: the G-code lexer + modal interpreter alone, lines per second, in one run.
 
 Three generated programs of N lines each (default 200,000): short ``G1 X.. Y..`` segments
-(the fast path), ``N.. G3 X.. Y.. I.. J.. (comment)`` arcs (the fast arc path), and lines that
-need the general path (a G word and an M or S word on every line).  Each is read with
-``interpret`` (best of three, wall and CPU time) and, where installed, by ``rs274 -g`` for the
-ratio.  Usage: ``python benchmarks/bench_interpreter.py [--lines N] [--json FILE]``.
+(the batch path), ``N.. G3 X.. Y.. I.. J.. (comment)`` arcs (the single-move fast path), and
+lines that need the general path (a G word and an M or S word on every line).  Each is read
+as the CLI reads it, from bytes (``interpret_chunks`` over ``lexed_chunks``: the lexer kernel
+by the input's size, compiled for these; numba is loaded before the timing), best of three,
+wall and CPU time, and, where installed, by ``rs274 -g`` for the ratio.
+Usage: ``python benchmarks/bench_interpreter.py [--lines N] [--json FILE]``.
 """
 
 from __future__ import annotations
@@ -19,7 +21,10 @@ import time
 from collections.abc import Callable
 from pathlib import Path
 
-from subtraj.gcode.interpreter import interpret
+from subtraj.gcode import lexer
+from subtraj.gcode.events import FeedLines
+from subtraj.gcode.interpreter import interpret_chunks
+from subtraj.gcode.source import lexed_chunks
 
 
 def _g1(index: int) -> str:
@@ -58,10 +63,13 @@ def time_interpret(path: Path) -> tuple[float, float, int]:
     """Best of three: (wall s, cpu s, lines)."""
     best_wall = best_cpu = math.inf
     lines = 0
+    lexer.warm_up()  # numba's import and cache load are not what is measured
     for _ in range(3):
         wall, cpu = time.perf_counter(), time.process_time()
-        with path.open(encoding="latin-1") as text:
-            lines = sum(1 for _ in interpret(text, name=path.name))
+        with path.open("rb") as binary:
+            chunks = lexed_chunks(binary, size=path.stat().st_size)
+            lines = sum(len(event.texts) if isinstance(event, FeedLines) else 1
+                        for event in interpret_chunks(chunks, name=path.name))
         best_wall = min(best_wall, time.perf_counter() - wall)
         best_cpu = min(best_cpu, time.process_time() - cpu)
     return best_wall, best_cpu, lines
