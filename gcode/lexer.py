@@ -152,24 +152,24 @@ class Chunk:
                     self._texts = [text.rstrip("\r") for text in self._texts]
         return self._texts
 
-    def _words(self, row: list[int]) -> tuple[list[list[int]], list[float], str]:
-        """The word rows, values and letters of the line whose row of ``lines`` is ``row``."""
+    def _words(self, row: list[int]) -> tuple[list[list[int]], list[float]]:
+        """The word rows and values of the line whose row of ``lines`` is ``row``."""
         first, last = row[k.L_FIRST_WORD], row[k.L_FIRST_WORD] + row[k.L_WORDS]
-        words = self.words[first:last]
-        return (words.tolist(), self.values[first:last].tolist(),
-                bytes(words[:, k.W_LETTER].astype(np.uint8)).decode("ascii"))
+        return self.words[first:last].tolist(), self.values[first:last].tolist()
 
     def block(self, index: int, name: str) -> Block:
         """Line ``index`` as a :class:`Block`; raises its InputError if it has one."""
-        error = self.error(index, name)
-        if error is not None:
-            raise error
         row = self.lines[index].tolist()
+        if row[k.L_ERROR] or row[k.L_FLAGS] & k.LF_SLOW:
+            error = self.error(index, name)
+            if error is not None:
+                raise error
         source = self.source
         block = Block(self.first_line + index, source[row[k.L_START]:row[k.L_END]], name)
         words = block.words
-        _, values, letters = self._words(row)
-        for letter, value in zip(letters, values, strict=True):
+        rows, values = self._words(row)
+        for word, value in zip(rows, values, strict=True):
+            letter = chr(word[k.W_LETTER])
             if letter == "G":
                 block.g.append(round(value * 10))
             elif letter == "M":
@@ -195,7 +195,8 @@ class Chunk:
         (a G or M code: its first)."""
         self.error(index, "")  # converts the slow words
         spans: dict[str, tuple[int, str]] = {}
-        for word, value, letter in zip(*self._words(self.lines[index].tolist()), strict=True):
+        for word, value in zip(*self._words(self.lines[index].tolist()), strict=True):
+            letter = chr(word[k.W_LETTER])
             span = (word[k.W_COL], self.source[word[k.W_START]:word[k.W_END]])
             if letter in "GM":
                 spans.setdefault(f"{letter}{round(value * 10)}", span)
