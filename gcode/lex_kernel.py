@@ -121,6 +121,21 @@ _ACTIVE_KEYS: tuple[int, ...] = tuple(
 _MAX_EXACT = 9007199254740992  # 2**53: larger mantissas are not exact doubles
 
 
+def _byte_error(byte: int) -> int:
+    """The error of ``byte`` where a word, a comment or a line end should stand."""
+    special = {35: ERR_PARAMETER, 91: ERR_EXPRESSION, 93: ERR_EXPRESSION,
+               64: ERR_POLAR_DISTANCE, 94: ERR_POLAR_ANGLE, 47: ERR_BLOCK_DELETE_POSITION,
+               37: ERR_PERCENT_POSITION}
+    if byte in special:
+        return special[byte]
+    if byte < 32 or byte == 127:
+        return ERR_CONTROL
+    return ERR_NON_ASCII if byte > 127 else ERR_BAD_CHARACTER
+
+
+_BYTE_ERROR: tuple[int, ...] = tuple(_byte_error(byte) for byte in range(256))
+
+
 def new_tables(
     n_lines: int, n_words: int, n_comments: int
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
@@ -379,21 +394,14 @@ def lex(
                         break
                     j += 1
                 n_end = j
-                if n_end < end and not group:
-                    ch = buf[n_end]
-                    if ch == 35 or ch == 91 or ch == 93 or ch == 64 or ch == 94:
-                        if ch == 35:
-                            err = ERR_PARAMETER
-                        elif ch == 64:
-                            err = ERR_POLAR_DISTANCE
-                        elif ch == 94:
-                            err = ERR_POLAR_ANGLE
-                        else:
-                            err = ERR_EXPRESSION
+                if n_end < end and not group:  # 'X#1', 'X[1]', 'X@1', 'X^1'
+                    refused = _BYTE_ERROR[buf[n_end]]
+                    if ERR_PARAMETER <= refused <= ERR_POLAR_ANGLE:
+                        err = refused
                         err_col = n_end - pos + 1
                         err_a = i
                         err_b = end
-                        aux = ch
+                        aux = buf[n_end]
                         break
                 if not group or n_digits == 0 or n_dots > 1:
                     k = n_end
@@ -438,30 +446,23 @@ def lex(
                                 dist = 1.0 - dist
                             if dist > 1e-6:
                                 err = ERR_BAD_CODE
-                    if err != 0:
-                        err_col = i - pos + 1
-                        err_a = i
-                        err_b = w_end
-                        aux = up
-                        break
-                else:
-                    if up == 78:
-                        if has_n:
-                            err = ERR_REPEATED
-                        elif not first:
-                            err = ERR_N_NOT_FIRST
-                        elif not slow and value < 0.0:
-                            err = ERR_N_NEGATIVE
-                    elif (seen >> (up - 65)) & 1:
+                elif up == 78:
+                    if has_n:
                         err = ERR_REPEATED
-                    if err != 0:
-                        err_col = i - pos + 1
-                        err_a = i
-                        err_b = w_end
-                        aux = up
-                        if slow:
-                            flags |= LF_ERROR_AT_SLOW
-                        break
+                    elif not first:
+                        err = ERR_N_NOT_FIRST
+                    elif not slow and value < 0.0:
+                        err = ERR_N_NEGATIVE
+                elif (seen >> (up - 65)) & 1:
+                    err = ERR_REPEATED
+                if err != 0:
+                    err_col = i - pos + 1
+                    err_a = i
+                    err_b = w_end
+                    aux = up
+                    if slow:  # (never for G, M: their slow values are checked in Python)
+                        flags |= LF_ERROR_AT_SLOW
+                    break
                 if nw >= word_cap:
                     full = True
                     break
@@ -484,25 +485,7 @@ def lex(
                 first = False
                 i = n_end
                 continue
-            # any other byte
-            if c == 35:
-                err = ERR_PARAMETER
-            elif c == 91 or c == 93:
-                err = ERR_EXPRESSION
-            elif c == 64:
-                err = ERR_POLAR_DISTANCE
-            elif c == 94:
-                err = ERR_POLAR_ANGLE
-            elif c == 47:
-                err = ERR_BLOCK_DELETE_POSITION
-            elif c == 37:
-                err = ERR_PERCENT_POSITION
-            elif c < 32 or c == 127:
-                err = ERR_CONTROL
-            elif c > 127:
-                err = ERR_NON_ASCII
-            else:
-                err = ERR_BAD_CHARACTER
+            err = _BYTE_ERROR[c]  # any other byte
             err_col = i - pos + 1
             err_a = i
             err_b = end
