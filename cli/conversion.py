@@ -138,8 +138,8 @@ def _write(items: Iterable[Item], job: Job, source: Input, out: TextIO, kind: st
 
 def _preload(size_bytes: int) -> threading.Thread | None:
     """A big input runs compiled: load the kernels in a thread, in the order they are needed
-    (the lexer, the walk, the formatter), while the first runs are read and fitted (numba's
-    import and cache load overlap with them)."""
+    (the lexer, which the reader waits for, then the walk and the formatter, while the first
+    runs are read and fitted)."""
     if not use_compiled(size_bytes // BYTES_PER_STEP) or os.environ.get("SUBTRAJ_JIT") == "0":
         return None
     loader = threading.Thread(target=preload,

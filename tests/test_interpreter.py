@@ -19,7 +19,7 @@ from hypothesis import strategies as st
 
 from subtraj.core.errors import InputError
 from subtraj.gcode.events import Event, Feed, Modal, Verbatim
-from subtraj.gcode.interpreter import interpret
+from subtraj.gcode.interpreter import interpret, interpret_batched
 
 INCH = 25.4
 
@@ -258,8 +258,8 @@ def test_crlf_and_streaming() -> None:
 
 def test_fast_path_events_equal_general_path_events() -> None:
     lines = ["G0 X0 Y0 Z0", "G1 X1.5 Y-2 F300", "X2 Y3 Z-.5", "G01 X1 F250", "Y7"]
-    fast = list(interpret(lines, name="a"))
-    general = list(interpret([f"{line} ()" for line in lines], name="a"))  # comment: slow path
+    fast = list(interpret_batched(lines, name="a"))  # the fast paths (too few for a batch)
+    general = list(interpret([f"{line} ()" for line in lines], name="a"))  # the general path
     for one, two in zip(fast, general, strict=True):
         assert type(one) is type(two)
         for field in dataclasses.fields(one):
