@@ -119,6 +119,7 @@ _ACTIVE_KEYS: tuple[int, ...] = tuple(
     code for key in ACTIVE_COMMENTS for code in (len(key), *key.encode("ascii"))
 )
 _MAX_EXACT = 9007199254740992  # 2**53: larger mantissas are not exact doubles
+_TENS: tuple[int, ...] = tuple(10**k for k in range(19))  # mantissas stay below 10**18
 
 
 def _byte_error(byte: int) -> int:
@@ -383,9 +384,7 @@ def lex(
                             if n_sig + pending + 1 > 18:
                                 slow = True
                             else:
-                                for _ in range(pending + 1):
-                                    mant *= 10
-                                mant += ch - 48
+                                mant = mant * _TENS[pending + 1] + (ch - 48)
                                 n_sig += pending + 1
                                 pending = 0
                     elif ch == 46:
