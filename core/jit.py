@@ -22,7 +22,7 @@ from typing import Any
 __all__ = ["use_compiled", "compiled", "kernel_for", "preload", "loaded", "JIT_MIN_STEPS"]
 
 #: A job of at least this many steps runs compiled (the Python walk takes about 7 us a step,
-#: the Python lexer 7-11 us a line: 20,000 pay for loading numba).
+#: the Python lexer 6-7 us a line: 20,000 pay for loading numba).
 JIT_MIN_STEPS = 20_000
 
 # one loader at a time: a kernel needed while preload() runs waits for it (re-entrant: a

@@ -20,7 +20,7 @@ fixed count of decimals in one of three modes:
 into a buffer with integer arithmetic.  :func:`format_table` runs it compiled for big outputs
 (the one rule, :func:`subtraj.core.jit.use_compiled`, a row a step); small outputs are
 written by Python's own ``%`` over the same layout, which the kernel reproduces byte for byte
-(the plain-Python kernel is about 17 times slower than ``%``: 9 us a G1 row).  Rows the kernel
+(the kernel as plain Python takes 13 us a three-axis G1 row, ``%`` 0.7 us).  Rows the kernel
 refuses (``|v| * 10**d >= 4.5e15``, inf, NaN) are written by ``%`` too.
 """
 

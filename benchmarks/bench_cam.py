@@ -1,0 +1,87 @@
+"""Benchmark: whole `subtraj convert` processes of CAM programs, for one or more installs.
+
+Writes :func:`programs.cam_program` files of 19,000, 200,000 and 1,000,000 lines, then times
+(wall, CPU and peak RSS of the child, ``/usr/bin/time -f "%e %U %S %M"``) the convert of
+``samples/fusion_flower.nc`` and ``samples/gears.csv`` and of each program, by every
+``--subtraj`` executable in turn (interleaved, so that the load of a shared machine falls on
+all alike; their outputs must be identical), and ``rs274 -t samples/tools.tbl -g`` reading
+each program, with a private HOME.  Each figure is the best (and the median) of ``--repeat``
+runs, after one run that fills numba's cache.
+
+Usage: ``python benchmarks/bench_cam.py [--subtraj PATH ...] [--repeat N] [--json FILE]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import shutil
+import statistics
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+from programs import cam_program
+
+SAMPLES = Path(__file__).resolve().parent.parent / "samples"
+
+
+def timed(command: list[str], home: str, out: str) -> tuple[float, float, float]:
+    """(wall s, CPU s, peak RSS MiB) of one run of ``command`` (stdout to ``out``)."""
+    with open(out, "wb") as sink:
+        done = subprocess.run(["/usr/bin/time", "-f", "%e %U %S %M", *command], stdout=sink,
+                              stderr=subprocess.PIPE, env=dict(os.environ, HOME=home), cwd=home)
+    if done.returncode:
+        sys.exit(done.stderr.decode()[-2000:])
+    wall, user, system, kib = done.stderr.decode().strip().splitlines()[-1].split()
+    return float(wall), float(user) + float(system), float(kib) / 1024.0
+
+
+def summary(runs: list[tuple[float, float, float]]) -> dict[str, float]:
+    return {"best_s": min(r[0] for r in runs), "median_s": statistics.median(r[0] for r in runs),
+            "cpu_s": min(r[1] for r in runs), "rss_mib": max(r[2] for r in runs)}
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--subtraj", action="append", help="an executable (repeatable)")
+    parser.add_argument("--repeat", type=int, default=5)
+    parser.add_argument("--json", type=Path)
+    args = parser.parse_args()
+    executables = args.subtraj or [shutil.which("subtraj") or "subtraj"]
+    rows = []
+    with tempfile.TemporaryDirectory() as home:
+        cases = [("fusion_flower.nc", [str(SAMPLES / "fusion_flower.nc")]),
+                 ("gears.csv", [str(SAMPLES / "gears.csv"), "--feed", "600mm/min",
+                                "--period", "1ms"])]
+        for lines in (19_000, 200_000, 1_000_000):
+            path = Path(home) / f"cam_{lines}.ngc"
+            cam_program(path, lines)
+            cases.append((f"cam {lines:,} lines", [str(path)]))
+        for name, arguments in cases:
+            outputs = []
+            for index, executable in enumerate(executables):
+                out = str(Path(home) / f"out{index}.ngc")
+                command = [executable, "convert", *arguments, "-o", out]
+                subprocess.run(command, capture_output=True, env=dict(os.environ, HOME=home))
+                row = {"case": name, "subtraj": executable, **summary(
+                    [timed(command, home, os.devnull) for _ in range(args.repeat)])}
+                rows.append(row)
+                outputs.append(Path(out).read_bytes())
+                print(json.dumps(row), flush=True)
+            if len(set(outputs)) > 1:
+                sys.exit(f"{name}: the outputs differ")
+            if name.startswith("cam") and shutil.which("rs274"):
+                command = ["rs274", "-t", str(SAMPLES / "tools.tbl"), "-g", arguments[0]]
+                row = {"case": name, "subtraj": "rs274", **summary(
+                    [timed(command, home, os.devnull) for _ in range(args.repeat)])}
+                rows.append(row)
+                print(json.dumps(row), flush=True)
+    if args.json:
+        args.json.write_text(json.dumps(rows, indent=2) + "\n")
+
+
+if __name__ == "__main__":
+    main()
