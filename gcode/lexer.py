@@ -19,6 +19,7 @@ from typing import Any
 import numpy as np
 
 from subtraj.core.errors import InputError
+from subtraj.core.jit import compiled
 from subtraj.gcode import lex_kernel as k
 from subtraj.gcode.lex_kernel import ACTIVE_COMMENTS, lex
 
@@ -119,19 +120,16 @@ class Block:
 
 
 class Chunk:
-    """Lexed lines ``first_line ..`` (1-based) of ``data``: the kernel's tables.
+    """Lexed lines ``first_line ..`` (1-based) of a buffer: the kernel's tables.
 
-    data : the bytes; source : the same as text (latin-1: one character a byte, so offsets
-    agree).  lines (L, LINE_COLUMNS), words (W, WORD_COLUMNS), comments (C, COMMENT_COLUMNS) :
-    int64 tables; values (W,) float64 (see :mod:`~subtraj.gcode.lex_kernel`).
+    source : the buffer as text (latin-1: one character a byte, so the tables' offsets are
+    its indices).  lines (L, LINE_COLUMNS), words (W, WORD_COLUMNS), comments (C,
+    COMMENT_COLUMNS) : int64 tables; values (W,) float64 (see :mod:`~subtraj.gcode.lex_kernel`).
     """
 
-    __slots__ = ("data", "source", "first_line", "lines", "words", "values", "comments",
-                 "_texts")
+    __slots__ = ("source", "first_line", "lines", "words", "values", "comments", "_texts")
 
-    def __init__(self, data: bytes, source: str, first_line: int, tables: tuple[np.ndarray, ...]
-                 ) -> None:
-        self.data = data
+    def __init__(self, source: str, first_line: int, tables: tuple[np.ndarray, ...]) -> None:
         self.source = source
         self.first_line = first_line
         self.lines, self.words, self.values, self.comments = tables
@@ -274,8 +272,7 @@ def _one_line(text: str, line: int) -> Chunk:
     bound = len(data) // 2 + 1  # every word and comment takes two bytes, but one ';'
     lines, words, values, comments = k.new_tables(1, bound, bound)
     _, n_words, n_comments, _ = lex(data, 0, len(data), True, lines, words, values, comments)
-    return Chunk(data, text, line, (lines, words[:n_words], values[:n_words],
-                                    comments[:n_comments]))
+    return Chunk(text, line, (lines, words[:n_words], values[:n_words], comments[:n_comments]))
 
 
 def lex_text(lines: list[str], first_line: int) -> Iterator[Chunk]:
@@ -317,7 +314,7 @@ def lex_buffer(data: bytes, first_line: int, kernel: Callable[..., Any] = lex,
             comments_per_line *= 4
             continue
         table, words, values, comments = tables
-        yield Chunk(data, source, first_line,
+        yield Chunk(source, first_line,
                     (table[:n_lines], words[:n_words], values[:n_words], comments[:n_comments]))
         first_line += n_lines
         pos = after
@@ -325,8 +322,6 @@ def lex_buffer(data: bytes, first_line: int, kernel: Callable[..., Any] = lex,
 
 def warm_up() -> None:
     """Load the compiled lexer's machine code (:func:`subtraj.core.jit.preload`)."""
-    from subtraj.core.jit import compiled
-
     fast = compiled(lex)
     if fast is not None:
         data = np.frombuffer(b"G1 X1\n", dtype=np.uint8)  # read-only, as lex_buffer passes it

@@ -38,7 +38,8 @@ class ByteStream(Protocol):
 
 def lexed_chunks(stream: ByteStream, *, size: int = 0) -> Iterator[Chunk]:
     """The lines of ``stream`` as lexed chunks (``size``: its bytes, 0 = unknown)."""
-    line, carry, done = 1, b"", 0
+    line, done = 1, 0
+    carry: list[bytes] = []  # the start of a line that goes on in the next buffer
     cr_only: bool | None = None  # decided by the first buffer that holds a line break
     while True:
         data = stream.read(BUFFER_BYTES)
@@ -49,9 +50,10 @@ def lexed_chunks(stream: ByteStream, *, size: int = 0) -> Iterator[Chunk]:
             data = data.replace(b"\r", b"\n")
         cut = data.rfind(b"\n") + 1
         if data and cut == 0:  # no line ends here: keep it all for the next buffer
-            carry += data
+            carry.append(data)
             continue
-        lines, carry = (carry + data[:cut], data[cut:]) if data else (carry, b"")
+        lines = b"".join([*carry, data[:cut]])
+        carry = [data[cut:]]
         kernel = kernel_for(lex, max(size, done) // BYTES_PER_STEP)
         for chunk in lex_buffer(lines, line, kernel):
             line += len(chunk)
