@@ -33,11 +33,16 @@ def frozen(array: NDArray[_T]) -> NDArray[_T]:
 @dataclass(frozen=True)
 class Verbatim:
     """A block written back verbatim: its original text (no line ending), its input line, and
-    whether it moves the tool (a rapid, a move the pipeline leaves alone)."""
+    whether it moves the tool (a rapid, a move the pipeline leaves alone).
+
+    codes : its G codes, then its M codes, as names ('G0', 'G59.1', 'M3'), for the profile
+    check; None where the reader did not read them (the check then reads the text).
+    """
 
     text: str
     line: int = 0
     moves: bool = False
+    codes: tuple[str, ...] | None = None
 
 
 @dataclass(frozen=True)

@@ -3,6 +3,8 @@ the bends at its ends (a long line is not walked at the speed of its corners).""
 
 from __future__ import annotations
 
+import io
+
 import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -121,7 +123,7 @@ M2
 
 def _blocks_on_the_line(**options: object) -> tuple[np.ndarray, float]:
     """(lengths of the blocks along the pad's line, the full block f Tb)."""
-    runs = [i for i in read_gcode(PAD.splitlines(keepends=True)) if isinstance(i, Run)]
+    runs = [i for i in read_gcode(io.BytesIO(PAD.encode())) if isinstance(i, Run)]
     feed = 360.0 * 25.4
     options = {"kind": "gcode", "tolerance_mm": 0.01, "profile": load_profile("linuxcnc"),
                **options}
@@ -136,7 +138,7 @@ def _blocks_on_the_line(**options: object) -> tuple[np.ndarray, float]:
 
 def test_long_line_between_small_bends_is_one_block() -> None:
     """At one feed the blocks are as long as the band allows: one block spans the line."""
-    runs = [i for i in read_gcode(PAD.splitlines(keepends=True)) if isinstance(i, Run)]
+    runs = [i for i in read_gcode(io.BytesIO(PAD.encode())) if isinstance(i, Run)]
     pieces = pieces_of(runs[-1], kind="gcode", tolerance_mm=0.01,
                        profile=load_profile("linuxcnc"))
     points = np.vstack([p.points_mm for p in pieces])
