@@ -31,7 +31,7 @@ from typing import Any
 
 import click
 
-from subtraj.cli.conversion import convert_input, output_kind, summary_line
+from subtraj.cli.conversion import convert_input, output_kind, summary_line, warnings_of
 from subtraj.cli.main import EXIT_BAD_INPUT, EXIT_INTERNAL, EXIT_OK, EXIT_SIGNAL_BASE, failure
 from subtraj.cli.options import CommandLine
 from subtraj.cli.output import Staged, check_output, commit, discard, stage
@@ -66,7 +66,7 @@ def convert_one(path: str, output: str, line: CommandLine, kind: str) -> Result:
                                 show=False)
     except Exception as err:  # each input reports its own failure, whatever it is
         return failure(err, path)
-    return EXIT_OK, summary_line(outcome)
+    return EXIT_OK, "\n".join([*warnings_of(outcome), summary_line(outcome)])
 
 
 def _die_with(parent: int) -> None:

@@ -14,27 +14,30 @@ import sys
 import threading
 from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass
-from typing import IO, TextIO
+from typing import IO, Any, TextIO
 
 import click
 
+from subtraj.cli import prescan
 from subtraj.cli.inputs import Input, open_input
 from subtraj.cli.options import CommandLine
 from subtraj.cli.output import atomic_text_output
+from subtraj.cli.spool import Spool
 from subtraj.core.errors import SubtrajError, UsageError
 from subtraj.core.jit import preload, use_compiled
 from subtraj.core.job import Job
 from subtraj.core.pipeline import Recorder, Sink, Summary, convert
-from subtraj.core.toolpath import Item
+from subtraj.core.toolpath import Item, Run, Verbatim
 from subtraj.core.walk import jit as walk_jit
 from subtraj.gcode import formatting, lexer
 from subtraj.gcode.csv_writer import CsvWriter
 from subtraj.gcode.gcode_writer import GcodeWriter
 from subtraj.gcode.points import read_points
-from subtraj.gcode.reader import read_gcode
+from subtraj.gcode.profiles import check_line
+from subtraj.gcode.scan import Dialect, Scan, scan_gcode
 from subtraj.gcode.source import BYTES_PER_STEP
 
-__all__ = ["Outcome", "convert_input", "output_kind", "summary_line"]
+__all__ = ["Outcome", "convert_input", "output_kind", "summary_line", "warnings_of", "warn"]
 
 #: Inputs at least this big show a progress bar (by bytes read) when stderr is a terminal.
 PROGRESS_MIN_BYTES = 1 << 20
@@ -44,11 +47,15 @@ GENERATED_CODES = ("G1", "G90", "G91")
 
 @dataclass(frozen=True)
 class Outcome:
-    """What converting one input did: its name, job and summary."""
+    """What converting one input did: its name, job and summary; the sizes (bytes) of its
+    input (0: unknown) and of the output written; the warnings of the scan."""
 
     name: str
     job: Job
     summary: Summary
+    input_bytes: int = 0
+    output_bytes: int = 0
+    warnings: tuple[str, ...] = ()
 
 
 def output_kind(to: str | None, output: str) -> str:
@@ -80,18 +87,29 @@ def convert_input(
         _check_profile(job)
         loader = _preload(source.size) if source.kind == "gcode" else None
         try:
-            with _progress(source, show) as advance, _named(source.name):
-                items = _items(source, job, advance)
+            with contextlib.ExitStack() as stack:
+                stack.enter_context(_named(source.name))
+                advance = stack.enter_context(_progress(source, show))
+                warnings: tuple[str, ...] = ()
+                if source.kind == "gcode":
+                    spool = stack.enter_context(Spool())
+                    scan = _scan(source, job, spool, advance)
+                    warnings = prescan.verdict(scan, job, source.name, max_steps=line.max_steps)
+                    items: Iterable[Item] = spool.items()
+                else:
+                    items = _points(source, job, advance)
                 if output is None:
                     assert recorder is not None
-                    summary = convert(items, job, recorder)
+                    summary, written = convert(items, job, recorder), 0
                 else:
                     with atomic_text_output(output) as out:
-                        summary = _write(items, job, source, out, kind, recorder)
+                        counted = _CountedText(out)
+                        summary = _write(items, job, source, counted, kind, recorder)
+                        written = counted.chars
         finally:
             if loader is not None:
                 loader.join()
-    return Outcome(source.name, job, summary)
+    return Outcome(source.name, job, summary, source.size, written, warnings)
 
 
 @contextlib.contextmanager
@@ -113,16 +131,48 @@ def _check_profile(job: Job) -> None:
                              "which the converted program needs")
 
 
-def _items(source: Input, job: Job, advance: Callable[[int], None] | None) -> Iterable[Item]:
-    """The input's items (``advance``: called with the bytes read, for a progress bar)."""
-    if source.kind == "points":
-        lines = source.stream if advance is None else _counted(source.stream, advance)
-        return read_points(lines, name=source.name, closed=job.curve.closed)
+def _points(source: Input, job: Job, advance: Callable[[int], None] | None) -> Iterable[Item]:
+    """A point list's items (``advance``: called with the bytes read, for a progress bar)."""
+    lines = source.stream if advance is None else _counted(source.stream, advance)
+    return read_points(lines, name=source.name, closed=job.curve.closed)
+
+
+def _scan(source: Input, job: Job, spool: Spool, advance: Callable[[int], None] | None
+          ) -> Scan:
+    """Read the whole G-code program into ``spool``: what :func:`scan_gcode` found."""
     binary = source.binary if advance is None else _Counted(source.binary, advance)
-    return read_gcode(binary, name=source.name, size=source.size)
+    profile = job.output.profile
+    dialect = Dialect(max_line=profile.max_line_length if job.output.kind == "gcode" else None,
+                      checksums=profile.checksums)
+    keep = spool.keep
+    if job.output.kind == "gcode" and (profile.codes is not None or profile.refuse
+                                       or profile.max_line_length is not None):
+        def keep(item: Item) -> None:
+            if isinstance(item, Verbatim):
+                check_line(profile, item.text, file=source.name, line=item.line,
+                           codes=item.codes)
+            spool.keep(item)
+
+    def periods(run: Run, length_mm: float) -> float:
+        return length_mm / (job.run_feed_mm_min(run.feed_mm_min) / 60.0 * job.period_s)
+
+    return scan_gcode(binary, name=source.name, size=source.size, dialect=dialect, keep=keep,
+                      periods=periods)
 
 
-def _write(items: Iterable[Item], job: Job, source: Input, out: TextIO, kind: str,
+class _CountedText:
+    """A text stream that counts the characters written (one byte each: latin-1)."""
+
+    def __init__(self, stream: TextIO) -> None:
+        self.stream = stream
+        self.chars = 0
+
+    def write(self, text: str) -> int:
+        self.chars += len(text)
+        return self.stream.write(text)
+
+
+def _write(items: Iterable[Item], job: Job, source: Input, out: Any, kind: str,
            recorder: Recorder | None) -> Summary:
     writer: GcodeWriter | CsvWriter
     if kind == "csv":
@@ -202,16 +252,41 @@ def summary_line(outcome: Outcome) -> str:
         f"subtraj: {outcome.name}: {s.lines} lines, {s.verbatim} verbatim, {s.runs} runs "
         f"({s.pieces} pieces), {s.steps} steps, {levels}, within "
         f"{s.max_bound_mm * 1000:.3g} um {against}"
+        f"{prescan.size_note(outcome.input_bytes, outcome.output_bytes)}"
     )
 
 
-def warn_gouges(outcome: Outcome) -> None:
-    """One warning line per place where the tool would gouge."""
+def warnings_of(outcome: Outcome) -> list[str]:
+    """The warnings of a conversion, one line each: the scan's, the feed moves left alone
+    (with why, how many, and the first line), the tool's gouges, and an output far bigger
+    than its input."""
+    name, s = outcome.name, outcome.summary
+    lines = list(outcome.warnings)
+    if s.left_alone:
+        total = sum(count for count, _ in s.left_alone.values())
+        what = ("nothing was smoothed: every feed move" if s.runs == 0
+                else f"{total} feed move{'s' * (total != 1)}")
+        lines.append(f"{name}: {what} left verbatim:")
+        for reason, (count, first) in sorted(s.left_alone.items(), key=lambda kv: kv[1][1]):
+            lines.append(f"{name}:{first}: {count} move{'s' * (count != 1)}: {reason}")
+    lines.extend(_gouge_lines(outcome))
+    size = prescan.size_warning(name, outcome.job, outcome.input_bytes, outcome.output_bytes)
+    if size is not None:
+        lines.append(size)
+    return lines
+
+
+def _gouge_lines(outcome: Outcome) -> list[str]:
     job = outcome.job
-    for gouge in outcome.summary.gouges:
-        where = gouge.line or "?"
-        click.echo(
-            f"{outcome.name}:{where}: warning: the tool radius {job.feed.tool_radius_mm:.4f} mm "
-            f"is larger than the radius of curvature {gouge.radius_mm:.5f} mm on the "
-            f"{job.feed.tool_side}: the tool would gouge", err=True,
-        )
+    return [
+        f"{outcome.name}:{gouge.line or '?'}: warning: the tool radius "
+        f"{job.feed.tool_radius_mm:.4f} mm is larger than the radius of curvature "
+        f"{gouge.radius_mm:.5f} mm on the {job.feed.tool_side}: the tool would gouge"
+        for gouge in outcome.summary.gouges
+    ]
+
+
+def warn(outcome: Outcome) -> None:
+    """Every warning of :func:`warnings_of` on stderr."""
+    for text in warnings_of(outcome):
+        click.echo(text, err=True)

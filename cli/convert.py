@@ -17,7 +17,7 @@ from typing import Any
 
 import click
 
-from subtraj.cli.conversion import convert_input, output_kind, summary_line, warn_gouges
+from subtraj.cli.conversion import convert_input, output_kind, summary_line, warn
 from subtraj.cli.options import CommandLine, job_options
 from subtraj.cli.output import check_output
 from subtraj.cli.version import package_version
@@ -67,9 +67,10 @@ def convert(input_paths: tuple[str, ...], output: str, to: str | None,
     recorder = Recorder() if metrics_path is not None else None
     outcome = convert_input(input_paths[0], output, line, kind=kind, version=package_version(),
                             recorder=recorder)
-    warn_gouges(outcome)
+    warn(outcome)
     click.echo(summary_line(outcome), err=True)
     if recorder is not None:
         from subtraj.cli.report import deliver
 
-        deliver(recorder.streams, outcome.job, outcome.name, metrics_path=metrics_path)
+        deliver(recorder.streams, outcome.job, outcome.name, metrics_path=metrics_path,
+                left_alone=outcome.summary.left_alone)

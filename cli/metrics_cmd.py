@@ -12,7 +12,7 @@ from typing import Any
 
 import click
 
-from subtraj.cli.conversion import convert_input, warn_gouges
+from subtraj.cli.conversion import convert_input, warn
 from subtraj.cli.options import CommandLine, job_options
 from subtraj.cli.output import check_output
 from subtraj.cli.version import package_version
@@ -51,8 +51,9 @@ def metrics(input_path: str, json_stdout: bool, plot_path: str | None, **values:
     recorder = Recorder()
     outcome = convert_input(input_path, None, line, kind="gcode", version=package_version(),
                             recorder=recorder)
-    warn_gouges(outcome)
+    warn(outcome)
     from subtraj.cli.report import deliver
 
-    deliver(recorder.streams, outcome.job, outcome.name, json_stdout=json_stdout,
+    deliver(recorder.streams, outcome.job, outcome.name, left_alone=outcome.summary.left_alone,
+            json_stdout=json_stdout,
             table=not json_stdout, plot_path=plot_path)

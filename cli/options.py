@@ -20,7 +20,11 @@ from subtraj.core.errors import UsageError
 from subtraj.core.job import MAX_LEVEL, Job, Source, make_job
 from subtraj.gcode.profiles import load_profile
 
-__all__ = ["job_options", "CommandLine", "CORE_OPTIONS", "FEED_OPTIONS"]
+__all__ = ["job_options", "CommandLine", "CORE_OPTIONS", "FEED_OPTIONS", "MAX_STEPS"]
+
+#: The most servo periods an input may take at its feed (about 28 hours of motion at 1 ms),
+#: unless ``--max-steps`` says otherwise.
+MAX_STEPS = 1e8
 
 #: The options of the conversion itself (help lists them first).
 CORE_OPTIONS: list[Callable[[Callable[..., Any]], Callable[..., Any]]] = [
@@ -58,6 +62,10 @@ CORE_OPTIONS: list[Callable[[Callable[..., Any]], Callable[..., Any]]] = [
                  help="Turns sharper than this (degrees) are corners, reached exactly."),
     click.option("--profile", default="linuxcnc", show_default=True, metavar="NAME|FILE.yaml",
                  help="G-code output: machine profile (linuxcnc, grbl, generic or a YAML file)."),
+    click.option("--max-steps", type=click.FloatRange(min=1), default=MAX_STEPS,
+                 show_default="1e8", metavar="N",
+                 help="Refuse (before any work) an input whose moves take more servo periods "
+                      "than this at their feed."),
 ]
 #: The feed limit and the simulated machine (help lists them after the core options).
 FEED_OPTIONS: list[Callable[[Callable[..., Any]], Callable[..., Any]]] = [
@@ -81,7 +89,7 @@ FEED_OPTIONS: list[Callable[[Callable[..., Any]], Callable[..., Any]]] = [
 ]
 _NAMES = ("period", "feed", "tolerance", "from_", "interp", "closed", "level", "scheme",
           "adaptive", "curve_kind", "corner_angle", "profile", "chord_error", "tool_radius",
-          "tool_side", "max_accel", "strict", "simulate_error", "seed", "decimals")
+          "tool_side", "max_accel", "strict", "simulate_error", "seed", "decimals", "max_steps")
 
 
 def job_options(func: Callable[..., Any]) -> Callable[..., Any]:
@@ -108,6 +116,11 @@ class CommandLine:
             if ctx.get_parameter_source(name) not in (None, click.core.ParameterSource.DEFAULT)
         )
         return CommandLine(taken, given)
+
+    @property
+    def max_steps(self) -> float:
+        """``--max-steps`` (its default where the command has no such option)."""
+        return float(self.values.get("max_steps") or MAX_STEPS)
 
     @property
     def input_kind(self) -> str | None:

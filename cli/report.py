@@ -53,9 +53,11 @@ def _ball(dims: int) -> str:
 
 
 def build_report(
-    streams: Sequence[Stream], job: Job, source_name: str
+    streams: Sequence[Stream], job: Job, source_name: str,
+    left_alone: dict[str, tuple[int, int]] | None = None,
 ) -> tuple[dict[str, Any], list[RunMetrics]]:
-    """Compute every stream's metrics (simulated if the job asks) and the JSON-ready report."""
+    """Compute every stream's metrics (simulated if the job asks) and the JSON-ready report
+    (``left_alone``: reason -> (moves, first line) of the feed moves written verbatim)."""
     runs: list[RunMetrics] = []
     bubble = job.simulation.bubble
     measured = [stream for stream in streams if stream.nurbs is None]  # the NURBS baseline
@@ -88,6 +90,8 @@ def build_report(
             "seed": job.simulation.seed,
         },
         "metrics": summary(runs),
+        "left_alone": [{"reason": reason, "moves": count, "first_line": first}
+                       for reason, (count, first) in (left_alone or {}).items()],
         "runs": [_run_entry(r, s) for r, s in zip(runs, measured, strict=True)],
         "warnings": [
             {
@@ -180,9 +184,10 @@ def deliver(
     json_stdout: bool = False,
     table: bool = False,
     plot_path: str | None = None,
+    left_alone: dict[str, tuple[int, int]] | None = None,
 ) -> None:
     """Compute the report and send it where it was asked for (file, stdout, table, plot)."""
-    report, runs = build_report(streams, job, source_name)
+    report, runs = build_report(streams, job, source_name, left_alone)
     text = json.dumps(report, indent=2, allow_nan=False, default=_jsonable) + "\n"
     if metrics_path is not None:
         with atomic_text_output(metrics_path, encoding="utf-8") as out:

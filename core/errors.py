@@ -7,6 +7,17 @@ happened (file, line, column, all optional).  ``str(err)`` is the message the CL
 
 from __future__ import annotations
 
+#: A message quotes at most this many characters of the offending text.
+QUOTE_CHARS = 80
+
+
+def quote(text: str, limit: int = QUOTE_CHARS) -> str:
+    """``repr(text)``, cut to its first ``limit`` characters (then ``...``) so that one
+    huge line cannot flood a terminal."""
+    if len(text) <= limit:
+        return repr(text)
+    return repr(text[:limit]) + f"... ({len(text)} characters)"
+
 
 class SubtrajError(Exception):
     """Base of all errors that subtraj reports to the user (exit status 2)."""

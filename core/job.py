@@ -104,6 +104,9 @@ class Profile:
     line each run needs (``{band}`` stands for its share of the band, in program units), and
     path_share that share; default_mode : the path mode where a program sets none (restored
     after each run).
+
+    What it reads of a program: checksums : ``*NN`` line checksums are allowed;
+    program_end : a program without M2, M30 or a closing '%' is warned about.
     """
 
     name: str = "linuxcnc"
@@ -121,6 +124,8 @@ class Profile:
     path_mode: str | None = None
     path_share: float = 0.0
     default_mode: str | None = None
+    checksums: bool = True
+    program_end: bool = False
     source: str = ""
 
     def block_s(self, period_s: float, feed_mm_min: float) -> float:

@@ -92,7 +92,8 @@ class Summary:
     """What a conversion did.  lines : the last input line that reached the output;
     max_bound_mm : the largest proven distance of a piece to the input (rounding included);
     levels : the lowest and highest subdivision level used; gouges : where the tool would
-    gouge (warnings)."""
+    gouge (warnings); left_alone : reason -> (count, first line) of the feed moves written
+    back verbatim."""
 
     lines: int = 0
     verbatim: int = 0
@@ -102,6 +103,7 @@ class Summary:
     max_bound_mm: float = 0.0
     levels: tuple[int, int] = (0, 0)
     gouges: list[Gouge] = field(default_factory=list)
+    left_alone: dict[str, tuple[int, int]] = field(default_factory=dict)
 
     def add(self, stream: Stream, bound_mm: float) -> None:
         """Count a certified piece of ``stream``, ``bound_mm`` its proven distance."""
@@ -121,6 +123,9 @@ def convert(items: Iterable[Item], job: Job, sink: Sink) -> Summary:
             sink.verbatim(event)
             summary.verbatim += 1
             summary.lines = max(summary.lines, event.line)
+            if event.reason:
+                count, first = summary.left_alone.get(event.reason, (0, event.line))
+                summary.left_alone[event.reason] = (count + 1, first)
         elif isinstance(event, RunEnd):
             sink.run_end(event.run)
             summary.runs += 1

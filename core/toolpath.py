@@ -37,12 +37,15 @@ class Verbatim:
 
     codes : its G codes, then its M codes, as names ('G0', 'G59.1', 'M3'), for the profile
     check; None where the reader did not read them (the check then reads the text).
+    reason : why a feed move was left alone (a rotary axis moves, M codes on the line, ...);
+    '' for every other block (rapids included).
     """
 
     text: str
     line: int = 0
     moves: bool = False
     codes: tuple[str, ...] | None = None
+    reason: str = ""
 
 
 @dataclass(frozen=True)

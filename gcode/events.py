@@ -74,6 +74,10 @@ class Feed:
         return self.end_mm
 
 
+#: Why a feed move from a position the controller decides is left alone.
+UNKNOWN_START = "the start is not known (program start, tool change, G28, G92, ...)"
+
+
 @dataclass(frozen=True)
 class Verbatim:
     """A line written back exactly as it came.
@@ -83,6 +87,7 @@ class Verbatim:
     breaks_run : always True today: any verbatim line ends a run.
     codes : the line's G codes, then its M codes, as names ('G1', 'G59.1', 'M3'), for the
     profile check; None where the line was not read (after the program end).
+    reason : why a feed move is left alone ('': not a feed move, or a rapid).
     """
 
     line: int
@@ -92,6 +97,7 @@ class Verbatim:
     motion: bool = False
     breaks_run: bool = True
     codes: tuple[str, ...] | None = None
+    reason: str = ""
 
 
 @dataclass(frozen=True)

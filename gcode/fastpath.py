@@ -21,7 +21,7 @@ import numpy as np
 
 from subtraj.gcode import lex_kernel as k
 from subtraj.gcode.arc_centres import ArcProblem
-from subtraj.gcode.events import Event, Feed, FeedLines, Modal, Vec3, Verbatim, vec
+from subtraj.gcode.events import UNKNOWN_START, Event, Feed, FeedLines, Modal, Vec3, Verbatim, vec
 from subtraj.gcode.lexer import Chunk
 
 if TYPE_CHECKING:
@@ -161,7 +161,7 @@ def fast_move(machine: Machine, row: list[float], line: int, text: str) -> Event
         if known or ((x != x or sx == sx) and (y != y or sy == sy) and (z != z or sz == sz)):
             return _line_feed(line, text, start, end, machine.modal)
         codes = ("G1",) if g == g else ()
-        return Verbatim(line, text, end, machine.modal, True, codes=codes)
+        return Verbatim(line, text, end, machine.modal, True, codes=codes, reason=UNKNOWN_START)
     if not known:
         return None
     try:

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable, Iterator
 
+from subtraj.core.errors import InputError
 from subtraj.gcode import fastpath
 from subtraj.gcode.events import BatchedEvent, Event
 from subtraj.gcode.lexer import Chunk
@@ -42,14 +43,21 @@ def interpret_batched(lines: Iterable[str], *, name: str) -> Iterator[BatchedEve
     return interpret_chunks(text_chunks(lines, fastpath.BATCH_LINES), name=name)
 
 
-def interpret_chunks(chunks: Iterable[Chunk], *, name: str) -> Iterator[BatchedEvent]:
-    """The events of the lexed lines of ``chunks`` (consecutive, from line 1)."""
-    machine = Machine(name)
+def interpret_chunks(chunks: Iterable[Chunk], *, name: str,
+                     refused: list[InputError] | None = None,
+                     machine: Machine | None = None) -> Iterator[BatchedEvent]:
+    """The events of the lexed lines of ``chunks`` (consecutive, from line 1).
+
+    refused : None, the first error is raised; a list, every line's error is appended to it
+    and the line skipped (as if it were not there), for a scan that counts them.
+    machine : the state to run on (a new one if None), for a caller that reads it after."""
+    machine = Machine(name) if machine is None else machine
     for chunk in chunks:
-        yield from _chunk_events(machine, chunk, name)
+        yield from _chunk_events(machine, chunk, name, refused)
 
 
-def _chunk_events(machine: Machine, chunk: Chunk, name: str) -> Iterator[BatchedEvent]:
+def _chunk_events(machine: Machine, chunk: Chunk, name: str,
+                  refused: list[InputError] | None) -> Iterator[BatchedEvent]:
     table = fastpath.MoveTable(chunk)
     texts = chunk.texts()
     plain, fast, cells = table.plain, table.fast, table.cells
@@ -57,21 +65,27 @@ def _chunk_events(machine: Machine, chunk: Chunk, name: str) -> Iterator[Batched
     index, count = 0, len(texts)
     while index < count:
         number = first + index
-        if machine.ended:
-            yield machine.after_end(texts[index], number)
-            index += 1
-            continue
-        if plain[index] and fastpath.batchable(machine):
-            batch = fastpath.plain_lines(machine, table, texts, index, number)
-            if batch is not None:
-                yield batch
-                index += len(batch.texts)
-                continue
-        if fast[index]:
-            event = fastpath.fast_move(machine, cells[index].tolist(), number, texts[index])
-            if event is not None:
-                yield event
+        try:
+            if machine.ended:
+                yield machine.after_end(texts[index], number)
                 index += 1
                 continue
-        yield machine.step(chunk.block(index, name))
+            if plain[index] and fastpath.batchable(machine):
+                batch = fastpath.plain_lines(machine, table, texts, index, number)
+                if batch is not None:
+                    yield batch
+                    index += len(batch.texts)
+                    continue
+            if fast[index]:
+                event = fastpath.fast_move(machine, cells[index].tolist(), number,
+                                           texts[index])
+                if event is not None:
+                    yield event
+                    index += 1
+                    continue
+            yield machine.step(chunk.block(index, name))
+        except InputError as err:
+            if refused is None:
+                raise
+            refused.append(err)
         index += 1

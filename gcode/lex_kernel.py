@@ -76,6 +76,7 @@ LF_PROGRAM = 8  #: a bare ``O1001`` program-number line
 LF_SLOW = 16  #: a word has ``WF_SLOW``
 LF_ERROR_AT_SLOW = 32  #: the error is at a word whose number is ``WF_SLOW``
 LF_EMPTY = 64  #: no G, M or other word (``N`` alone does not count)
+LF_CHECKSUM = 128  #: a ``*NN`` checksum that matches
 
 # comment table columns
 C_LINE = 0  #: row of the comment's line
@@ -108,6 +109,9 @@ ERR_CONTROL = 20
 ERR_NON_ASCII = 21
 ERR_BAD_CHARACTER = 22
 ERR_PROGRAM_LINE = 23
+# set after the kernel, by subtraj.gcode.lexer.apply_dialect
+ERR_CHECKSUM_REFUSED = 24  #: a checksum where the dialect has none
+ERR_LINE_TOO_LONG = 25  #: a line longer than the dialect reads (L_ERROR_AUX: the limit)
 
 #: Active comments: LinuxCNC acts on these (messages, logs, probe files).
 ACTIVE_COMMENTS = ("MSG,", "DEBUG,", "PRINT,", "LOG,", "LOGOPEN,", "LOGAPPEND,", "LOGCLOSE",
@@ -340,6 +344,7 @@ def lex(
                     err_b = digits_end
                     aux = xor
                     break
+                flags |= LF_CHECKSUM
                 i = end
                 continue
             if (65 <= c <= 90) or (97 <= c <= 122):  # a word

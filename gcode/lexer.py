@@ -18,12 +18,12 @@ from typing import Any
 
 import numpy as np
 
-from subtraj.core.errors import InputError
+from subtraj.core.errors import InputError, quote
 from subtraj.core.jit import compiled
 from subtraj.gcode import lex_kernel as k
 from subtraj.gcode.lex_kernel import ACTIVE_COMMENTS, lex
 
-__all__ = ["Block", "Chunk", "tokenize", "lex_text", "lex_buffer", "warm_up",
+__all__ = ["Block", "Chunk", "apply_dialect", "tokenize", "lex_text", "lex_buffer", "warm_up",
            "ACTIVE_COMMENTS", "CHUNK_LINES"]
 
 #: Lines per chunk of :func:`lex_buffer` (its tables: about 110 bytes a line, 56 a word).
@@ -60,6 +60,9 @@ _MESSAGES: dict[int, str] = {
     k.ERR_NON_ASCII: "character {char!r} ({code:#04x}) outside a comment (only ASCII there)",
     k.ERR_BAD_CHARACTER: "bad character {char!r}",
     k.ERR_PROGRAM_LINE: "a program number line ('O{aux}') holds nothing else: {line}",
+    k.ERR_CHECKSUM_REFUSED: "bad character '*' used: a '*NN' checksum, which this "
+                            "controller does not read",
+    k.ERR_LINE_TOO_LONG: "line too long: more than {aux} characters",
 }
 
 
@@ -108,7 +111,7 @@ class Block:
     def error(self, key: str, message: str) -> InputError:
         """An InputError at word ``key``, quoting it: ``'G41': cutter compensation ...``."""
         col, text = self.where(key)
-        return InputError(f"{text!r}: {message}", file=self.name, line=self.line, col=col)
+        return InputError(f"{quote(text)}: {message}", file=self.name, line=self.line, col=col)
 
     def whole(self, letter: str) -> int:
         """The word ``letter`` as an integer (rs274ngc allows 1e-4 off); InputError if not."""
@@ -253,11 +256,50 @@ class Chunk:
         quoted = text[a:b]
         char = text[col - 1] if 0 < col <= len(text) else ""
         message = _MESSAGES[code].format(
-            q=repr(quoted), qs=repr(text[a:].strip()), qr=repr(quoted.rstrip(" \t")),
-            line=repr(text.strip()), aux=int(row[k.L_ERROR_AUX]), char=char,
+            q=quote(quoted), qs=quote(text[a:].strip()), qr=quote(quoted.rstrip(" \t")),
+            line=quote(text.strip()), aux=int(row[k.L_ERROR_AUX]), char=char,
             code=ord(char) if char else 0, letter=text[a:a + 1].upper(),
         )
         return InputError(message, file=name, line=self.first_line + index, col=col)
+
+
+def apply_dialect(chunk: Chunk, *, max_line: int | None, checksums: bool) -> Chunk:
+    """Mark in ``chunk``'s table (as the first error of their line) the lines longer than
+    ``max_line`` characters (None: any length) and, without ``checksums``, the lines that
+    end in a ``*NN`` checksum; returns ``chunk``."""
+    lines = chunk.lines
+    clean = lines[:, k.L_ERROR] == k.ERR_NONE
+    if max_line is not None:
+        long = np.flatnonzero(lines[:, k.L_END] - lines[:, k.L_START] > max_line)
+        for row in long.tolist():  # over any other error: the controller stops reading there
+            start = int(lines[row, k.L_START])
+            lines[row, [k.L_ERROR, k.L_ERROR_COL, k.L_ERROR_START, k.L_ERROR_END,
+                        k.L_ERROR_AUX]] = (k.ERR_LINE_TOO_LONG, max_line + 1,
+                                           start + max_line, start + max_line, max_line)
+            lines[row, k.L_FLAGS] &= ~(k.LF_SLOW | k.LF_ERROR_AT_SLOW)
+            clean[row] = False
+    if not checksums:
+        marked = np.flatnonzero(clean & (lines[:, k.L_FLAGS] & k.LF_CHECKSUM != 0))
+        for row in marked.tolist():
+            start = int(lines[row, k.L_START])
+            star = start + _checksum_at(chunk.source[start:int(lines[row, k.L_END])])
+            lines[row, [k.L_ERROR, k.L_ERROR_COL, k.L_ERROR_START, k.L_ERROR_END]] = (
+                k.ERR_CHECKSUM_REFUSED, star - start + 1, star, star + 1)
+            lines[row, k.L_FLAGS] &= ~k.LF_ERROR_AT_SLOW
+    return chunk
+
+
+def _checksum_at(text: str) -> int:
+    """The index of the ``*`` of a line's checksum (outside its comments)."""
+    depth = 0
+    for index, char in enumerate(text):
+        if char == "(":
+            depth = 1
+        elif char == ")":
+            depth = 0
+        elif char == "*" and not depth:
+            return index
+    raise AssertionError("a line flagged LF_CHECKSUM has a '*'")
 
 
 def tokenize(text: str, *, name: str = "<input>", line: int = 1) -> Block:

@@ -19,7 +19,7 @@ import re
 from collections.abc import Callable
 from typing import Literal
 
-from subtraj.core.errors import InputError
+from subtraj.core.errors import InputError, quote
 from subtraj.core.job import code_name
 from subtraj.gcode.arc_centres import ArcProblem, arc_ijk, arc_r
 from subtraj.gcode.codes import (
@@ -39,7 +39,8 @@ from subtraj.gcode.codes import (
     m_groups,
     word_name,
 )
-from subtraj.gcode.events import Event, Feed, Modal, Plane, Vec3, Verbatim, vec
+from subtraj.gcode.events import UNKNOWN_START, Event, Feed, Modal, Plane, Vec3, Verbatim, vec
+from subtraj.gcode.extra_axes import EXTRA_AXES, ExtraAxes
 from subtraj.gcode.lexer import Block, tokenize
 from subtraj.gcode.numbers import fixed
 
@@ -82,6 +83,7 @@ class Machine:
         self.retract_to_r: bool | None = None
         self.cycle: dict[str, float] = {}  # sticky canned-cycle words, program units
         self.cycle_level = NAN  # Z where the current run of canned cycles started, mm
+        self.extra = ExtraAxes()  # A B C U V W
         self.ended = False
         self.tape = False
         self.seen_text = False
@@ -99,6 +101,7 @@ class Machine:
         # per-line scratch, set by step()
         self._moved = False
         self._arc: tuple[Vec3, bool, int] | None = None
+        self._extra_moved = False
 
     # ----------------------------------------------------------------- events
     def position(self) -> Vec3:
@@ -120,11 +123,11 @@ class Machine:
                                arc_distance=self.arc_distance, plane=self.plane,
                                feed_mm_min=self.feed_mm_min, path_mode=self.path_mode)
 
-    def _verbatim(self, block: Block, motion: bool) -> Verbatim:
+    def _verbatim(self, block: Block, motion: bool, reason: str = "") -> Verbatim:
         codes = tuple(code_name("G", code) for code in block.g) + tuple(
             code_name("M", code) for code in block.m)
         return Verbatim(block.line, block.text, self.position(), self.modal, motion,
-                        codes=codes)
+                        codes=codes, reason=reason)
 
     def after_end(self, text: str, line: int) -> Verbatim:
         """Lines after M2/M30 or the closing '%': not executed, written back as they are."""
@@ -185,6 +188,7 @@ class Machine:
             self.scale = MM_PER_INCH if self.units == "G20" else 1.0
         if 60 in block.m:
             self._set(*_UNKNOWN)  # a tool change may move the machine (change position)
+            self.extra.forget()
         spindle = mgroups.get(7)
         if spindle in (30, 40):
             self.spindle_on = True
@@ -210,46 +214,76 @@ class Machine:
                         for letter, value in zip(AXES, (self.x, self.y, self.z), strict=True)))
         if 12 in groups:
             self._set(*_UNKNOWN)  # another coordinate system: offsets unknown here
+            self.extra.forget()
         self._refresh_modal()
+        self._extra_moved = False
         if nonmodal is not None:
             self._nonmodal_handlers[nonmodal](block, nonmodal)
+            if nonmodal in (100, 921, 922, 923):  # offsets changed: where is unknown
+                self.extra.forget()
+            elif nonmodal in AXIS_USERS_0:
+                self.extra.forget(words)
         if motion_code is not None or (has_axes and nonmodal not in AXIS_USERS_0
                                        and groups.get(8) != 431):
             assert effective is not None  # _check_words refused axis words without motion
             if nonmodal == 530:
                 self._g53_motion(block, effective)
+                self.extra.forget(words)
             else:
                 self._motion_handlers[effective](block, effective)
+                if self._moved:
+                    self._extra_moved = self.extra.move(
+                        words, incremental=self.distance == "G91", scale=self.scale)
         if mgroups.get(4) in (20, 300):
             self.ended = True
         if block.block_delete:
             if self._moved:
                 self._forget_moved(block, start)
+                self.extra.forget(words)
             if self.motion != motion_before:
                 self.motion = UNKNOWN_MOTION
         return self._event(block, groups, start, start_array)
+
+    def _left_alone(self, block: Block, groups: dict[int, int], motion: int | None,
+                    start: tuple[float, ...]) -> str | None:
+        """Why a line that moves the tool is written back verbatim ('' for a rapid, which is
+        never smoothed); None: it is a feed move of a run."""
+        if motion == 0:
+            return ""
+        if motion not in (10, 20, 30):
+            return "a probe move" if motion in (382, 383, 384, 385) else "a canned cycle"
+        if 530 in groups.values():
+            return "a move in machine coordinates (G53)"
+        if block.block_delete:
+            return "a '/' block-delete line"
+        if block.m or block.active:
+            return "M codes or an active comment on the line"
+        if len(block.g) > (1 if 1 in groups else 0):
+            return "other G codes on the line"
+        if self._extra_moved:
+            return "it moves an axis beyond X Y Z (A B C U V W)"
+        words = block.words
+        allowed = FEED_ARC_WORDS if motion in (20, 30) else FEED_LINE_WORDS
+        other = sorted(words.keys() - allowed - set(EXTRA_AXES))
+        if other:
+            return f"other words on the line ({' '.join(other)})"
+        # unknown axes must not be named (they stay unknown, untouched); an arc needs its
+        # plane's two axes known
+        in_plane = PLANE_AXES[self.plane][:2] if motion in (20, 30) else ()
+        if not (all(value - value == 0.0 or (letter not in words and axis not in in_plane)
+                    for axis, (letter, value) in enumerate(zip(AXES, start, strict=True)))
+                and any(value - value == 0.0 for value in start)):
+            return UNKNOWN_START
+        return None
 
     def _event(self, block: Block, groups: dict[int, int], start: tuple[float, ...],
                start_array: Vec3 | None) -> Event:
         if not self._moved:
             return self._verbatim(block, False)
         motion = groups.get(1, self.motion)
-        words = block.words
-        allowed = FEED_ARC_WORDS if motion in (20, 30) else FEED_LINE_WORDS
-        # unknown axes must not be named (they stay unknown, untouched); an arc needs its
-        # plane's two axes known
-        in_plane = PLANE_AXES[self.plane][:2] if motion in (20, 30) else ()
-        feed_only = (
-            motion in (10, 20, 30)
-            and not block.m and not block.active and not block.block_delete
-            and len(block.g) <= (1 if 1 in groups else 0)
-            and words.keys() <= allowed
-            and all(value - value == 0.0 or (letter not in words and axis not in in_plane)
-                    for axis, (letter, value) in enumerate(zip(AXES, start, strict=True)))
-            and any(value - value == 0.0 for value in start)
-        )
-        if not feed_only:
-            return self._verbatim(block, True)
+        reason = self._left_alone(block, groups, motion, start)
+        if reason is not None:
+            return self._verbatim(block, True, reason)
         start_mm = start_array
         if start_mm is None:
             start_mm = vec(*start)
@@ -414,7 +448,7 @@ class Machine:
 
     def _arc_error(self, block: Block, key: str, message: str) -> InputError:
         col, _ = block.where(key)
-        return InputError(f"{block.text.strip()!r}: {message}", file=self.name,
+        return InputError(f"{quote(block.text.strip())}: {message}", file=self.name,
                           line=block.line, col=col)
 
     def cmd_cycle(self, block: Block, code: int) -> None:

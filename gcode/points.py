@@ -12,7 +12,7 @@ from collections.abc import Iterable
 
 import numpy as np
 
-from subtraj.core.errors import InputError
+from subtraj.core.errors import InputError, quote
 from subtraj.core.toolpath import Run
 
 __all__ = ["read_points", "looks_like_points", "POINT_SUFFIXES"]
@@ -138,9 +138,10 @@ def _number(cell: str, name: str, lineno: int, col: int) -> float:
     try:
         value = float(cell)
     except ValueError:
-        raise InputError(f"{cell!r} is not a number", file=name, line=lineno, col=col) from None
+        raise InputError(f"{quote(cell)} is not a number", file=name, line=lineno,
+                         col=col) from None
     if not math.isfinite(value):
-        raise InputError(f"{cell!r} is not a finite number", file=name, line=lineno, col=col)
+        raise InputError(f"{quote(cell)} is not a finite number", file=name, line=lineno, col=col)
     return value
 
 

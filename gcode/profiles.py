@@ -53,6 +53,9 @@ PROFILE_KEYS: dict[str, str] = {
                  "e.g. 'G64 P{band} Q0', or null",
     "path_share": "the share of the band the path mode's blending may use, 0..0.9",
     "default_mode": "the path mode the controller is in where a program sets none, e.g. G64",
+    "checksums": "whether lines may end in a '*NN' checksum: true or false",
+    "program_end": "whether a program must end in M2, M30 or '%' (else a warning): true or "
+                   "false",
 }
 
 
@@ -154,6 +157,8 @@ def parse_profile(text: str, *, source: str) -> Profile:
         path_mode=_mode(data, "path_mode", fail, template=True),
         path_share=_share(data.get("path_share", 0.0), fail),
         default_mode=_mode(data, "default_mode", fail, template=False),
+        checksums=_flag(data, "checksums", True, fail),
+        program_end=_flag(data, "program_end", False, fail),
         source=source,
     )
 
@@ -172,6 +177,13 @@ def _mode(data: dict[str, Any], key: str, fail: Any, *, template: bool) -> str |
         raise fail(key, f"not a G-code line: {err.message}") from None
     if block.m or block.words.keys() - {"P", "Q"} or block.g not in ([610], [611], [640]):
         raise fail(key, f"must be G61, G61.1 or G64 [P..] [Q..], got {value!r}")
+    return value
+
+
+def _flag(data: dict[str, Any], key: str, default: bool, fail: Any) -> bool:
+    value = data.get(key, default)
+    if not isinstance(value, bool):
+        raise fail(key, f"must be true or false, got {value!r}")
     return value
 
 

@@ -17,7 +17,7 @@ from collections.abc import Iterable, Iterator
 
 import numpy as np
 
-from subtraj.core.errors import InputError
+from subtraj.core.errors import InputError, quote
 from subtraj.core.toolpath import Arcs, Item, Run, Verbatim, frozen
 from subtraj.gcode.events import BatchedEvent, Feed, FeedLines, Modal
 from subtraj.gcode.events import Verbatim as VerbatimEvent
@@ -81,7 +81,7 @@ class _Reader:
             start = [0.0 if gone else value for gone, value in zip(unknown, start, strict=True)]
             end = [0.0 if gone else value for gone, value in zip(unknown, end, strict=True)]
         out, chain = self._chain_for(event.modal, start, unknown, event.line,
-                                     f": {event.text.strip()!r}")
+                                     f": {quote(event.text.strip())}")
         if event.kind == "arc":
             if event.centre_mm is None:
                 raise InputError("arc without a centre", file=self.name, line=event.line, col=1)
@@ -207,7 +207,7 @@ def runs_of(events: Iterable[BatchedEvent], *, name: str = "<input>") -> Iterato
         elif isinstance(event, VerbatimEvent):
             yield from reader.flush()
             yield Verbatim(text=event.text, line=event.line, moves=event.motion,
-                           codes=event.codes)
+                           codes=event.codes, reason=event.reason)
     yield from reader.flush()
 
 

@@ -17,17 +17,21 @@ import itertools
 from collections.abc import Iterable, Iterator
 from typing import Protocol
 
+from subtraj.core.errors import InputError
 from subtraj.core.jit import kernel_for
 from subtraj.gcode.lex_kernel import lex
-from subtraj.gcode.lexer import Chunk, lex_buffer, lex_text
+from subtraj.gcode.lexer import Chunk, apply_dialect, lex_buffer, lex_text
 
-__all__ = ["ByteStream", "lexed_chunks", "text_chunks", "BYTES_PER_STEP", "BUFFER_BYTES"]
+__all__ = ["ByteStream", "lexed_chunks", "text_chunks", "BYTES_PER_STEP", "BUFFER_BYTES",
+           "MAX_LINE_BYTES"]
 
 #: Bytes of a typical CAM line (``X12.345 Y-6.789``): a program of B bytes takes about B / 20
 #: servo steps (the unit of the compiled-kernel rule).
 BYTES_PER_STEP = 20
 #: Bytes read at a time.
 BUFFER_BYTES = 1 << 20
+#: The longest line read where the dialect sets no limit (characters).
+MAX_LINE_BYTES = 1 << 16
 
 
 class ByteStream(Protocol):
@@ -36,10 +40,19 @@ class ByteStream(Protocol):
     def read(self, size: int = -1, /) -> bytes: ...
 
 
-def lexed_chunks(stream: ByteStream, *, size: int = 0) -> Iterator[Chunk]:
-    """The lines of ``stream`` as lexed chunks (``size``: its bytes, 0 = unknown)."""
+def lexed_chunks(stream: ByteStream, *, size: int = 0, name: str = "<input>",
+                 max_line: int | None = MAX_LINE_BYTES, checksums: bool = True
+                 ) -> Iterator[Chunk]:
+    """The lines of ``stream`` as lexed chunks (``size``: its bytes, 0 = unknown).
+
+    A line longer than ``max_line`` characters is an error of its line (None: no limit but
+    :data:`MAX_LINE_BYTES`, so that an input with no line end, ``/dev/zero``, is refused
+    after that many bytes, not read forever); so is a ``*NN`` checksum without
+    ``checksums`` (:func:`~subtraj.gcode.lexer.apply_dialect`)."""
+    longest = MAX_LINE_BYTES if max_line is None else min(max_line, MAX_LINE_BYTES)
     line, done = 1, 0
     carry: list[bytes] = []  # the start of a line that goes on in the next buffer
+    carried = 0
     cr_only: bool | None = None  # decided by the first buffer that holds a line break
     while True:
         data = stream.read(BUFFER_BYTES)
@@ -51,13 +64,18 @@ def lexed_chunks(stream: ByteStream, *, size: int = 0) -> Iterator[Chunk]:
         cut = data.rfind(b"\n") + 1
         if data and cut == 0:  # no line ends here: keep it all for the next buffer
             carry.append(data)
+            carried += len(data)
+            if carried > longest:
+                raise InputError(f"line too long: more than {longest} characters",
+                                 file=name, line=line, col=longest + 1)
             continue
         lines = b"".join([*carry, data[:cut]])
         carry = [data[cut:]]
+        carried = len(carry[0])
         kernel = kernel_for(lex, max(size, done) // BYTES_PER_STEP)
         for chunk in lex_buffer(lines, line, kernel):
             line += len(chunk)
-            yield chunk
+            yield apply_dialect(chunk, max_line=longest, checksums=checksums)
         if not data:  # the end (the last line, without its LF, was in the carry)
             return
 

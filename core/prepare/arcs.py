@@ -13,9 +13,9 @@ import math
 import numpy as np
 
 from subtraj.core.errors import GeometryError
-from subtraj.core.toolpath import FloatArray
+from subtraj.core.toolpath import Arcs, FloatArray
 
-__all__ = ["arc_sweep", "sample_arc", "MAX_STEP_RAD"]
+__all__ = ["arc_sweep", "sample_arc", "run_length_mm", "MAX_STEP_RAD"]
 
 #: No sampled piece of an arc turns by more than this (keeps tiny arcs several points long).
 MAX_STEP_RAD = math.radians(10.0)
@@ -90,3 +90,25 @@ def sample_arc(
     points[:, w] = start[w] + (end[w] - start[w]) * frac
     points[-1] = end
     return points, error
+
+
+def run_length_mm(points_mm: FloatArray, arcs: Arcs | None) -> float:
+    """Length (mm) of a run's moves: chords for lines; for arcs and helices the mean radius
+    times the sweep, combined with the rise along the normal.
+
+    points_mm : (N, 3) float64, move i from point i to point i + 1; arcs : as in
+    :class:`~subtraj.core.toolpath.Arcs`, or None."""
+    steps = np.diff(points_mm, axis=0)
+    chords = np.sqrt((steps * steps).sum(axis=1))
+    if arcs is None or not arcs.direction.any():
+        return float(chords.sum())
+    u, v, w = arcs.plane
+    total = float(chords[arcs.direction == 0].sum())
+    for i in np.flatnonzero(arcs.direction).tolist():
+        start, end, centre = points_mm[i], points_mm[i + 1], arcs.centre_mm[i]
+        sweep = abs(arc_sweep(start, end, centre, arcs.plane, arcs.direction[i] < 0,
+                              int(arcs.turns[i])))
+        radius = 0.5 * (math.hypot(start[u] - centre[u], start[v] - centre[v])
+                        + math.hypot(end[u] - centre[u], end[v] - centre[v]))
+        total += math.hypot(radius * sweep, end[w] - start[w])
+    return total

@@ -11,3 +11,5 @@ codes: [G0, G1, G2, G3, G4, G9, G10, G15, G16, G17, G18, G19, G20, G21, G28, G30
         G80, G81, G82, G83, G84, G85, G86, G87, G88, G89, G90, G91, G92, G94, G98, G99,
         M0, M1, M2, M3, M4, M5, M6, M7, M8, M9, M30]
 refuse: []
+checksums: true         # RepRap-style '*NN' checksums are checked and accepted
+program_end: true       # ISO 6983 programs end in M2 or M30

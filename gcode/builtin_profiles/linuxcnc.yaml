@@ -4,7 +4,7 @@ description: LinuxCNC with its default 1 ms servo thread; reads everything rs274
 period: 1ms             # the servo period Ts (a CSV servo table has one row per period)
 max_feed: null          # no cap beyond the program's own F words
 decimals: auto          # enough for the chord and for the planner's kink test (see accel)
-max_line_length: 255    # rs274ngc's LINELEN
+max_line_length: 252    # rs274ngc refuses longer lines: 'Command too long'
 max_digits: null
 codes: all
 refuse: []
@@ -17,3 +17,5 @@ path_mode: G64 P{band} Q0   # before each run: blend within its share of the ban
                             # that the naive-CAM detector does not merge the blocks again
 path_share: 0.5         # the planner's blending gets half of the band, the curve the rest
 default_mode: G64       # what LinuxCNC is in where a program sets no path mode
+checksums: false        # rs274ngc: "Bad character '*' used"
+program_end: true       # rs274ngc: 'File ended with no percent sign or program end'

@@ -11,3 +11,5 @@ codes: [G0, G1, G2, G3, G4, G10, G17, G18, G19, G20, G21, G28, G28.1, G30, G30.1
         G61, G80, G90, G91, G91.1, G92, G92.1, G93, G94,
         M0, M1, M2, M30, M3, M4, M5, M7, M8, M9, M56]
 refuse: [G64, G5, G90.1]
+checksums: false        # '*' is not a G-code word for Grbl (error:1)
+program_end: false      # Grbl streams blocks: M2/M30 are optional
