@@ -27,8 +27,6 @@ from subtraj.gcode.codes import (
     AXES,
     AXIS_USERS_0,
     CYCLES,
-    FEED_ARC_WORDS,
-    FEED_LINE_WORDS,
     PLANE_AXES,
     PLANE_NAMES,
     PLANE_OFFSETS,
@@ -39,8 +37,10 @@ from subtraj.gcode.codes import (
     m_groups,
     word_name,
 )
-from subtraj.gcode.events import UNKNOWN_START, Event, Feed, Modal, Plane, Vec3, Verbatim, vec
-from subtraj.gcode.extra_axes import EXTRA_AXES, ExtraAxes
+from subtraj.gcode.cycles import canned_cycle
+from subtraj.gcode.events import Event, Feed, Modal, Plane, Vec3, Verbatim, vec
+from subtraj.gcode.extra_axes import ExtraAxes
+from subtraj.gcode.left_alone import left_alone
 from subtraj.gcode.lexer import Block, tokenize
 from subtraj.gcode.numbers import fixed
 
@@ -244,44 +244,13 @@ class Machine:
                 self.motion = UNKNOWN_MOTION
         return self._event(block, groups, start, start_array)
 
-    def _left_alone(self, block: Block, groups: dict[int, int], motion: int | None,
-                    start: tuple[float, ...]) -> str | None:
-        """Why a line that moves the tool is written back verbatim ('' for a rapid, which is
-        never smoothed); None: it is a feed move of a run."""
-        if motion == 0:
-            return ""
-        if motion not in (10, 20, 30):
-            return "a probe move" if motion in (382, 383, 384, 385) else "a canned cycle"
-        if 530 in groups.values():
-            return "a move in machine coordinates (G53)"
-        if block.block_delete:
-            return "a '/' block-delete line"
-        if block.m or block.active:
-            return "M codes or an active comment on the line"
-        if len(block.g) > (1 if 1 in groups else 0):
-            return "other G codes on the line"
-        if self._extra_moved:
-            return "it moves an axis beyond X Y Z (A B C U V W)"
-        words = block.words
-        allowed = FEED_ARC_WORDS if motion in (20, 30) else FEED_LINE_WORDS
-        other = sorted(words.keys() - allowed - set(EXTRA_AXES))
-        if other:
-            return f"other words on the line ({' '.join(other)})"
-        # unknown axes must not be named (they stay unknown, untouched); an arc needs its
-        # plane's two axes known
-        in_plane = PLANE_AXES[self.plane][:2] if motion in (20, 30) else ()
-        if not (all(value - value == 0.0 or (letter not in words and axis not in in_plane)
-                    for axis, (letter, value) in enumerate(zip(AXES, start, strict=True)))
-                and any(value - value == 0.0 for value in start)):
-            return UNKNOWN_START
-        return None
-
     def _event(self, block: Block, groups: dict[int, int], start: tuple[float, ...],
                start_array: Vec3 | None) -> Event:
         if not self._moved:
             return self._verbatim(block, False)
         motion = groups.get(1, self.motion)
-        reason = self._left_alone(block, groups, motion, start)
+        reason = left_alone(block, groups, motion, start, plane=self.plane,
+                            extra_moved=self._extra_moved)
         if reason is not None:
             return self._verbatim(block, True, reason)
         start_mm = start_array
@@ -452,61 +421,8 @@ class Machine:
                           line=block.line, col=col)
 
     def cmd_cycle(self, block: Block, code: int) -> None:
-        """Canned cycles G73/G74/G81-G89: the end is (X, Y, clear level) as LinuxCNC does."""
-        entering = self.motion != code
-        if self.motion not in CYCLES:
-            # rs274ngc's initial level (cycle_il): latched by the first cycle block after
-            # another motion mode, kept while cycles follow cycles
-            self.cycle_level = self.z
-        self.motion = code
-        words = block.words
-        name = word_name(code)
-        key = f"G{code}" if code in block.g else next((a for a in AXES if a in words), "R")
-        sticky = self.cycle
-        if entering:
-            sticky.clear()
-        for letter in "RZQP":
-            if letter in words:
-                sticky[letter] = words[letter]
-        if "R" not in sticky:
-            raise block.error(key, f"R clearance plane unspecified in {name} cycle")
-        if "Z" not in sticky:
-            raise block.error(key, f"Z value unspecified in {name} cycle")
-        if code in (730, 830) and "Q" not in sticky:
-            raise block.error(key, f"Q word missing with {name}")
-        if code in (740, 840) and not self.spindle_on:
-            raise block.error(key, f"spindle not turning in {name}")
-        if not self.feed_mm_min:
-            raise self._zero_feed(block, name)
-        if not any(letter in words for letter in AXES):
-            return
-        repeats = block.whole("L") if "L" in words else 1
-        if repeats == 0:
-            raise block.error("L", f"cannot do zero repeats of the {name} cycle")
-        incremental = self.distance == "G91"
-        if (sticky["Z"] > 0) if incremental else (sticky["R"] < sticky["Z"]):
-            raise block.error(key, f"R less than Z in {name} cycle (the hole is above the "
-                                   "clearance plane)")
-        self._moved = True
-        scale = self.scale
-        old_z = self.cycle_level
-        if incremental:
-            r_level = old_z + sticky["R"] * scale
-            x = self.x + repeats * words.get("X", 0.0) * scale
-            y = self.y + repeats * words.get("Y", 0.0) * scale
-        else:
-            r_level = sticky["R"] * scale
-            x = words["X"] * scale if "X" in words else self.x
-            y = words["Y"] * scale if "Y" in words else self.y
-        if self.retract_to_r:
-            clear = r_level
-        elif self.retract_to_r is None or old_z != old_z or r_level != r_level:
-            clear = NAN
-        else:
-            clear = max(old_z, r_level)
-        if self.plane != "G17" or code == 870:
-            x = y = clear = NAN  # other planes / back boring: not tracked
-        self._set(x, y, clear)
+        """Canned cycles G73/G74/G81-G89 (:func:`subtraj.gcode.cycles.canned_cycle`)."""
+        canned_cycle(self, block, code)
 
     # -------------------------------------------------- non-modal handlers
     def cmd_nothing(self, block: Block, code: int) -> None:

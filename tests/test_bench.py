@@ -55,6 +55,7 @@ def test_quick_json_has_every_key_and_positive_times(tmp_path: Path) -> None:
 def test_plot_writes_a_png_and_needs_matplotlib(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
+    pytest.importorskip("matplotlib")
     curve = Path(__file__).resolve().parents[1] / "samples" / "figure8.csv"
     png = tmp_path / "bench.png"
     runner = CliRunner()

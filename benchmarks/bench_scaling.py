@@ -1,0 +1,86 @@
+"""Benchmark: how time and peak memory of ``subtraj convert`` grow with the input, against
+LinuxCNC's ``rs274`` reading the same program.
+
+Cases (:func:`programs.cam_program`: short ``G1`` segments on a smooth contour): 200,000,
+1,000,000 and 5,000,000 lines at the programmed F600; the 200,000-line program at
+``--feed`` 60, 600 and 6000 mm/min; with a 20 mm lead-in line every 1,000 lines (a long line
+among short segments).  Each run is timed with ``/usr/bin/time`` (wall s, peak RSS MiB of
+the child), best of ``--repeat``, after one run that fills numba's cache; ``rs274 -g`` reads
+each distinct program the same way.  Memory is flat where the peak stays the same from 200k
+to 5M lines; the ratio column is subtraj's time over rs274's, measured in this run.
+
+Usage: ``python benchmarks/bench_scaling.py [--repeat N] [--largest LINES] [--json FILE]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+from programs import cam_program
+
+SAMPLES = Path(__file__).resolve().parent.parent / "samples"
+
+
+def timed(command: list[str], home: str) -> tuple[float, float]:
+    """(wall s, peak RSS MiB) of one run of ``command``."""
+    done = subprocess.run(["/usr/bin/time", "-f", "%e %M", *command], stdout=subprocess.DEVNULL,
+                          stderr=subprocess.PIPE, env=dict(os.environ, HOME=home), cwd=home)
+    if done.returncode:
+        sys.exit(done.stderr.decode()[-2000:])
+    wall, kib = done.stderr.decode().strip().splitlines()[-1].split()
+    return float(wall), float(kib) / 1024.0
+
+
+def best(command: list[str], home: str, repeat: int) -> tuple[float, float]:
+    runs = [timed(command, home) for _ in range(repeat)]
+    return min(r[0] for r in runs), max(r[1] for r in runs)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--repeat", type=int, default=3)
+    parser.add_argument("--largest", type=int, default=5_000_000)
+    parser.add_argument("--json", type=Path)
+    args = parser.parse_args()
+    subtraj = shutil.which("subtraj") or "subtraj"
+    rs274 = shutil.which("rs274")
+    rows = []
+    with tempfile.TemporaryDirectory() as home:
+        cases: list[tuple[str, Path, list[str]]] = []
+        for lines in sorted({200_000, 1_000_000, args.largest}):
+            path = Path(home) / f"cam_{lines}.ngc"
+            cam_program(path, lines)
+            cases.append((f"{lines:,} lines", path, []))
+        base = Path(home) / "cam_200000.ngc"
+        for feed in (60, 6000):
+            cases.append((f"200,000 lines --feed {feed}mm/min", base, ["--feed", f"{feed}mm/min"]))
+        lead = Path(home) / "lead_200000.ngc"
+        cam_program(lead, 200_000, lead_in_mm=20.0)
+        cases.append(("200,000 lines, 20 mm lead-in", lead, []))
+        read_s: dict[Path, float] = {}
+        for name, path, extra in cases:
+            out = str(Path(home) / "out.ngc")
+            command = [subtraj, "convert", str(path), "-o", out, *extra]
+            subprocess.run(command, capture_output=True, env=dict(os.environ, HOME=home))
+            wall, rss = best(command, home, args.repeat)
+            if rs274 and path not in read_s:
+                read_s[path] = best([rs274, "-t", str(SAMPLES / "tools.tbl"), "-g", str(path)],
+                                    home, args.repeat)[0]
+            row = {"case": name, "subtraj_s": wall, "rss_mib": round(rss, 1),
+                   "rs274_s": read_s.get(path),
+                   "ratio": round(wall / read_s[path], 2) if path in read_s else None}
+            rows.append(row)
+            print(json.dumps(row), flush=True)
+    if args.json:
+        args.json.write_text(json.dumps(rows, indent=1) + "\n")
+
+
+if __name__ == "__main__":
+    main()
