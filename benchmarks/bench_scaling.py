@@ -19,28 +19,19 @@ import json
 import os
 import shutil
 import subprocess
-import sys
 import tempfile
 from pathlib import Path
 
+from bench_cam import timed
 from programs import cam_program
 
 SAMPLES = Path(__file__).resolve().parent.parent / "samples"
 
 
-def timed(command: list[str], home: str) -> tuple[float, float]:
-    """(wall s, peak RSS MiB) of one run of ``command``."""
-    done = subprocess.run(["/usr/bin/time", "-f", "%e %M", *command], stdout=subprocess.DEVNULL,
-                          stderr=subprocess.PIPE, env=dict(os.environ, HOME=home), cwd=home)
-    if done.returncode:
-        sys.exit(done.stderr.decode()[-2000:])
-    wall, kib = done.stderr.decode().strip().splitlines()[-1].split()
-    return float(wall), float(kib) / 1024.0
-
-
 def best(command: list[str], home: str, repeat: int) -> tuple[float, float]:
-    runs = [timed(command, home) for _ in range(repeat)]
-    return min(r[0] for r in runs), max(r[1] for r in runs)
+    """(best wall s, peak RSS MiB) of ``repeat`` runs of ``command``."""
+    runs = [timed(command, home, os.devnull) for _ in range(repeat)]
+    return min(r[0] for r in runs), max(r[2] for r in runs)
 
 
 def main() -> None:
@@ -78,8 +69,9 @@ def main() -> None:
                    "ratio": round(wall / read_s[path], 2) if path in read_s else None}
             rows.append(row)
             print(json.dumps(row), flush=True)
-    if args.json:
-        args.json.write_text(json.dumps(rows, indent=1) + "\n")
+    if args.json is not None:
+        with open(args.json, "w", encoding="utf-8") as out:
+            json.dump(rows, out, indent=1)
 
 
 if __name__ == "__main__":
