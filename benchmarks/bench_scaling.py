@@ -1,13 +1,13 @@
 """Benchmark: how time and peak memory of ``subtraj convert`` grow with the input, against
 LinuxCNC's ``rs274`` reading the same program.
 
-Cases (:func:`programs.cam_program`: short ``G1`` segments on a smooth contour): 200,000,
-1,000,000 and 5,000,000 lines at the programmed F600; the 200,000-line program at
-``--feed`` 60, 600 and 6000 mm/min; with a 20 mm lead-in line every 1,000 lines (a long line
-among short segments).  Each run is timed with ``/usr/bin/time`` (wall s, peak RSS MiB of
-the child), best of ``--repeat``, after one run that fills numba's cache; ``rs274 -g`` reads
-each distinct program the same way.  Memory is flat where the peak stays the same from 200k
-to 5M lines; the ratio column is subtraj's time over rs274's, measured in this run.
+Cases (:func:`programs.cam_program`: a 20 mm lead-in line, then short ``G1`` segments on a
+smooth contour): 200,000, 1,000,000 and 5,000,000 lines at the programmed F600; the
+200,000-line program at ``--feed`` 60 and 6000 mm/min; and with a segment 200 times as long
+every 1,000 (long lines among short ones).  Each run is timed with ``/usr/bin/time`` (wall
+s, peak RSS MiB of the child), best of ``--repeat``, after one run that fills numba's cache;
+``rs274 -g`` reads each distinct program the same way.  Memory is flat where the peak stays
+the same from 200k to 5M lines; the ratio is subtraj's time over rs274's in this run.
 
 Usage: ``python benchmarks/bench_scaling.py [--repeat N] [--largest LINES] [--json FILE]``.
 """
@@ -47,14 +47,14 @@ def main() -> None:
         cases: list[tuple[str, Path, list[str]]] = []
         for lines in sorted({200_000, 1_000_000, args.largest}):
             path = Path(home) / f"cam_{lines}.ngc"
-            cam_program(path, lines)
+            cam_program(path, lines, lead_in_mm=20.0)
             cases.append((f"{lines:,} lines", path, []))
         base = Path(home) / "cam_200000.ngc"
         for feed in (60, 6000):
             cases.append((f"200,000 lines --feed {feed}mm/min", base, ["--feed", f"{feed}mm/min"]))
-        lead = Path(home) / "lead_200000.ngc"
-        cam_program(lead, 200_000, lead_in_mm=20.0)
-        cases.append(("200,000 lines, 20 mm lead-in", lead, []))
+        mixed = Path(home) / "mixed_200000.ngc"
+        cam_program(mixed, 200_000, lead_in_mm=20.0, long_every=1000)
+        cases.append(("200,000 lines, a 10 mm segment every 1,000", mixed, []))
         read_s: dict[Path, float] = {}
         for name, path, extra in cases:
             out = str(Path(home) / "out.ngc")
