@@ -17,6 +17,7 @@ from dataclasses import dataclass
 from typing import IO, Any, TextIO
 
 import click
+import numpy as np
 
 from subtraj.cli import prescan
 from subtraj.cli.inputs import Input, open_input
@@ -89,6 +90,10 @@ def convert_input(
         try:
             with contextlib.ExitStack() as stack:
                 stack.enter_context(_named(source.name))
+                # numbers out of float range are refused by the checks that name them; numpy's
+                # own warnings about them are not for the user
+                stack.enter_context(np.errstate(over="ignore", invalid="ignore",
+                                                divide="ignore"))
                 advance = stack.enter_context(_progress(source, show))
                 warnings: tuple[str, ...] = ()
                 if source.kind == "gcode":

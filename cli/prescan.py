@@ -10,6 +10,8 @@ its input, naming a cheaper way.
 
 from __future__ import annotations
 
+import math
+
 from subtraj.core.errors import InputError, UsageError
 from subtraj.core.job import Job
 from subtraj.gcode.scan import Scan
@@ -30,6 +32,9 @@ def verdict(scan: Scan, job: Job, name: str, *, max_steps: float) -> tuple[str, 
     if first is not None:
         raise InputError(first.message + _more(scan), file=first.file or name,
                          line=first.line, col=first.col)
+    if not math.isfinite(scan.feed_periods):
+        raise UsageError("its feed moves are too long to measure in float64 (a coordinate of "
+                         "1e150 mm or more?)", file=name)
     if scan.feed_periods > max_steps:
         raise UsageError(_too_long(scan, job, max_steps), file=name)
     warnings = []

@@ -265,6 +265,24 @@ def test_running_out_of_memory_for_real_is_exit_2(tmp_path: Path) -> None:
 
 
 @installed
+@pytest.mark.slow
+def test_memory_stays_flat_however_many_steps_a_window_walks(tmp_path: Path) -> None:
+    """Five million servo rows from one window (80 mm at 1 mm/min): the walk is written chunk
+    by chunk, so the run fits where holding the steps would need another 300 MiB."""
+    points = tmp_path / "l.csv"
+    points.write_text("x,y\n0,0\n40,0\n40,40\n")
+    limit = 600 << 20
+
+    def small_memory() -> None:
+        resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
+
+    done = command("convert", str(points), "--feed", "1mm/min", "--to", "csv", "-o",
+                   os.devnull, preexec_fn=small_memory)
+    assert done.returncode == 0, done.stderr
+    assert b"5019770 steps" in done.stderr
+
+
+@installed
 def test_a_reader_that_leaves_is_exit_0_quietly(tmp_path: Path) -> None:
     with subprocess.Popen([str(SUBTRAJ), "convert", str(SAMPLES / "fusion_flower.nc")],
                           stdout=subprocess.PIPE, stderr=subprocess.PIPE) as process:

@@ -24,6 +24,7 @@ certified; a longer one is walked twice (certified, then walked again and writte
 
 from __future__ import annotations
 
+import itertools
 from collections.abc import Iterable, Iterator
 from dataclasses import dataclass, replace
 
@@ -44,7 +45,7 @@ __all__ = ["Verdict", "certify", "refine", "DENSIFY_ROUNDS", "KEEP_STEPS"]
 #: Rounds of point insertion tried on a window before it is split.
 DENSIFY_ROUNDS = 2
 #: A window's owned output up to this many steps is kept and written once certified.
-KEEP_STEPS = 1 << 20
+KEEP_STEPS = 1 << 17
 #: G-code blocks keep the polyline within this share of what the band leaves them (rounding
 #: in the distance test must not make the band proof fail).
 BLOCK_SAFETY = 0.999
@@ -144,7 +145,8 @@ def _pieces(chunks: Iterable[_Output], stream: Stream, budget: Budget, bound: fl
     second = next(source, None)
     if blend is not None and second is None:
         blend += budget.rounding_mm - _rounding_mm(first.points, budget)
-    for chunk in (first, second, *source) if second is not None else (first,):
+    rest = itertools.chain((first, second), source) if second is not None else (first,)
+    for chunk in rest:  # one chunk at a time: the second walk of a long window is not kept
         if len(chunk.points) > 1:
             yield Piece(points_mm=chunk.points, feed_mm_min=chunk.feeds, bound_mm=bound,
                         decimals=budget.decimals, run=stream.run, stream=stream,
