@@ -23,8 +23,14 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
+
+if TYPE_CHECKING:  # subtraj is there in the venv only
+    from subtraj.gcode.events import Plane
+    from subtraj.gcode.lexer import Block
+    from subtraj.gcode.machine import Machine
 
 __all__ = ["Recording", "FeedPath", "timing_metrics", "program_path", "deviation",
            "STOP_SPEED_MM_S", "CUT_TYPES"]
@@ -161,8 +167,8 @@ def _stops_in_cut(speed: np.ndarray, cutting: np.ndarray, first: int, last: int)
 @dataclass
 class FeedPath:
     """A program's feed moves as chords: segments ``a[i] -> b[i]`` (M, 3) mm, from program
-    line ``line[i]``; ``unmodelled`` lines whose feed move is not in the path (an arc mixed
-    with other words, a move from an unknown position)."""
+    line ``line[i]``; ``unmodelled`` lines where program coordinates stop being machine
+    coordinates (G92, G52, G10 L2/L20) or whose arc's centre rs274ngc would refuse."""
 
     a: np.ndarray
     b: np.ndarray
@@ -182,6 +188,8 @@ def program_path(program: str | Path, start_mm: tuple[float, float, float] = (0.
     a position is unknown (start of program, tool change, G43, a coordinate-system change, ...)
     the axis stays where it was, in that machine; after G28/G30 the moved axes are at 0; an
     axis named on such a line gets the named value (G53 and G90: value, G91: old + value).
+    An arc on a line with other words (a plane or M word, ...: not a feed event for the
+    interpreter) gets its centre from the line's words, from the resolved start.
     """
     from subtraj.core.prepare.arcs import sample_arc
     from subtraj.gcode.codes import PLANE_AXES
@@ -197,6 +205,18 @@ def program_path(program: str | Path, start_mm: tuple[float, float, float] = (0.
     lines: list[int] = []
     unmodelled: list[int] = []
     arc_error = 0.0
+
+    def add_arc(start: np.ndarray, end: np.ndarray, centre: np.ndarray, plane: Plane,
+                clockwise: bool, turns: int, number: int) -> None:
+        nonlocal arc_error
+        pts, err = sample_arc(start, end, centre, PLANE_AXES[plane], clockwise, turns,
+                              max_error_mm=ARC_SAMPLING_MM)
+        arc_error = max(arc_error, err)
+        chain = np.vstack([start[None, :], pts])
+        a_list.append(chain[:-1])
+        b_list.append(chain[1:])
+        lines.extend([number] * len(pts))
+
     with open(path, encoding="latin-1", newline="") as fh:
         text_lines = fh.read().splitlines()
     for number, raw in enumerate(text_lines, start=1):
@@ -210,15 +230,8 @@ def program_path(program: str | Path, start_mm: tuple[float, float, float] = (0.
                 lines.append(number)
             else:
                 assert event.centre_mm is not None
-                centre = _fill(event.centre_mm, known)
-                pts, err = sample_arc(start, end, centre, PLANE_AXES[event.modal.plane],
-                                      event.clockwise, event.turns,
-                                      max_error_mm=ARC_SAMPLING_MM)
-                arc_error = max(arc_error, err)
-                chain = np.vstack([start[None, :], pts])
-                a_list.append(chain[:-1])
-                b_list.append(chain[1:])
-                lines.extend([number] * len(pts))
+                add_arc(start, end, _fill(event.centre_mm, known), event.modal.plane,
+                        event.clockwise, event.turns, number)
             known = end
             continue
         position = np.asarray(event.position_mm, dtype=np.float64)
@@ -243,8 +256,15 @@ def program_path(program: str | Path, start_mm: tuple[float, float, float] = (0.
                 new[axis] = known[axis] + value if incremental else value
             else:
                 new[axis] = known[axis]
-        if event.motion and machine.motion in (20, 30):
-            unmodelled.append(number)  # an arc mixed with other words: not in the path
+        if event.motion and machine.motion in (20, 30) and not homed:
+            # an arc on a line with other words (``g17 g02 i.5 j.5``, ``N10 G2 ... M8``): the
+            # interpreter does not hand it out as a Feed, so its centre is found here
+            arc = _verbatim_arc(machine, block, known, new)
+            if arc is None:
+                unmodelled.append(number)
+            else:
+                add_arc(known, new, arc[0], machine.plane, machine.motion == 20, arc[1],
+                        number)
         elif event.motion and machine.motion == 10 and not homed:
             a_list.append(known[None, :].copy())
             b_list.append(new[None, :].copy())
@@ -256,6 +276,32 @@ def program_path(program: str | Path, start_mm: tuple[float, float, float] = (0.
     else:
         a = b = np.zeros((0, 3))
     return FeedPath(a, b, np.array(lines, dtype=np.int64), unmodelled, arc_error)
+
+
+def _verbatim_arc(machine: Machine, block: Block, start: np.ndarray, end: np.ndarray
+                  ) -> tuple[np.ndarray, int] | None:
+    """The centre (3,) mm and the turns of the arc of a line the interpreter has just read
+    (``machine`` after the line: plane, units, G90.1/G91.1 as the arc ran), from ``start``
+    to ``end`` (mm, known); None where rs274ngc would refuse it."""
+    from subtraj.gcode.arc_centres import ArcProblem
+    from subtraj.gcode.codes import PLANE_AXES, PLANE_OFFSETS
+
+    words = block.words
+    first, second, normal = PLANE_AXES[machine.plane]
+    off1, off2, _ = PLANE_OFFSETS[machine.plane]
+    s1, s2, e1, e2 = start[first], start[second], end[first], end[second]
+    try:
+        if "R" in words:
+            c1, c2 = machine.arc_r(s1, s2, e1, e2, words["R"] * machine.scale,
+                                   machine.motion == 20)
+        else:
+            c1, c2 = machine.arc_ijk(s1, s2, e1, e2, words.get(off1, 0.0) * machine.scale,
+                                     words.get(off2, 0.0) * machine.scale)
+    except ArcProblem:
+        return None
+    centre = np.empty(3)
+    centre[first], centre[second], centre[normal] = c1, c2, start[normal]
+    return centre, round(words.get("P", 1.0))
 
 
 def _fill(value: np.ndarray, known: np.ndarray) -> np.ndarray:

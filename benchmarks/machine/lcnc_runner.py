@@ -38,13 +38,17 @@ Session hygiene: refuses to start if /tmp/linuxcnc.lock exists; the session (INI
 parameter and tool files, private HOME -- an ``rs274`` run elsewhere truncates
 ``$HOME/.tool.mmap`` and milltask dies with SIGBUS --, the rtapi FIFO folder, logs) lives in
 a temporary folder that is removed at the end, also on errors, timeouts, SIGTERM, SIGINT and
-SIGHUP, which stop LinuxCNC first: the display is told to stop, then the linuxcnc script;
+SIGHUP (those not ignored when the runner started: under nohup SIGHUP stays ignored, in a
+shell's background job SIGINT), which stop LinuxCNC first: the display is told to stop, then
+the linuxcnc script;
 failing both, its process group and every process carrying this session's mark (an
 environment variable) are killed, and the lock file and LinuxCNC's shared memory removed.  If
 the runner itself is killed (SIGKILL), the display notices, stops the machine, and leaves a
 detached shell that removes the folder once linuxcnc has exited.  As root, rtapi_app runs
 with RTAPI_UID=65534.  Only one LinuxCNC can run on a machine at a time: never start two
-runners at once.
+runners at once.  A session stopped early (by a signal, the runner's limits, or the display
+finding the runner gone) says why: ``stopped`` in ``session.json`` (and in its ``display``
+status), ``errors`` of the programs not run, and the logs in ``OUTDIR/session-logs/``.
 
 Metrics per program (``lcnc_analysis.timing_metrics``): cycle_time_s (first to last servo
 period in which the tool moved), cut_time_s, cut_length_mm, mean_cut_feed_mm_min,
@@ -206,8 +210,10 @@ def run_session(programs: list[Path], outdir: Path, cfg: MachineConfig,
     started = time.time()
     proc: subprocess.Popen[bytes] | None = None
     logs_before: set[Path] = set()
-    previous = {sig: signal.getsignal(sig) for sig in (signal.SIGTERM, signal.SIGINT,
-                                                       signal.SIGHUP)}
+    # a signal ignored when we started stays ignored (nohup: SIGHUP; a shell's background
+    # job: SIGINT), as the caller asked
+    previous = {sig: handler for sig in (signal.SIGTERM, signal.SIGINT, signal.SIGHUP)
+                if (handler := signal.getsignal(sig)) != signal.SIG_IGN}
 
     def on_signal(signum: int, frame: object) -> None:
         raise Stop(f"signal {signum}")
@@ -221,12 +227,14 @@ def run_session(programs: list[Path], outdir: Path, cfg: MachineConfig,
             proc = subprocess.Popen(["linuxcnc", str(session / "machine.ini")], cwd=session,
                                     env=env, stdin=subprocess.DEVNULL, stdout=log,
                                     stderr=subprocess.STDOUT, start_new_session=True)
-        if not _wait_session(session, proc, len(programs), timeout_s):
+        stopped = _wait_session(session, proc, len(programs), timeout_s)
+        if stopped:
             _stop(session, proc, logs_before)
         status = _read_json(session / "status.json")
-        results = [_collect(session, outdir, name, prog, cfg)
+        results = [_collect(session, outdir, name, prog, cfg, stopped or status.get("stopped"))
                    for name, prog in zip(names, programs, strict=True)]
-        ok_display = status.get("stage") == "done" and "exception" not in status
+        ok_display = (status.get("stage") == "done" and "exception" not in status
+                      and "stopped" not in status and not stopped)
         if not ok_display:
             _save_logs(session, outdir)
             if not any(r["status"] != "not run" for r in results):
@@ -237,6 +245,8 @@ def run_session(programs: list[Path], outdir: Path, cfg: MachineConfig,
         session_info = {"machine": asdict(cfg), "programs": [str(p) for p in programs],
                         "names": names, "session_s": round(time.time() - started, 3),
                         "linuxcnc_rc": proc.returncode, "display": status}
+        if stopped:
+            session_info["stopped"] = stopped
         (outdir / "session.json").write_text(json.dumps(session_info, indent=1) + "\n")
         return results
     finally:
@@ -289,20 +299,29 @@ def _write_session(session: Path, programs: list[Path], names: list[str],
 
 
 def _wait_session(session: Path, proc: subprocess.Popen[bytes], programs: int,
-                  timeout_s: float) -> bool:
-    """Wait for linuxcnc to end; False if it must be stopped: not ready (machine on, homed)
-    after STARTUP_LIMIT_S, or still running long after every program's time is up."""
+                  timeout_s: float) -> str | None:
+    """Wait for linuxcnc to end; None, or why it must be stopped: not ready (machine on,
+    homed) after STARTUP_LIMIT_S, or still running long after every program's time is up."""
     start = time.time()
     limit = STARTUP_LIMIT_S + programs * (timeout_s + 30.0) + 60.0
     while proc.poll() is None:
         now = time.time() - start
         if now > limit:
-            return False
-        if now > STARTUP_LIMIT_S and _read_json(session / "status.json").get("stage") in (
-                None, "start"):
-            return False
+            return f"still running after {limit:.0f} s"
+        if now > STARTUP_LIMIT_S and _display_stage(session) == "start":
+            return f"the display was not ready after {STARTUP_LIMIT_S:.0f} s"
         time.sleep(0.2)
-    return True
+    return None
+
+
+def _display_stage(session: Path) -> str | None:
+    """The display's stage: "start" until it has written status.json; None if the file
+    cannot be read (ask again: it is never taken for "start")."""
+    path = session / "status.json"
+    if not path.exists():
+        return "start"
+    stage = _read_json(path).get("stage")
+    return stage if isinstance(stage, str) else None
 
 
 def _stop(session: Path, proc: subprocess.Popen[bytes], logs_before: set[Path]) -> None:
@@ -398,10 +417,12 @@ def _save_logs(session: Path, outdir: Path) -> None:
             shutil.copy(src, dest / src.name)
 
 
-def _collect(session: Path, outdir: Path, name: str, prog: Path, cfg: MachineConfig
-             ) -> dict[str, object]:
+def _collect(session: Path, outdir: Path, name: str, prog: Path, cfg: MachineConfig,
+             stopped: object = None) -> dict[str, object]:
     run_dir = session / "runs" / name
     result: dict[str, object] = {"name": name, "program": str(prog), "status": "not run"}
+    if stopped:
+        result["errors"] = [f"session stopped: {stopped}"]
     result.update(_read_json(run_dir / "run.json"))
     raw = run_dir / "samples.txt"
     if raw.exists() and raw.stat().st_size:
@@ -425,18 +446,23 @@ def display_main(argv: list[str]) -> int:
     job = json.loads((session / "job.json").read_text())
     (session / "display.pid").write_text(str(os.getpid()))
     log = open(session / "display.log", "a", buffering=1)
-    stop = {"now": False}
+    stop: dict[str, object] = {"now": False}
 
     def on_signal(signum: int, frame: object) -> None:
         stop["now"] = True
+        stop.setdefault("why", f"signal {signum}")
 
     signal.signal(signal.SIGTERM, on_signal)
     signal.signal(signal.SIGINT, on_signal)
     status: dict[str, object] = {"stage": "start"}
 
     def save(stage: str) -> None:
+        # whole or not at all: the runner polls this file, and a half-written one read as
+        # "not started yet" makes it stop the session
         status["stage"] = stage
-        (session / "status.json").write_text(json.dumps(status, indent=1))
+        partial = session / "status.json.part"
+        partial.write_text(json.dumps(status, indent=1))
+        os.replace(partial, session / "status.json")
 
     try:
         import linuxcnc  # Debian's module, /usr/lib/python3/dist-packages
@@ -447,6 +473,8 @@ def display_main(argv: list[str]) -> int:
 
         log.write(traceback.format_exc())
         status["exception"] = repr(exc)
+    if stop["now"]:
+        status["stopped"] = stop.get("why", "stopped")
     save("done")
     log.close()
     if not _alive(int(job["runner_pid"])):
@@ -473,7 +501,7 @@ class _Display:
     """The display's work: machine on, home, then every program (reset, record, run)."""
 
     def __init__(self, lc: Any, job: dict[str, Any], session: Path, log: Any,
-                 stop: dict[str, bool], save: Callable[[str], None]) -> None:
+                 stop: dict[str, object], save: Callable[[str], None]) -> None:
         self.lc = lc
         self.job = job
         self.session = session
@@ -509,7 +537,8 @@ class _Display:
         if not self.stop["now"] and not _alive(int(self.job["runner_pid"])):
             self.note("the runner is gone: stopping")
             self.stop["now"] = True
-        return self.stop["now"]
+            self.stop.setdefault("why", "the runner is gone")
+        return bool(self.stop["now"])
 
     def wait_idle(self, limit_s: float) -> bool:
         end = time.time() + limit_s
