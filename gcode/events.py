@@ -81,6 +81,8 @@ class Verbatim:
     position_mm : (3,) tool position after the line (NaN where unknown).
     motion : the line moves the tool (rapid, or a feed move mixed with other words).
     breaks_run : always True today: any verbatim line ends a run.
+    codes : the line's G codes, then its M codes, as names ('G1', 'G59.1', 'M3'), for the
+    profile check; None where the line was not read (after the program end).
     """
 
     line: int
@@ -89,11 +91,12 @@ class Verbatim:
     modal: Modal
     motion: bool = False
     breaks_run: bool = True
+    codes: tuple[str, ...] | None = None
 
 
 @dataclass(frozen=True)
 class FeedLines:
-    """Consecutive plain ``G1`` lines (``interpret(..., batches=True)``), one array for all.
+    """Consecutive plain ``G1`` lines (the batched interpreter), one array for all.
 
     Stands for exactly the :class:`Feed` events of lines ``first_line .. first_line + K - 1``
     (see :meth:`events`): line i goes from ``ends_mm[i - 1]`` (``start_mm`` for i = 0) to

@@ -20,6 +20,7 @@ from collections.abc import Callable
 from typing import Literal
 
 from subtraj.core.errors import InputError
+from subtraj.core.job import code_name
 from subtraj.gcode.arc_centres import ArcProblem, arc_ijk, arc_r
 from subtraj.gcode.codes import (
     ALL_AXES,
@@ -39,7 +40,6 @@ from subtraj.gcode.codes import (
     word_name,
 )
 from subtraj.gcode.events import Event, Feed, Modal, Plane, Vec3, Verbatim, vec
-from subtraj.gcode.fastpath import FAST_MOVE, fast_move
 from subtraj.gcode.lexer import Block, tokenize
 from subtraj.gcode.numbers import fixed
 
@@ -121,7 +121,10 @@ class Machine:
                                feed_mm_min=self.feed_mm_min, path_mode=self.path_mode)
 
     def _verbatim(self, block: Block, motion: bool) -> Verbatim:
-        return Verbatim(block.line, block.text, self.position(), self.modal, motion)
+        codes = tuple(code_name("G", code) for code in block.g) + tuple(
+            code_name("M", code) for code in block.m)
+        return Verbatim(block.line, block.text, self.position(), self.modal, motion,
+                        codes=codes)
 
     def after_end(self, text: str, line: int) -> Verbatim:
         """Lines after M2/M30 or the closing '%': not executed, written back as they are."""
@@ -133,18 +136,14 @@ class Machine:
 
     # ------------------------------------------------------------------ a line
     def line(self, raw: str, number: int) -> Event:
-        """The event of one input line."""
-        text = raw.rstrip("\r\n")  # LF, CRLF (and CR-only files split by the caller)
+        """The event of one input line, read by the general path (tokenize and step)."""
+        text = raw.rstrip("\r\n")  # LF, CRLF, CR CR LF
         if self.ended:
             return self.after_end(text, number)
-        match = FAST_MOVE.fullmatch(text)
-        if match is not None:
-            event = fast_move(self, match.groups(), number, text)
-            if event is not None:
-                return event
         return self.step(tokenize(text, name=self.name, line=number))
 
     def step(self, block: Block) -> Event:
+        """The event of one line's block (the general path: every code, every check)."""
         if block.empty:
             if block.percent:
                 if not self.seen_text:
