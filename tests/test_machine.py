@@ -7,15 +7,15 @@ after its units line) and its conversion ``subtraj convert PROG --tolerance 0.01
 subtraj wrote it.  Asserted, each in its own test so that the failing part is named:
 
 * ``test_cycle_time``: the conversion's cycle time is no more than the original's under
-  the same band (+ CYCLE_BUDGET, 1 %: see there);
+  the same band (+ CYCLE_BUDGET, 0.25 %: see there), and its output sets the planner's path
+  tolerance (``G64 P.. Q0``) for its runs;
 * ``test_path_within_band``: every cutting sample of both runs is within band + 1 µm of the
   original's programmed path;
 * ``test_queue_never_starves``: the planner queue never ran empty mid-program.
 
-While the output has no ``G64 P.. Q0`` header (today's format) ``test_cycle_time`` is an
-expected failure that shows the table (``pytest -rx``).  The runs are reproducible as long
-as task keeps more than the stopping distance queued; today's 1 ms blocks are close to that
-limit and a heavily loaded host can slow them by a few per cent (docs/machine.md).
+The runs are reproducible as long as task keeps more than the stopping distance queued
+(docs/machine.md); the blocks subtraj writes at one feed are as long as the band allows,
+far from that limit.
 
 Skips (with the reason) where LinuxCNC, /usr/bin/python3 with its ``linuxcnc`` module, or
 numpy are missing, or another LinuxCNC session holds /tmp/linuxcnc.lock.  About 40 s.
@@ -45,15 +45,13 @@ BAND_MM = 0.01
 #: its blends each keep within P, but not always together (the flower: 10.34 µm; 4.1 µm with
 #: ``G64 P0.01 Q0``)
 DEV_LIMIT_MM = BAND_MM + 0.001
-#: Cycle-time budget: 1 % of the original's cycle time.  Recordings are deterministic (the
-#: planner advances one period per call), so this is not noise.  It is the room for a
-#: different polyline within the same band: the planner blends or passes each join of the
-#: output by its own kink test, while it blends the original's corners within P.  The
-#: study's recommended format (docs/machine.md; "D2") measured +0.5 % (circle: R8 at F1200
-#: with 2 ms blocks is just past the kink threshold, so a third of its joins are blended),
-#: +0.16 % (square) and -0.11 % (flower) here; today's 1 ms output +1.5 %, +2.4 % and +25 %.
-CYCLE_BUDGET = 0.01
-#: the output format the cycle-time target is written for: a ``G64 P.. Q0`` header
+#: Cycle-time budget: 0.25 % of the original's cycle time.  Recordings are deterministic (the
+#: planner advances one period per call), so this is not noise: it is the room for a
+#: different polyline within the same band (the planner blends or passes each join of the
+#: output by its own kink test, while it blends the original's corners within P).  Measured:
+#: circle -0.41 %, square +0.04 %, flower -0.32 %.
+CYCLE_BUDGET = 0.0025
+#: the path mode subtraj's output sets for its runs: ``G64 P.. Q0``
 TARGET_HEADER = re.compile(r"^\s*G64\s*P[0-9.]+\s*Q0*(\.0*)?\s*(\(.*\))?$",
                            re.IGNORECASE | re.MULTILINE)
 FLOWER_LINES = 700
@@ -154,15 +152,11 @@ def table(cases: list[Case]) -> str:
 
 
 def test_cycle_time(cases: list[Case]) -> None:
-    """(a) subtraj's output is no slower than the original under the same band (+1 %)."""
+    """(a) subtraj's output is no slower than the original under the same band (+0.25 %)."""
+    assert all(c.target_format for c in cases), "the output sets no G64 P.. Q0 path mode"
     slower = [c for c in cases if not number(c.output_run, "cycle_time_s")
               <= number(c.banded_run, "cycle_time_s") * (1.0 + CYCLE_BUDGET)]
-    if slower and not all(c.target_format for c in slower):
-        pytest.xfail("CYCLE TIME: today's output format (no 'G64 P.. Q0' header, one G1 per "
-                     "servo period) is known to be slower than the original under G64 P0.01; "
-                     "the redesigned format (docs/machine.md) must pass this test:\n"
-                     + table(cases))
-    assert not slower, (f"CYCLE TIME: subtraj's output is more than {CYCLE_BUDGET:.0%} slower "
+    assert not slower, (f"CYCLE TIME: subtraj's output is more than {CYCLE_BUDGET:.2%} slower "
                         f"than the original under G64 P{BAND_MM:g}: "
                         f"{[c.name for c in slower]}\n" + table(cases))
 
