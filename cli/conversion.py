@@ -24,6 +24,7 @@ from subtraj.cli.inputs import Input, open_input
 from subtraj.cli.options import CommandLine
 from subtraj.cli.output import atomic_text_output
 from subtraj.cli.spool import Spool
+from subtraj.core import geometry
 from subtraj.core.errors import SubtrajError, UsageError
 from subtraj.core.jit import preload, use_compiled
 from subtraj.core.job import Job
@@ -198,7 +199,8 @@ def _preload(size_bytes: int) -> threading.Thread | None:
     if not use_compiled(size_bytes // BYTES_PER_STEP) or os.environ.get("SUBTRAJ_JIT") == "0":
         return None
     loader = threading.Thread(target=preload,
-                              args=(lexer.warm_up, walk_jit.warm_up, formatting.warm_up),
+                              args=(lexer.warm_up, walk_jit.warm_up, geometry.warm_up,
+                                    formatting.warm_up),
                               name="subtraj-kernel-loader", daemon=True)
     loader.start()
     return loader

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from subtraj.core.jit import compiled, use_compiled
 from subtraj.core.toolpath import FloatArray, IntArray
 
 __all__ = [
@@ -14,6 +15,8 @@ __all__ = [
     "cumulative_length",
     "point_segment_distance",
     "nearest_on_polyline",
+    "nearest_loop",
+    "nearest_vectorised",
     "unit_ball",
     "REPEAT_MM",
 ]
@@ -64,6 +67,75 @@ def point_segment_distance(
 
 
 def nearest_on_polyline(
+    points: FloatArray, path: FloatArray, hint: IntArray, window: int
+) -> tuple[FloatArray, FloatArray]:
+    """For each point, the nearest point on segments ``hint - window .. hint + window`` of
+    ``path``: compiled (:func:`nearest_loop`) for a big job or once the kernels are loaded,
+    else vectorised (:func:`nearest_vectorised`); both give the same numbers."""
+    count = len(points)
+    if use_compiled(count):
+        loop = compiled(nearest_loop)
+        if loop is not None:
+            dist, param = np.empty(count), np.empty(count)
+            loop(np.ascontiguousarray(points, dtype=np.float64),
+                 np.ascontiguousarray(path, dtype=np.float64),
+                 np.ascontiguousarray(hint, dtype=np.int64), int(window), dist, param)
+            return dist, param
+    return nearest_vectorised(points, path, hint, window)
+
+
+def warm_up() -> None:
+    """Load the compiled :func:`nearest_loop` (2-D and 3-D points)."""
+    loop = compiled(nearest_loop)
+    if loop is None:  # pragma: no cover - without numba
+        return
+    for dim in (2, 3):
+        path = np.zeros((2, dim))
+        path[1, 0] = 1.0
+        loop(np.zeros((1, dim)), path, np.zeros(1, dtype=np.int64), 1, np.empty(1), np.empty(1))
+
+
+def nearest_loop(points: FloatArray, path: FloatArray, hint: IntArray, window: int,
+                 dist: FloatArray, param: FloatArray) -> None:
+    """:func:`nearest_vectorised` point by point, into ``dist`` and ``param`` (K,): the same
+    arithmetic in the same order (numba compiles it; see :mod:`subtraj.core.jit`)."""
+    last = path.shape[0] - 2
+    dims = points.shape[1]
+    for k in range(points.shape[0]):
+        best_d = np.inf
+        best_param = 0.0
+        for offset in range(-window, window + 1):
+            seg = min(max(hint[k] + offset, 0), last)
+            denom = 0.0
+            along = 0.0
+            for d in range(dims):
+                ab = path[seg + 1, d] - path[seg, d]
+                if d == 0:
+                    denom = ab * ab
+                    along = (points[k, d] - path[seg, d]) * ab
+                else:
+                    denom += ab * ab
+                    along += (points[k, d] - path[seg, d]) * ab
+            t = 0.0
+            if denom > 0.0:
+                t = min(max(along / denom, 0.0), 1.0)
+            d2 = 0.0
+            for d in range(dims):
+                ab = path[seg + 1, d] - path[seg, d]
+                e = points[k, d] - (path[seg, d] + t * ab)
+                if d == 0:
+                    d2 = e * e
+                else:
+                    d2 += e * e
+            here = np.sqrt(d2)
+            if here < best_d:
+                best_d = here
+                best_param = seg + t
+        dist[k] = best_d
+        param[k] = best_param
+
+
+def nearest_vectorised(
     points: FloatArray, path: FloatArray, hint: IntArray, window: int
 ) -> tuple[FloatArray, FloatArray]:
     """For each point, the nearest point on segments ``hint - window .. hint + window`` of

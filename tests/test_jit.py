@@ -7,6 +7,8 @@ import threading
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from subtraj.core.curves import build_curve
 from subtraj.core.walk import jit, kernel
@@ -41,3 +43,30 @@ def test_preload_in_a_thread_then_the_same_points(monkeypatch: pytest.MonkeyPatc
     python = sample_fixed_chord(curve, 0.01)
     assert np.array_equal(compiled.points_mm, python.points_mm)
     assert np.array_equal(compiled.arc_mm, python.arc_mm)
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.integers(min_value=1, max_value=3), st.integers(min_value=2, max_value=30),
+       st.integers(min_value=1, max_value=25), st.integers(min_value=0, max_value=3),
+       st.integers(min_value=0, max_value=2**32 - 1), st.booleans())
+def test_nearest_compiled_and_vectorised_agree_exactly(dims: int, path_points: int,
+                                                       count: int, window: int, seed: int,
+                                                       repeat: bool) -> None:
+    """The compiled point-by-point search gives the vectorised search's numbers, bit for bit
+    (ties, zero-length segments and hints off the ends included)."""
+    from subtraj.core.geometry import nearest_loop, nearest_vectorised
+    from subtraj.core.jit import compiled
+
+    loop = compiled(nearest_loop)
+    assert loop is not None
+    rng = np.random.default_rng(seed)
+    path = np.round(rng.normal(size=(path_points, dims)), 1)
+    if repeat:
+        path[path_points // 2] = path[path_points // 2 - 1]  # a zero-length segment
+    points = np.round(rng.normal(size=(count, dims)), 1)
+    hint = rng.integers(-2, path_points + 2, size=count)
+    want_d, want_p = nearest_vectorised(points, path, hint, window)
+    for kernel_ in (loop, nearest_loop):
+        dist, param = np.empty(count), np.empty(count)
+        kernel_(points, path, hint.astype(np.int64), window, dist, param)
+        assert np.array_equal(dist, want_d) and np.array_equal(param, want_p)

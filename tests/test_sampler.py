@@ -164,8 +164,8 @@ def smooth_runs(draw: st.DrawFn) -> tuple[np.ndarray, bool, float]:
     else:
         step = st.tuples(st.floats(-0.2, 0.4), st.floats(-0.2, 0.2))
         steps = np.array(draw(st.lists(step, min_size=count, max_size=count)))
-        # a step under a micrometre (1e-3 mm) is a repeat (exactly): a 2 nm reversal is a cusp no spline
-        # through the points can follow (the CLI refuses such a curve by its size limit)
+        # a step under a micrometre is a repeat (exactly): a 2 nm reversal is a cusp that
+        # no spline through the points follows (the CLI refuses such a curve by its size)
         steps[np.linalg.norm(steps, axis=1) < 1e-3] = 0.0
         q = np.cumsum(steps, axis=0)
     if len(np.unique(q, axis=0)) < (3 if closed else 2):
