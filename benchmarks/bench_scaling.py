@@ -19,6 +19,7 @@ import json
 import os
 import shutil
 import subprocess
+import sys
 import tempfile
 from pathlib import Path
 
@@ -40,7 +41,8 @@ def main() -> None:
     parser.add_argument("--largest", type=int, default=5_000_000)
     parser.add_argument("--json", type=Path)
     args = parser.parse_args()
-    subtraj = shutil.which("subtraj") or "subtraj"
+    beside = Path(sys.executable).with_name("subtraj")  # the venv this runs in
+    subtraj = str(beside) if beside.exists() else shutil.which("subtraj") or "subtraj"
     rs274 = shutil.which("rs274")
     rows = []
     with tempfile.TemporaryDirectory() as home:
