@@ -43,6 +43,9 @@ __all__ = ["Outcome", "convert_input", "output_kind", "summary_line", "warnings_
 
 #: Inputs at least this big show a progress bar (by bytes read) when stderr is a terminal.
 PROGRESS_MIN_BYTES = 1 << 20
+#: Servo steps' worth of work (the unit of the compiled-kernel rule) per point of a G-code
+#: run: fitting, subdividing and planning blocks through it in plain Python.
+WORK_PER_POINT = 4
 #: Codes the generated blocks use; the profile must accept them.
 GENERATED_CODES = ("G1", "G90", "G91")
 
@@ -101,6 +104,8 @@ def convert_input(
                     spool = stack.enter_context(Spool())
                     scan = _scan(source, job, spool, advance)
                     warnings = prescan.verdict(scan, job, source.name, max_steps=line.max_steps)
+                    if loader is None:  # a small file with much to fit (arcs, long runs)
+                        loader = _preload(scan.points * WORK_PER_POINT * BYTES_PER_STEP)
                     items: Iterable[Item] = spool.items()
                 else:
                     items = _points(source, job, advance)

@@ -17,6 +17,8 @@ from __future__ import annotations
 from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass
 
+import numpy as np
+
 from subtraj.core.errors import InputError
 from subtraj.core.prepare.arcs import run_length_mm
 from subtraj.core.toolpath import Item, Run
@@ -26,12 +28,14 @@ from subtraj.gcode.machine import Machine
 from subtraj.gcode.reader import runs_of
 from subtraj.gcode.source import ByteStream, lexed_chunks
 
-__all__ = ["Dialect", "Scan", "scan_gcode", "COUNT_LINES", "KEEP_REFUSALS"]
+__all__ = ["Dialect", "Scan", "scan_gcode", "COUNT_LINES", "KEEP_REFUSALS", "ARC_POINTS"]
 
 #: After the first refusal, at least this many more lines are scanned to count the others.
 COUNT_LINES = 10_000
 #: Refusals kept (the count goes on).
 KEEP_REFUSALS = 100
+#: An arc is sampled into about this many points (a typical CAM arc within the band).
+ARC_POINTS = 16
 
 
 @dataclass(frozen=True)
@@ -51,7 +55,8 @@ class Scan:
     refusals (file, line, col), in line order; refusals : how many lines were refused in the
     lines scanned; scanned_to : the last line scanned; complete : the whole input was
     scanned; feed_mm : length of the feed moves of its runs (mm); feed_periods : servo
-    periods those runs take at their programmed feeds (see ``periods``)."""
+    periods those runs take at their programmed feeds (see ``periods``); points : the points
+    of its runs, an arc counted as :data:`ARC_POINTS` (the work of fitting them)."""
 
     lines: int = 0
     ended: bool = False
@@ -61,6 +66,7 @@ class Scan:
     complete: bool = True
     feed_mm: float = 0.0
     feed_periods: float = 0.0
+    points: int = 0
 
     @property
     def first(self) -> InputError | None:
@@ -83,6 +89,9 @@ def scan_gcode(stream: ByteStream, *, name: str, size: int = 0, dialect: Dialect
         for item in runs_of(_until_refused(events, found), name=name):
             if isinstance(item, Run):
                 length = run_length_mm(item.points_mm, item.arcs)
+                scan.points += len(item.points_mm) + (
+                    0 if item.arcs is None else ARC_POINTS * int(np.count_nonzero(
+                        item.arcs.direction)))
                 scan.feed_mm += length
                 if periods is not None:
                     scan.feed_periods += periods(item, length)

@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import numpy as np
+from hypothesis import given, settings
+from hypothesis import strategies as st
 import pytest
 import scipy.linalg
 
@@ -37,3 +39,30 @@ def test_zero_pivot_is_singular() -> None:
     ab[1] = [1.0, 0.0, 1.0, 1.0]
     with pytest.raises(np.linalg.LinAlgError):
         solve_banded(1, 1, ab, np.ones(4))
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.integers(min_value=1, max_value=50), st.integers(min_value=0, max_value=3),
+       st.integers(min_value=0, max_value=3), st.integers(min_value=1, max_value=3),
+       st.integers(min_value=0, max_value=2**32 - 1))
+def test_the_compiled_kernel_and_the_row_elimination_agree_bit_for_bit(
+        n: int, lower: int, upper: int, columns: int, seed: int) -> None:
+    """Small systems are solved by the compiled kernel once numba is loaded and row by row
+    with numpy before: the output must not depend on which (ties, singular ones included)."""
+    from subtraj.core.curves.banded_solve import band_eliminate, eliminate_rows
+    from subtraj.core.jit import compiled
+
+    kernel = compiled(band_eliminate)
+    assert kernel is not None
+    rng = np.random.default_rng(seed)
+    ab = np.round(rng.normal(size=(lower + upper + 1, n)), 1)  # ties and zeros happen
+    rhs = rng.normal(size=(n, columns))
+    results = []
+    for solve in (kernel, band_eliminate, eliminate_rows):
+        x = rhs.copy()
+        results.append((solve(lower, upper, ab, x), x))
+    (ok, x), *others = results
+    for other_ok, other_x in others:
+        assert other_ok == ok
+        if ok:
+            assert np.array_equal(other_x, x)
