@@ -117,9 +117,10 @@ def convert_input(
                         counted = _CountedText(out)
                         summary = _write(items, job, source, counted, kind, recorder)
                         written = counted.chars
-        finally:
-            if loader is not None:
-                loader.join()
+        except BaseException:
+            raise  # a refusal does not wait for the kernels to load (a daemon thread)
+        if loader is not None:
+            loader.join()
     return Outcome(source.name, job, summary, source.size, written, warnings)
 
 

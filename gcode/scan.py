@@ -31,7 +31,7 @@ from subtraj.gcode.source import ByteStream, lexed_chunks
 __all__ = ["Dialect", "Scan", "scan_gcode", "COUNT_LINES", "KEEP_REFUSALS", "ARC_POINTS"]
 
 #: After the first refusal, at least this many more lines are scanned to count the others.
-COUNT_LINES = 10_000
+COUNT_LINES = 2_000
 #: Refusals kept (the count goes on).
 KEEP_REFUSALS = 100
 #: An arc is sampled into about this many points (a typical CAM arc within the band).

@@ -28,8 +28,10 @@ __all__ = ["ByteStream", "lexed_chunks", "text_chunks", "BYTES_PER_STEP", "BUFFE
 #: Bytes of a typical CAM line (``X12.345 Y-6.789``): a program of B bytes takes about B / 20
 #: servo steps (the unit of the compiled-kernel rule).
 BYTES_PER_STEP = 20
-#: Bytes read at a time.
+#: Bytes read at a time (the first buffer is :data:`FIRST_BUFFER_BYTES`, then each twice
+#: the last, up to this).
 BUFFER_BYTES = 1 << 20
+FIRST_BUFFER_BYTES = 1 << 16
 #: The longest line read where the dialect sets no limit (characters).
 MAX_LINE_BYTES = 1 << 16
 
@@ -54,8 +56,10 @@ def lexed_chunks(stream: ByteStream, *, size: int = 0, name: str = "<input>",
     carry: list[bytes] = []  # the start of a line that goes on in the next buffer
     carried = 0
     cr_only: bool | None = None  # decided by the first buffer that holds a line break
+    size_now = FIRST_BUFFER_BYTES  # small first: a refusal near the top is found at once
     while True:
-        data = stream.read(BUFFER_BYTES)
+        data = stream.read(size_now)
+        size_now = min(BUFFER_BYTES, 2 * size_now)
         done += len(data)
         if cr_only is None and (b"\n" in data or b"\r" in data):
             cr_only = b"\n" not in data
@@ -72,7 +76,10 @@ def lexed_chunks(stream: ByteStream, *, size: int = 0, name: str = "<input>",
         lines = b"".join([*carry, data[:cut]])
         carry = [data[cut:]]
         carried = len(carry[0])
-        kernel = kernel_for(lex, max(size, done) // BYTES_PER_STEP)
+        # the first buffer in plain Python: a program refused near its top is refused before
+        # the compiled kernels have loaded (they load meanwhile, in the CLI's thread)
+        kernel = lex if done <= FIRST_BUFFER_BYTES else kernel_for(
+            lex, max(size, done) // BYTES_PER_STEP)
         for chunk in lex_buffer(lines, line, kernel):
             line += len(chunk)
             yield apply_dialect(chunk, max_line=longest, checksums=checksums)

@@ -80,12 +80,12 @@ def test_the_first_refusal_says_how_many_more_follow(tmp_path: Path) -> None:
 
 
 def test_the_count_stops_as_far_after_the_first_as_the_first_is_from_the_start() -> None:
-    lines = [*HEAD, "G41 X2", *(["G1 X1"] * (COUNT_LINES + 50)), "M123", "M2"]
+    lines = [*HEAD, "G41 X2", *(["G1 X1", "G4 P0"] * COUNT_LINES), "M123", "M2"]
     scan = scan_gcode(io.BytesIO("\n".join(lines).encode()), name="p.ngc",
                       keep=lambda item: None)
     assert scan.first is not None and scan.first.line == 4
     assert (scan.refusals, scan.complete) == (1, False)
-    assert 4 + COUNT_LINES <= scan.scanned_to < 4 + COUNT_LINES + 1100  # a batch at most
+    assert scan.scanned_to == 4 + COUNT_LINES  # line by line here: it stops right there
     near = [*HEAD, "G41 X2", *(["G1 X1"] * 100), "M123", "M2"]
     scan = scan_gcode(io.BytesIO("\n".join(near).encode()), name="p.ngc",
                       keep=lambda item: None)
