@@ -24,8 +24,9 @@ from typing import Protocol
 import numpy as np
 
 from subtraj.core.budget import Budget, budget_for, decimals_for_chord
-from subtraj.core.certify import certify, refine
+from subtraj.core.certify import certify, refine, straight
 from subtraj.core.curves import build_curve
+from subtraj.core.curves.polyline import SubdividedCurve, polyline_curve
 from subtraj.core.errors import SubtrajError, UsageError
 from subtraj.core.feed import limited_curve
 from subtraj.core.feed.gouge import Gouge, gouges
@@ -154,8 +155,14 @@ def _certified(window: Window, job: Job, summary: Summary) -> Iterator[Piece]:
         piece_window, rounds = work.pop()
         if budget is None:  # a point list: digits first, the curve gets what they leave
             budget = _points_budget(piece_window, job, feed)
-        stream = curve_of(piece_window.points_mm, piece_window.closed, job, feed_mm_min=feed,
-                          fit_mm=budget.fit_mm, lines=piece_window.lines, run=run)
+        if budget.merge_short and _plain_blocks(job) and straight(piece_window):
+            # a straight stretch is written as its one segment: no curve to fit
+            stream = _stream(piece_window, polyline_curve(piece_window.points_mm), job, feed,
+                             run)
+        else:
+            stream = curve_of(piece_window.points_mm, piece_window.closed, job,
+                              feed_mm_min=feed, fit_mm=budget.fit_mm, lines=piece_window.lines,
+                              run=run)
         used = budget if job.source == "gcode" else _finer_for(stream, budget, job)
         verdict = certify(piece_window, stream, used)
         if verdict.pieces is not None:
@@ -244,6 +251,22 @@ def curve_of(
     return Stream(data_mm=points_mm, closed=closed, curve=curve, chord_mm=chords,
                   feed_mm_min_v=feeds, step_s=step_s, interp=interp, lines=lines, run=run,
                   nurbs=nurbs, nurbs_samples=samples)
+
+
+def _plain_blocks(job: Job) -> bool:
+    """G-code blocks at one feed along the subdivision curve (no feed limit, no baseline)."""
+    return job.feed.chord_error_mm is None and not job.curve.nurbs
+
+
+def _stream(window: Window, curve: SubdividedCurve, job: Job, feed_mm_min: float,
+            run: Run) -> Stream:
+    """The stream of ``curve`` at one feed (the blocks of a straight window)."""
+    step_s = job.step_s(feed_mm_min)
+    count = len(curve.vertices_mm)
+    return Stream(data_mm=window.points_mm, closed=False, curve=curve,
+                  chord_mm=frozen(np.full(count, feed_mm_min / 60.0 * step_s)),
+                  feed_mm_min_v=frozen(np.full(count, feed_mm_min)), step_s=step_s,
+                  interp=job.curve.interp, lines=window.lines, run=run)
 
 
 def _gouges(stream: Stream, job: Job, summary: Summary) -> None:

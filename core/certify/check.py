@@ -40,7 +40,7 @@ from subtraj.core.stream import Piece, Stream
 from subtraj.core.toolpath import FloatArray, IntArray
 from subtraj.core.walk import blocks
 
-__all__ = ["Verdict", "certify", "refine", "DENSIFY_ROUNDS", "KEEP_STEPS"]
+__all__ = ["Verdict", "certify", "refine", "straight", "DENSIFY_ROUNDS", "KEEP_STEPS"]
 
 #: Rounds of point insertion tried on a window before it is split.
 DENSIFY_ROUNDS = 2
@@ -92,7 +92,7 @@ def certify(window: Window, stream: Stream, budget: Budget) -> Verdict:
         )
     polyline = 0.0
     intervals: FloatArray | None = None
-    if merge_short and stream.nurbs is None and _straight(window):
+    if merge_short and stream.nurbs is None and straight(window):
         # one block from data point to data point: the programmed segment itself
         chunk = next(_owned(window, stream, merge_short))
         return Verdict(_pieces([chunk], stream, budget, 0.0, window.reference_error_mm), 0.0,
@@ -206,7 +206,7 @@ def _owned(window: Window, stream: Stream, merge_short: bool,
         v0, v1 = int(curve.data_index[window.own[0]]), int(curve.data_index[window.own[1]])
         first_point, last_point = stream.data_mm[window.own[0]], stream.data_mm[window.own[1]]
     lo, hi = float(s[v0]), float(s[v1])
-    if merge_short and _straight(window):  # one block along a straight stretch
+    if merge_short and straight(window):  # one block along a straight stretch
         yield _with_feeds(np.array([first_point, last_point]),
                           np.array([min(v0, last_seg), min(v1, last_seg)], dtype=np.int64),
                           np.array([lo, hi]), stream)
@@ -248,7 +248,7 @@ def _owned(window: Window, stream: Stream, merge_short: bool,
     yield _with_feeds(held_p, held_s, held_a, stream)
 
 
-def _straight(window: Window) -> bool:
+def straight(window: Window) -> bool:
     """The owned points lie on one straight segment, in order (a plunge, a straight line)."""
     if window.closed:
         return False

@@ -16,7 +16,8 @@ from subtraj.core.curves.levels import LevelChoice
 from subtraj.core.geometry import cumulative_length
 from subtraj.core.toolpath import FloatArray, IntArray
 
-__all__ = ["SubdividedCurve", "polyline_from_vertices", "with_ramp_vertices", "RAMP_CHORDS"]
+__all__ = ["SubdividedCurve", "polyline_from_vertices", "polyline_curve", "with_ramp_vertices",
+           "RAMP_CHORDS"]
 
 
 @dataclass(frozen=True)
@@ -54,6 +55,19 @@ def polyline_from_vertices(vertices: FloatArray, closed: bool) -> tuple[FloatArr
     walked = np.vstack([vertices, vertices[:1]]) if closed else vertices
     walked = np.ascontiguousarray(walked, dtype=np.float64)
     return walked, cumulative_length(walked)
+
+
+def polyline_curve(points_mm: FloatArray) -> SubdividedCurve:
+    """An open polyline (M, D) as its own curve: level 0, every point a vertex, exact (bound
+    0).  For a straight stretch, which the output follows segment by segment anyway."""
+    vertices, arc = polyline_from_vertices(points_mm, False)
+    index = np.arange(len(vertices), dtype=np.int64)
+    index.setflags(write=False)
+    longest = float(np.diff(arc).max()) if len(arc) > 1 else 0.0
+    choice = LevelChoice(level=0, paper_level=0, tolerance_level=0, bound_mm=0.0,
+                         max_segment_mm=longest, scheme="polyline")
+    return SubdividedCurve(vertices_mm=vertices, arc_mm=arc, control_mm=vertices,
+                           data_index=index, kept=index, closed=False, choice=choice)
 
 
 #: Segments longer than this many chords get ramp vertices (:func:`with_ramp_vertices`).
