@@ -4,6 +4,7 @@ column, and agreement with LinuxCNC's own interpreter (``rs274``) where it is in
 from __future__ import annotations
 
 import dataclasses
+import io
 import itertools
 import math
 import os
@@ -20,6 +21,7 @@ from hypothesis import strategies as st
 from subtraj.core.errors import InputError
 from subtraj.gcode.events import Event, Feed, Modal, Verbatim
 from subtraj.gcode.interpreter import interpret, interpret_batched
+from subtraj.gcode.scan import Dialect, scan_gcode
 
 INCH = 25.4
 
@@ -459,6 +461,12 @@ def test_programs_linuxcnc_rejects_are_rejected(tmp_path: Path, program: str) ->
     where = re.match(r"(\d+): ", error)
     assert where is not None, f"rs274 did not name the line: {error}"
     assert err.value.line == int(where.group(1)), (error, str(err.value))
+    # the conversion's scan (the linuxcnc profile's dialect) refuses it on the same line
+    numbered = [f"N{index} {line}" if line.strip() else line
+                for index, line in enumerate(lines, start=1)]
+    scan = scan_gcode(io.BytesIO("\n".join(numbered).encode("latin-1")), name="p.ngc",
+                      dialect=Dialect(max_line=252, checksums=False), keep=lambda item: None)
+    assert scan.first is not None and scan.first.line == int(where.group(1)), (error, scan)
 
 
 _PLANE_WORDS = {"G17": ("X", "Y", "I", "J"), "G18": ("Z", "X", "K", "I"),
