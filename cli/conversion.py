@@ -25,6 +25,7 @@ from subtraj.cli.options import CommandLine
 from subtraj.cli.output import atomic_text_output
 from subtraj.cli.spool import Spool
 from subtraj.core import geometry
+from subtraj.core.curves import banded_solve
 from subtraj.core.errors import SubtrajError, UsageError
 from subtraj.core.jit import preload, use_compiled
 from subtraj.core.job import Job
@@ -206,7 +207,7 @@ def _preload(size_bytes: int) -> threading.Thread | None:
         return None
     loader = threading.Thread(target=preload,
                               args=(lexer.warm_up, walk_jit.warm_up, geometry.warm_up,
-                                    formatting.warm_up),
+                                    formatting.warm_up, banded_solve.warm_up),
                               name="subtraj-kernel-loader", daemon=True)
     loader.start()
     return loader

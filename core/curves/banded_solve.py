@@ -49,6 +49,12 @@ def solve_banded(lower: int, upper: int, ab: FloatArray, rhs: FloatArray) -> Flo
     return b
 
 
+def warm_up() -> None:
+    """Import LAPACK's banded solver now (a big job's loader thread does, while the compiled
+    lexer, which releases the GIL, reads the input)."""
+    import scipy.linalg  # noqa: F401
+
+
 def eliminate_rows(lower: int, upper: int, ab: FloatArray, b: FloatArray) -> bool:
     """:func:`band_eliminate` a row at a time with numpy (faster in plain Python), the same
     operations in the same order: the same numbers."""
