@@ -91,7 +91,7 @@ def convert_input(
         job = line.job(source.kind, output=kind if output is not None else "none",
                        version=version, metrics=recorder is not None)
         _check_profile(job)
-        loader = _preload(source.size) if source.kind == "gcode" else None
+        loader = _preload(source.size, source.kind)
         try:
             with contextlib.ExitStack() as stack:
                 stack.enter_context(_named(source.name))
@@ -106,7 +106,7 @@ def convert_input(
                     scan = _scan(source, job, spool, advance)
                     warnings = prescan.verdict(scan, job, source.name, max_steps=line.max_steps)
                     if loader is None:  # a small file with much to fit (arcs, long runs)
-                        loader = _preload(scan.points * WORK_PER_POINT * BYTES_PER_STEP)
+                        loader = _preload(scan.points * WORK_PER_POINT * BYTES_PER_STEP, "gcode")
                     items: Iterable[Item] = spool.items()
                 else:
                     items = _points(source, job, advance)
@@ -199,14 +199,15 @@ def _write(items: Iterable[Item], job: Job, source: Input, out: Any, kind: str,
     return summary
 
 
-def _preload(size_bytes: int) -> threading.Thread | None:
+def _preload(size_bytes: int, kind: str) -> threading.Thread | None:
     """A big input runs compiled: load the kernels in a thread, in the order they are needed
     (the lexer, which the reader waits for, then the walk and the formatter, while the first
     runs are read and fitted)."""
     if not use_compiled(size_bytes // BYTES_PER_STEP) or os.environ.get("SUBTRAJ_JIT") == "0":
         return None
+    first = (lexer.warm_up,) if kind == "gcode" else ()  # a point list has no lexer
     loader = threading.Thread(target=preload,
-                              args=(lexer.warm_up, walk_jit.warm_up, geometry.warm_up,
+                              args=(*first, walk_jit.warm_up, geometry.warm_up,
                                     formatting.warm_up, banded_solve.warm_up),
                               name="subtraj-kernel-loader", daemon=True)
     loader.start()

@@ -3,7 +3,9 @@ the CLI for big inputs) gives the same compiled kernel that later walks use."""
 
 from __future__ import annotations
 
+import os
 import threading
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -70,3 +72,26 @@ def test_nearest_compiled_and_vectorised_agree_exactly(dims: int, path_points: i
         dist, param = np.empty(count), np.empty(count)
         kernel_(points, path, hint.astype(np.int64), window, dist, param)
         assert np.array_equal(dist, want_d) and np.array_equal(param, want_p)
+
+
+def test_a_big_point_list_runs_compiled(tmp_path: Path) -> None:
+    """A point list big enough for the rule loads the kernels (the block planner among them)
+    as a big G-code program does; a small one does not."""
+    import subprocess
+    import sys
+
+    code = ("import sys; from subtraj.cli.main import main; from subtraj.core import jit\n"
+            "sys.argv[0] = 'subtraj'\n"
+            "try:\n    main()\nexcept SystemExit:\n    pass\n"
+            "print('compiled' if jit.loaded() else 'plain')")
+    t = np.linspace(0.0, 40.0 * np.pi, 30_000)
+    for count, wanted in ((30_000, "compiled"), (300, "plain")):
+        points = tmp_path / f"p{count}.csv"
+        np.savetxt(points, np.column_stack([np.cos(t), np.sin(t)])[:count] * 5.0, fmt="%.5f",
+                   delimiter=",")
+        done = subprocess.run([sys.executable, "-c", code, "convert", str(points), "--feed",
+                               "6000mm/min", "-o", str(tmp_path / "o.ngc")],
+                              capture_output=True, text=True, timeout=300,
+                              env={k: v for k, v in os.environ.items() if k != "SUBTRAJ_JIT"})
+        assert done.returncode == 0, done.stderr
+        assert done.stdout.strip() == wanted
