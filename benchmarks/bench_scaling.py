@@ -4,7 +4,8 @@ LinuxCNC's ``rs274`` reading the same program.
 Cases (:func:`programs.cam_program`: a 20 mm lead-in line, then short ``G1`` segments on a
 smooth contour): 200,000, 1,000,000 and 5,000,000 lines at the programmed F600; the
 200,000-line program at ``--feed`` 60 and 6000 mm/min; and with a segment 200 times as long
-every 1,000 (long lines among short ones).  Each run is timed with ``/usr/bin/time`` (wall
+every 1,000 (long lines among short ones); the same contours as point lists, to G-code and to
+a CSV servo table at 6000 mm/min.  Each run is timed with ``/usr/bin/time`` (wall
 s, peak RSS MiB of the child), best of ``--repeat``, after one run that fills numba's cache;
 ``rs274 -g`` reads each distinct program the same way.  Memory is flat where the peak stays
 the same from 200k to 5M lines; the ratio is subtraj's time over rs274's in this run.
@@ -27,6 +28,16 @@ from bench_cam import timed
 from programs import cam_program
 
 SAMPLES = Path(__file__).resolve().parent.parent / "samples"
+
+
+def points_of(program: Path, points: Path) -> None:
+    """The contour of a :func:`programs.cam_program` as a point list (``x,y`` rows)."""
+    with open(program, encoding="ascii") as source, open(points, "w", encoding="ascii") as out:
+        out.write("x,y\n")
+        for line in source:
+            if line.startswith("X"):
+                x, y = line.split()
+                out.write(f"{x[1:]},{y[1:]}\n")
 
 
 def best(command: list[str], home: str, repeat: int) -> tuple[float, float]:
@@ -57,13 +68,21 @@ def main() -> None:
         mixed = Path(home) / "mixed_200000.ngc"
         cam_program(mixed, 200_000, lead_in_mm=20.0, long_every=1000)
         cases.append(("200,000 lines, a 10 mm segment every 1,000", mixed, []))
+        for lines in sorted({200_000, 1_000_000, args.largest}):
+            program = Path(home) / f"cam_{lines}.ngc"
+            points = Path(home) / f"points_{lines}.csv"
+            points_of(program, points)
+            for suffix in (".ngc", ".csv"):
+                cases.append((f"{lines:,} points -> {suffix[1:]}", points,
+                              ["--feed", "6000mm/min", "-o", str(Path(home) / f"out{suffix}")]))
         read_s: dict[Path, float] = {}
         for name, path, extra in cases:
             out = str(Path(home) / "out.ngc")
-            command = [subtraj, "convert", str(path), "-o", out, *extra]
+            command = [subtraj, "convert", str(path), *(["-o", out] if "-o" not in extra else []),
+                       *extra]
             subprocess.run(command, capture_output=True, env=dict(os.environ, HOME=home))
             wall, rss = best(command, home, args.repeat)
-            if rs274 and path not in read_s:
+            if rs274 and path not in read_s and path.suffix == ".ngc":
                 read_s[path] = best([rs274, "-t", str(SAMPLES / "tools.tbl"), "-g", str(path)],
                                     home, args.repeat)[0]
             row = {"case": name, "subtraj_s": wall, "rss_mib": round(rss, 1),
