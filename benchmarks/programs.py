@@ -4,6 +4,11 @@
 optional long lead-in line, then thousands of short ``G1`` segments along a smooth, gently
 wavy spiral, with the digits and feed of a real post.  Run as a script it writes one:
 ``python benchmarks/programs.py OUT.ngc --lines 200000 [--lead-in-mm 20] [--feed 600]``.
+
+:func:`spiral_points` writes a point list (``x,y`` rows): an Archimedean spiral with its points
+evenly spaced along it, optionally with one long straight segment among the short ones, or a
+closed ring (a wavy circle whose last row repeats the first).  A ``.csv``/``.xy`` OUTPUT
+writes one: ``python benchmarks/programs.py spiral.csv --points 2000000 [--long-mm 50]``.
 """
 
 from __future__ import annotations
@@ -12,7 +17,9 @@ import argparse
 import math
 from pathlib import Path
 
-__all__ = ["cam_program"]
+import numpy as np
+
+__all__ = ["cam_program", "spiral_points"]
 
 
 def cam_program(
@@ -64,6 +71,51 @@ def cam_program(
     return path.stat().st_size
 
 
+def spiral_points(
+    path: Path,
+    count: int,
+    *,
+    step_mm: float = 0.01,
+    pitch_mm: float = 0.5,
+    long_mm: float = 0.0,
+    closed: bool = False,
+    decimals: int = 5,
+    header: bool = True,
+) -> int:
+    """Write a point list of ``count`` rows to ``path``; returns its size in bytes.
+
+    The points are ``step_mm`` apart along an Archimedean spiral (r = 5 mm + pitch/2pi per
+    radian, so ``pitch_mm`` between turns).  long_mm : one straight segment of this length
+    along the tangent halfway (no corner; the rest of the spiral moves with it; 0: none).
+    closed : a ring instead (radius 1 mm per 6283 points, a wavy circle), its last row the
+    first again.  Written in chunks of 65536 rows (memory stays small).
+    """
+    a, b = 5.0, pitch_mm / (2.0 * math.pi)
+    middle = count // 2
+    with open(path, "w", encoding="ascii") as out:
+        if header:
+            out.write("x,y\n")
+        for lo in range(0, count, 65536):
+            index = np.arange(lo, min(count, lo + 65536), dtype=np.float64)
+            if closed:
+                theta = 2.0 * np.pi * index / (count - 1)
+                theta[index == count - 1] = 0.0  # the last row is the first, exactly
+                r = count * step_mm / (2.0 * np.pi) * (1.0 + 0.01 * np.sin(9.0 * theta))
+                xy = np.column_stack([r * np.cos(theta), r * np.sin(theta)])
+            else:
+                s = index * step_mm  # arc length, r dtheta (the dr term is negligible)
+                theta = (np.sqrt(a * a + 2.0 * b * s) - a) / b
+                r = a + b * theta
+                xy = np.column_stack([r * np.cos(theta), r * np.sin(theta)])
+                if long_mm > 0:  # beyond the middle, shifted along the middle's tangent
+                    tm = (math.sqrt(a * a + 2.0 * b * middle * step_mm) - a) / b
+                    tangent = np.array([-math.sin(tm), math.cos(tm)])
+                    xy[index > middle] += long_mm * tangent
+            out.write("\n".join(f"{x:.{decimals}f},{y:.{decimals}f}" for x, y in xy.tolist()))
+            out.write("\n")
+    return path.stat().st_size
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("output", type=Path)
@@ -72,7 +124,15 @@ def main() -> None:
     parser.add_argument("--lead-in-mm", type=float, default=0.0)
     parser.add_argument("--long-every", type=int, default=0)
     parser.add_argument("--decimals", type=int, default=3)
+    parser.add_argument("--points", type=int, default=200_000, help="point lists: rows")
+    parser.add_argument("--long-mm", type=float, default=0.0, help="point lists: long segment")
+    parser.add_argument("--closed", action="store_true", help="point lists: a closed ring")
     args = parser.parse_args()
+    if args.output.suffix.lower() in (".csv", ".txt", ".xy", ".xyz"):
+        size = spiral_points(args.output, args.points, long_mm=args.long_mm,
+                             closed=args.closed, decimals=max(args.decimals, 5))
+        print(f"{args.output}: {size} bytes")
+        return
     size = cam_program(args.output, args.lines, feed_mm_min=args.feed,
                        lead_in_mm=args.lead_in_mm, long_every=args.long_every,
                        decimals=args.decimals)
