@@ -72,7 +72,9 @@ class Run:
         coordinates, mm; z = 0 for 2-D data).  Point lists: the points in order.
     lines : (N,) int64 input line of each point (0 where unknown).
     arcs : the arc moves, or None when every move is straight.
-    closed : the last point joins the first (it is not repeated in ``points_mm``).
+    closed : the last point joins the first (it is not repeated in ``points_mm``; a closed
+        run that arrives in parts says so on every part, and its last part ends on the
+        first point again, see ``context``).
     feed_mm_min : programmed feed, or None (point lists have none).
     dims : 2 or 3, how many axes the input gave (a point list's width; 3 for G-code).
     skip_axes : axes (0 X, 1 Y, 2 Z) whose position is unknown all along the run (a 2-D
@@ -83,6 +85,11 @@ class Run:
         which the writer restores after the run.
     continues : the run goes on in the next item (a long run arrives in bounded parts; the
         next part starts where this one ends).
+    context : (before, after) points at the start and at the end of ``points_mm`` that are
+        context only: fitted so that the curve runs on smoothly there, never walked.  A
+        closed run in parts carries its last points before its first part's first point and
+        its first points after its last part's last point (the first point again): the seam
+        is then as smooth as any other place of the ring.  (0, 0) for every other run.
     label : where the run comes from (``FILE:LINE``), for messages.
     """
 
@@ -97,6 +104,7 @@ class Run:
     incremental: bool = False
     path_mode: str | None = None
     continues: bool = False
+    context: tuple[int, int] = (0, 0)
     label: str = ""
 
     @staticmethod

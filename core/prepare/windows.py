@@ -1,8 +1,9 @@
 """Runs of moves -> windows of points to fit: arcs sampled, corners pinned, long runs cut.
 
-The one place where memory is bounded for long runs.  A run arrives whole (a point list) or in
-bounded parts (a long G-code chain, ``Run.continues``); :class:`Preparer` keeps at most a
-tail of the current run between parts.  Each run is
+The one place where memory is bounded for long runs.  A run arrives whole (a short one) or in
+bounded parts (a long G-code chain, a long point list: ``Run.continues``); :class:`Preparer`
+keeps at most a tail of the current run between parts.  A closed run in parts (a long ring)
+carries its own ends across its seam as context (``Run.context``).  Each run is
 
 * turned into one polyline (arcs sampled inside :data:`~subtraj.core.budget.ARC_SHARE` of the
   band, :mod:`.moves`), repeated points dropped;
@@ -99,10 +100,16 @@ class Preparer:
                 yield from self.run(item)
 
     def run(self, part: Run) -> Iterator[Window | RunEnd]:
-        """The windows of one run part (a whole run when ``part.continues`` is False)."""
+        """The windows of one run part (a whole run when ``part.continues`` is False).
+
+        A closed run in parts (a long point list that is a ring) is windowed as an open one
+        that carries the ring's end as context before its start and the ring's start as
+        context after its end (``Run.context``); one that ends before any window was due is
+        windowed whole, as a closed run that came in one piece."""
         points, lines, joins, error = polyline_of(part, self.arc_error_mm)
-        context = 0
+        context, trail = part.context
         tail, self._tail = self._tail, None
+        ring = part.closed and (part.continues or tail is not None)
         if tail is not None:  # the part starts where the tail ends: that vertex joins moves
             joins = joins.copy()
             joins[0] = 1
@@ -110,12 +117,17 @@ class Preparer:
             lines = np.concatenate([tail.lines, lines[1:]])
             joins = np.concatenate([tail.joins[:-1], joins])
             context, error = tail.context, max(tail.error_mm, error)
-        points, lines, joins, context = _without_repeats(points, lines, joins, context)
+        points, lines, joins, context, trail = _without_repeats(points, lines, joins, context,
+                                                                trail)
         final = not part.continues
-        if part.closed and tail is None:
+        if part.closed and not ring:
             spans = self._closed_spans(points, lines, joins)
+        elif ring and final and not self._started:  # all of the ring is here: as one piece
+            stop = len(points) - 1 - trail  # the first point again
+            spans = self._closed_spans(points[context:stop], lines[context:stop],
+                                       joins[context:stop])
         else:
-            spans = self._open_spans(points, lines, joins, context, final, error)
+            spans = self._open_spans(points, lines, joins, context, trail, final, error)
         for window in spans:
             yield _window(*window, error, part, not self._started, self.graded)
             self._started = True
@@ -124,17 +136,29 @@ class Preparer:
             yield RunEnd(part)
 
     def _open_spans(
-        self, points: FloatArray, lines: IntArray, joins: IntArray, context: int, final: bool,
-        error: float,
+        self, points: FloatArray, lines: IntArray, joins: IntArray, context: int, trail: int,
+        final: bool, error: float,
     ) -> Generator[tuple[FloatArray, IntArray, tuple[int, int], bool], None, None]:
-        """Windows between corners; with more to come, the unfinished end becomes the tail."""
+        """Windows between corners; with more to come, the unfinished end becomes the tail.
+
+        context : leading points that are context only; trail : trailing points that are
+        context only (a ring's start after its end; its last part only).  A corner is a wall
+        for context too: context stops at the corner nearest the walked points."""
+        corners = corner_mask(points, joins, self.corner_angle_deg)
+        walls = corners[corners <= context]
+        if context and len(walls):  # the ring's end turns a corner before its start
+            cut = int(walls[-1])
+            points, lines, joins = points[cut:], lines[cut:], joins[cut:]
+            corners, context = corners[corners > cut] - cut, context - cut
         last = len(points) - 1
-        if last - context < 1:
+        stop = last - trail  # the last point walked
+        if stop - context < 1:
             if not final:
                 self._tail = _Tail(points, lines, joins, context, error)
             return
-        corners = corner_mask(points, joins, self.corner_angle_deg)
-        cuts = [context, *corners[corners > context].tolist(), last]
+        walls = corners[corners >= stop]
+        end = int(walls[0]) if trail and len(walls) else last  # context after stops at one
+        cuts = [context, *corners[(corners > context) & (corners < stop)].tolist(), stop]
         spans = list(zip(cuts[:-1], cuts[1:], strict=True))
         for index, (a, b) in enumerate(spans):
             lead = 0 if index else a  # context before the first span only: a corner is a wall
@@ -142,10 +166,11 @@ class Preparer:
             if is_last and not final:
                 keep = yield from _windows(points, lines, a - lead, a, b, b, final=False)
                 start = max(a - lead, keep - OVERLAP_POINTS)
-                self._tail = _Tail(points[start:], lines[start:], joins[start:], keep - start,
-                                   error)
+                self._tail = _Tail(points[start:].copy(), lines[start:].copy(),  # not views:
+                                   joins[start:].copy(), keep - start, error)  # the part goes
             else:
-                yield from _windows(points, lines, a - lead, a, b, b, final=True)
+                yield from _windows(points, lines, a - lead, a, b, end if is_last else b,
+                                    final=True)
 
     def _closed_spans(
         self, points: FloatArray, lines: IntArray, joins: IntArray,
@@ -212,15 +237,17 @@ def _window(
 
 
 def _without_repeats(
-    points: FloatArray, lines: IntArray, joins: IntArray, context: int,
-) -> tuple[FloatArray, IntArray, IntArray, int]:
+    points: FloatArray, lines: IntArray, joins: IntArray, context: int, trail: int,
+) -> tuple[FloatArray, IntArray, IntArray, int, int]:
     """Drop points that repeat the one before (a zero-length move; an arc's first sample that
-    rounds onto its start): a dropped point's join goes to the point it repeats."""
+    rounds onto its start): a dropped point's join goes to the point it repeats.  The counts
+    of leading (``context``) and trailing (``trail``) context points follow."""
     step = np.sqrt((np.diff(points, axis=0) ** 2).sum(axis=1))
     keep = np.concatenate([[True], step > REPEAT_MM])
     if keep.all():
-        return points, lines, joins, context
+        return points, lines, joins, context, trail
     starts = np.flatnonzero(keep)
     joins = np.maximum.reduceat(joins, starts)
     context = int(keep[: context + 1].sum()) - 1
-    return points[keep], lines[keep], joins, context
+    trail = int(keep[len(keep) - trail :].sum()) if trail else 0
+    return points[keep], lines[keep], joins, context, trail
