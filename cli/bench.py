@@ -14,7 +14,7 @@ from subtraj.cli.output import atomic_bytes_output, atomic_text_output, check_ou
 from subtraj.cli.params import FRACTION
 from subtraj.core.errors import InputError, UsageError
 from subtraj.core.toolpath import FloatArray
-from subtraj.gcode.points import read_points
+from subtraj.gcode.points import read_point_run
 
 if TYPE_CHECKING:  # the bench's modules load when it runs, not with every subtraj command
     from rich.table import Table
@@ -53,7 +53,7 @@ def _load(path: Path) -> tuple[str, FloatArray, bool]:
         text = path.read_text(encoding="latin-1")
     except OSError as err:
         raise InputError(f"cannot read: {err.strerror}", file=str(path)) from err
-    run = read_points(text.splitlines(), name=str(path))[0]
+    run = read_point_run(text.splitlines(), name=str(path))
     return path.stem, np.asarray(run.points_mm[:, : run.dims]), run.closed
 
 

@@ -18,7 +18,7 @@ from typing import IO, TextIO
 
 import click
 
-from subtraj.cli.inputs import Input, open_input
+from subtraj.cli.inputs import Input, PointLines, open_input
 from subtraj.cli.options import CommandLine
 from subtraj.cli.output import atomic_text_output
 from subtraj.core.errors import SubtrajError, UsageError
@@ -116,8 +116,9 @@ def _check_profile(job: Job) -> None:
 def _items(source: Input, job: Job, advance: Callable[[int], None] | None) -> Iterable[Item]:
     """The input's items (``advance``: called with the bytes read, for a progress bar)."""
     if source.kind == "points":
-        lines = source.stream if advance is None else _counted(source.stream, advance)
-        return read_points(lines, name=source.name, closed=job.curve.closed)
+        rows = PointLines(source)
+        lines = rows if advance is None else _counted(rows, advance)
+        return read_points(lines, name=source.name, closed=job.curve.closed, ending=rows.ending)
     binary = source.binary if advance is None else _Counted(source.binary, advance)
     return read_gcode(binary, name=source.name, size=source.size)
 

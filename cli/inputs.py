@@ -2,11 +2,14 @@
 
 from __future__ import annotations
 
+import collections
 import contextlib
 import errno
 import io
 import os
+import re
 import sys
+import tempfile
 from collections.abc import Iterator
 from dataclasses import dataclass
 from typing import IO
@@ -16,7 +19,7 @@ from subtraj.core.errors import InputError, UsageError
 from subtraj.core.job import Source
 from subtraj.gcode.points import POINT_SUFFIXES, looks_like_points
 
-__all__ = ["Input", "open_input", "kind_by_name"]
+__all__ = ["Input", "PointLines", "open_input", "kind_by_name"]
 
 #: Bytes of a file's head read to decide its kind by content.
 _SNIFF_BYTES = 4096
@@ -24,6 +27,8 @@ _SNIFF_BYTES = 4096
 BOM = b"\xef\xbb\xbf"
 #: The input buffer (its first fill is peeked to decide the kind and the line ending).
 _BUFFER_BYTES = 1 << 16
+#: Line ends of a point list (as the text stream splits its lines).
+_LINE_END = re.compile(r"\r\n|\r|\n")
 
 
 @dataclass
@@ -114,3 +119,77 @@ def open_input(path: str, kind: str | None = None) -> Iterator[Input]:
                         binary=raw)
         finally:
             stream.detach()
+
+
+class PointLines:
+    """The lines of a point-list input, and its end on demand for the reader (a long list
+    may be a ring: :data:`subtraj.gcode.points.Ending`).
+
+    A file's (anything seekable) last bytes are read where they are and the position put
+    back.  A pipe's rest is first copied to an anonymous temporary file (it has no name, so
+    nothing is left behind however the process ends), after the last :data:`KEEP_LINES`
+    lines already given (a short rest still shows the rows before it), and the lines then
+    come from there: memory stays flat either way.  Iterate once.
+    """
+
+    #: Lines of a pipe kept as they are given, for an end that is mostly read already.
+    KEEP_LINES = 4096
+
+    def __init__(self, source: Input) -> None:
+        self._stream = source.stream
+        self._binary: IO[bytes] | None = None
+        self._origin = -1  # where the text starts (after a byte-order mark); -1: unknown
+        self._spool: IO[str] | None = None
+        self._kept: collections.deque[str] | None = None
+        if source.binary.seekable():
+            self._binary = source.binary
+            self._origin = source.binary.tell()
+        else:
+            self._kept = collections.deque(maxlen=self.KEEP_LINES)
+
+    def __iter__(self) -> Iterator[str]:
+        kept = self._kept
+        if kept is None:
+            yield from self._stream
+        else:
+            for line in self._stream:  # ends early once the rest is spooled
+                kept.append(line)
+                yield line
+        spool = self._spool
+        if spool is not None:
+            with spool:
+                yield from spool
+
+    def ending(self, size: int) -> tuple[list[str], bool] | None:
+        """The complete lines among the input's last ``size`` bytes, and whether they are
+        all of it; None where no temporary file can be made for a pipe's rest."""
+        if self._binary is None:
+            try:
+                spool = tempfile.TemporaryFile()
+            except OSError:
+                return None
+            assert self._kept is not None
+            spool.write("".join(self._kept).encode("latin-1"))
+            start = spool.tell()  # the lines go on from here
+            for text in iter(lambda: self._stream.read(1 << 20), ""):
+                spool.write(text.encode("latin-1"))
+            spool.seek(start)
+            self._binary, self._kept = spool, None
+            self._spool = io.TextIOWrapper(spool, encoding="latin-1", newline="")
+        return _last_lines(self._binary, size, self._origin)
+
+
+def _last_lines(binary: IO[bytes], size: int, origin: int) -> tuple[list[str], bool]:
+    """The complete lines among the last ``size`` bytes of ``binary`` (its position is put
+    back), and whether they reach back to ``origin`` (-1: never, a pipe's spooled end)."""
+    here = binary.tell()
+    try:
+        end = binary.seek(0, io.SEEK_END)
+        begin = max(origin, end - size, 0)
+        binary.seek(begin)
+        data = binary.read(end - begin)
+    finally:
+        binary.seek(here)
+    lines = _LINE_END.split(data.decode("latin-1"))
+    whole = begin == origin
+    return (lines if whole else lines[1:]), whole

@@ -1,25 +1,65 @@
-"""Point-list reader: one point a row, ``x y [z]`` in mm.
+"""Point-list reader: one point a row, ``x y [z]`` in mm, streamed in bounded parts.
 
 Cells are separated by commas, tabs or spaces; ``#`` starts a comment; the first non-comment
 row may be a header (``x,y[,z]``).  Every error names the file, line and column.
+
+The rows are read :data:`PART_ROWS` lines at a time and each block is parsed at once (numpy;
+a block with anything unusual in it goes through the checked reader, which names the cell).
+A list that fits in one block is one whole :class:`~subtraj.core.toolpath.Run`; a longer one
+is given out in parts (``Run.continues``, each part starting on the last point of the one
+before), so memory stays flat however long the list is.  Whether a long list is a ring (its
+last point is its first) is known only at its end: the reader looks at the input's end first
+(the ``ending`` callback: a file's last bytes), and a ring's first part carries the ring's
+last points as context before its first point, its last part the ring's first points after
+it (``Run.context``), so that the seam is as smooth as the rest of the curve.
 """
 
 from __future__ import annotations
 
+import io
+import itertools
 import math
 import re
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable, Iterator, Sequence
+from dataclasses import dataclass
 
 import numpy as np
 
 from subtraj.core.errors import InputError
-from subtraj.core.toolpath import Run
+from subtraj.core.prepare import OVERLAP_POINTS
+from subtraj.core.toolpath import FloatArray, IntArray, Run, frozen
 
-__all__ = ["read_points", "looks_like_points", "POINT_SUFFIXES"]
+__all__ = ["read_points", "read_point_run", "looks_like_points", "Ending", "POINT_SUFFIXES",
+           "PART_ROWS", "RING_ROWS"]
 
 POINT_SUFFIXES = (".csv", ".txt", ".xy", ".xyz")
+#: Lines read and parsed at a time (a long list's parts hold about this many points).
+PART_ROWS = 65536
+#: Rows of a ring's end and of its start carried across the seam as context (the windows
+#: fit :data:`~subtraj.core.prepare.OVERLAP_POINTS` of them; the rest covers repeated rows).
+RING_ROWS = 2 * OVERLAP_POINTS
+#: Bytes of the input's end read first to find a ring's last rows (more if too few rows).
+ENDING_BYTES = 1 << 16
+#: The most bytes of the end read ahead (an end that is mostly comments: the list is then
+#: read whole, in memory).
+MAX_ENDING_BYTES = 1 << 24
 _SEPARATOR = re.compile(r"[,\t ]+")
 _HEADER_WORDS = {"x", "y", "z", "x_mm", "y_mm", "z_mm", "x(mm)", "y(mm)", "z(mm)"}
+
+#: The input's end: ``ending(size)`` gives the complete lines among its last ``size`` bytes
+#: (a line cut by the start of those bytes left out) and whether they are the whole input;
+#: None when the end cannot be read ahead.
+Ending = Callable[[int], tuple[list[str], bool] | None]
+
+
+@dataclass(frozen=True)
+class _Block:
+    """Points parsed from one block of lines: points (K, 3) float64 mm (z = 0 for 2-D
+    lists), lines (K,) int64 their input lines (K >= 1), dims : 2 or 3, the rows' width."""
+
+    points: FloatArray
+    lines: IntArray
+    dims: int
 
 
 def _cells(line: str) -> list[tuple[str, int]]:
@@ -35,85 +75,242 @@ def _cells(line: str) -> list[tuple[str, int]]:
 
 
 def _is_header(cells: list[tuple[str, int]]) -> bool:
-    return all(cell.strip().strip("\"'").lower() in _HEADER_WORDS for cell, _ in cells)
+    return bool(cells) and all(
+        cell.strip().strip("\"'").lower() in _HEADER_WORDS for cell, _ in cells)
 
 
 def read_points(
-    lines: Iterable[str], *, name: str = "<stdin>", closed: bool | None = None
-) -> list[Run]:
-    """Read a point list: its items, one run (no feed: point lists have none).
+    lines: Iterable[str],
+    *,
+    name: str = "<stdin>",
+    closed: bool | None = None,
+    ending: Ending | None = None,
+    part_rows: int = PART_ROWS,
+) -> Iterator[Run]:
+    """The runs of a point list: one run, whole or (longer than ``part_rows`` lines) in parts.
 
-    ``closed`` None: closed when the last point equals the first.  Raises InputError with
-    file:line:col for a bad cell, a row of the wrong width, or fewer than two distinct points.
+    lines : the input's lines (line endings kept or not), read once, ``part_rows`` at a time.
+    closed : None: closed when the last point equals the first.  ending : the input's end,
+    for a long list that may be closed (default: from ``lines`` if it is a sequence; without
+    one, a long list that may be closed is read whole, in memory).  Raises InputError with
+    file:line:col for a bad cell, a row of the wrong width, or fewer than two distinct points
+    (as the rows are reached: parts before a bad row may have been given out).
     """
-    lines = list(lines)
-    fast = _read_fast(lines)
-    if fast is not None:
-        points, numbers = fast
-    else:
-        points, numbers = _read_checked(lines, name)
+    if ending is None and isinstance(lines, Sequence):
+        ending = _sequence_ending(lines)
+    blocks = _blocks(lines, name, max(1, part_rows))
+    first = next(blocks, None)
+    if first is None:
+        raise InputError("no points: the file is empty or holds only comments", file=name)
+    second = next(blocks, None)
+    if second is None:
+        yield _whole(first, name, closed)
+        return
+    dims = first.dims
+    ring_end: FloatArray | None = None
+    if closed is not False:
+        found = _ring_end(ending, first.points[0], dims) if ending is not None else None
+        if found is None:  # the end cannot be read ahead: the whole list, in memory
+            yield _whole(_joined([first, second, *blocks]), name, closed)
+            return
+        is_ring, rows = found
+        if closed or is_ring:
+            ring_end = rows
+    read = [first, second]  # given back to the parts, and let go of as they are used
+    del first, second
+    yield from _parts(_pushed_back(read, blocks), dims, ring_end, name)
+
+
+def read_point_run(lines: Iterable[str], *, name: str = "<stdin>",
+                   closed: bool | None = None) -> Run:
+    """A point list as one whole run, however long (memory grows with it: for short lists,
+    the bench's curves and tests)."""
+    return next(read_points(lines, name=name, closed=closed, part_rows=1 << 62))
+
+
+def _whole(block: _Block, name: str, closed: bool | None) -> Run:
+    """A list read whole as one run (closed when its last point is its first, unless told)."""
+    points, numbers = block.points, block.lines
     if not (points != points[0]).any():
         raise InputError(
-            "need at least two distinct points, got 1", file=name, line=numbers[-1]
+            "need at least two distinct points, got 1", file=name, line=int(numbers[-1])
         )
     is_closed = bool(np.array_equal(points[0], points[-1])) if closed is None else closed
-    run = Run.from_points(points, closed=is_closed, lines=numbers, label=name)
+    run = Run.from_points(points[:, : block.dims], closed=is_closed, lines=numbers, label=name)
     if is_closed and len(run) < 3:
         raise InputError("a closed contour needs at least 3 distinct points", file=name)
-    return [run]
+    return run
 
 
-def _read_fast(lines: list[str]) -> tuple[np.ndarray, list[int]] | None:
-    """Unchecked fast path for the common file: no comments, one width, all numbers finite.
+def _joined(blocks: list[_Block]) -> _Block:
+    return _Block(np.vstack([b.points for b in blocks]),
+                  np.concatenate([b.lines for b in blocks]), blocks[0].dims)
 
-    Returns None whenever anything is unusual; the checked reader then finds and names it.
-    """
+
+def _parts(blocks: Iterator[_Block], dims: int, ring_end: FloatArray | None,
+           name: str) -> Iterator[Run]:
+    """A long list's parts, each starting on the last point of the one before; a ring's
+    (``ring_end``: its last rows, not the closing one) with its ends as context."""
+    ring = ring_end is not None
+    pending = next(blocks)
+    start = pending.points[0].copy()
+    head_p = pending.points[: RING_ROWS + 1].copy()  # copies: the block may go
+    head_l = pending.lines[: RING_ROWS + 1].copy()
+    distinct = bool((pending.points != start).any())
+    before: tuple[FloatArray, IntArray] | None = None  # the last point given out
+    for block in blocks:
+        if len(head_p) <= RING_ROWS:  # a ring's start, whatever the rows per block
+            more = RING_ROWS + 1 - len(head_p)
+            head_p = np.vstack([head_p, block.points[:more]])
+            head_l = np.concatenate([head_l, block.lines[:more]])
+        distinct = distinct or bool((block.points != start).any())
+        points, lines = _continued(pending, before)
+        context = 0
+        if before is None and ring_end is not None:  # the ring's end comes before its start
+            points = np.vstack([ring_end, points])
+            lines = np.concatenate([np.zeros(len(ring_end), dtype=np.int64), lines])
+            context = len(ring_end)
+        yield _part(points, lines, dims, name, closed=ring, continues=True,
+                    context=(context, 0))
+        before = (points[-1].copy(), lines[-1:].copy())
+        pending = block
+    if not distinct:
+        raise InputError("need at least two distinct points, got 1", file=name,
+                         line=int(pending.lines[-1]))
+    points, lines = _continued(pending, before)
+    trail = 0
+    if ring:  # back to the first point, then the ring's start as context
+        if not np.array_equal(points[-1], start):
+            points = np.vstack([points, start[None, :]])
+            lines = np.concatenate([lines, head_l[:1]])
+        points = np.vstack([points, head_p[1:]])
+        lines = np.concatenate([lines, head_l[1:]])
+        trail = len(head_p) - 1
+    yield _part(points, lines, dims, name, closed=ring, continues=False, context=(0, trail))
+
+
+def _pushed_back(read: list[_Block], rest: Iterator[_Block]) -> Iterator[_Block]:
+    """The blocks already read (emptying ``read``: none stays referenced here), then the
+    rest."""
+    while read:
+        yield read.pop(0)
+    yield from rest
+
+
+def _continued(block: _Block,
+               before: tuple[FloatArray, IntArray] | None) -> tuple[FloatArray, IntArray]:
+    """A block's points and lines, after the last point given out (None: the first part)."""
+    if before is None:
+        return block.points, block.lines
+    return (np.vstack([before[0][None, :], block.points]),
+            np.concatenate([before[1], block.lines]))
+
+
+def _part(points: FloatArray, lines: IntArray, dims: int, name: str, *, closed: bool,
+          continues: bool, context: tuple[int, int]) -> Run:
+    return Run(points_mm=frozen(np.ascontiguousarray(points)),
+               lines=frozen(np.ascontiguousarray(lines, dtype=np.int64)), closed=closed,
+               dims=dims, continues=continues, context=context, label=name)
+
+
+# -- parsing, a block at a time ----------------------------------------------------------------
+
+
+@dataclass
+class _State:
+    """What the blocks read so far decided: the rows' width (0: no row yet), and whether the
+    header's place (the first row that is not blank or a comment) has passed."""
+
+    width: int = 0
+    started: bool = False
+
+
+def _blocks(lines: Iterable[str], name: str, part_rows: int) -> Iterator[_Block]:
+    """The points of ``lines``, ``part_rows`` lines at a time (blocks without a point are
+    skipped); raises InputError for a bad row when its block is read."""
+    source = iter(lines)
+    state = _State()
+    first_line = 1
+    while True:
+        chunk = list(itertools.islice(source, part_rows))
+        if not chunk:
+            return
+        values, offsets = _parse(chunk, first_line, state, name)
+        block = _Block(_xyz(values), first_line + offsets, state.width) if len(values) else None
+        first_line += len(chunk)
+        del chunk, values, offsets  # nothing but the block is kept while it is used
+        if block is not None:
+            yield block
+
+
+def _xyz(values: FloatArray) -> FloatArray:
+    """(K, 3) points from (K, 2) or (K, 3) rows."""
+    if values.shape[1] == 3:
+        return np.ascontiguousarray(values)
+    out = np.zeros((len(values), 3))
+    out[:, :2] = values
+    return out
+
+
+def _parse(chunk: list[str], first_line: int, state: _State,
+           name: str) -> tuple[FloatArray, IntArray]:
+    """(rows (K, width), offsets (K,) of their lines in ``chunk``) of one block of lines
+    whose first is line ``first_line``: at once where the block is plain, else checked."""
     start = 0
-    while start < len(lines) and not lines[start].strip():
-        start += 1
-    if start < len(lines) and _is_header(_cells(lines[start])):
-        start += 1
-    body = lines[start:]
-    if any("#" in line for line in body):
+    if not state.started:  # the first row that is not blank or a comment may be a header
+        while start < len(chunk) and not _cells(chunk[start]):
+            start += 1
+        if start < len(chunk):
+            state.started = True
+            if _is_header(_cells(chunk[start])):
+                start += 1
+    body = chunk[start:]
+    fast = _parse_fast(body, state.width)
+    if fast is None:
+        values, offsets = _parse_checked(body, first_line + start, state.width, name)
+    else:
+        values, offsets = fast
+    if len(values) and not state.width:
+        state.width = values.shape[1]
+    return values, offsets + start
+
+
+def _parse_fast(body: list[str], width: int) -> tuple[FloatArray, IntArray] | None:
+    """Unchecked fast path for the common block: no comments, one width (``width`` if the
+    rows before gave one), all numbers finite.  None whenever anything is unusual: the
+    checked reader then finds and names it."""
+    text = "".join(body)
+    if "#" in text:
         return None
-    numbers: list[int] = []
-    width = 0
-    tokens: list[str] = []
-    for offset, line in enumerate(body):
-        cells = line.replace(",", " ").replace("\t", " ").split()
-        if not cells:
-            continue
-        if width == 0:
-            width = len(cells)
-        if len(cells) != width:
-            return None
-        tokens.extend(cells)
-        numbers.append(start + offset + 1)
-    if width not in (2, 3):
-        return None
+    if not text.strip(" ,\t\r\n"):
+        return np.zeros((0, width or 2)), np.zeros(0, dtype=np.int64)
+    flat = text.replace(",", " ").replace("\t", " ").replace("\r", "\n")
     try:
-        values = np.array(tokens, dtype=np.float64)
+        values = np.loadtxt(io.StringIO(flat), dtype=np.float64, comments=None, ndmin=2)
     except ValueError:
+        return None
+    if values.shape[1] not in (2, 3) or (width and values.shape[1] != width):
         return None
     if not np.isfinite(values).all():
         return None
-    return values.reshape(-1, width), numbers
+    if len(values) == len(body):
+        return values, np.arange(len(body), dtype=np.int64)
+    offsets = [i for i, line in enumerate(body) if line.strip(" ,\t\r\n")]  # blank lines
+    if len(offsets) != len(values):
+        return None
+    return values, np.asarray(offsets, dtype=np.int64)
 
 
-def _read_checked(lines: list[str], name: str) -> tuple[np.ndarray, list[int]]:
+def _parse_checked(body: list[str], first_line: int, width: int,
+                   name: str) -> tuple[FloatArray, IntArray]:
     """The checked reader: every bad cell is an InputError with its line and column."""
     rows: list[list[float]] = []
-    numbers: list[int] = []
-    width = 0
-    seen_data = False
-    for lineno, line in enumerate(lines, start=1):
+    offsets: list[int] = []
+    for offset, line in enumerate(body):
         cells = _cells(line)
         if not cells:
             continue
-        if not seen_data and not rows and _is_header(cells):
-            seen_data = True
-            continue
-        seen_data = True
+        lineno = first_line + offset
         values = [_number(cell, name, lineno, col) for cell, col in cells]
         if width == 0:
             if len(values) not in (2, 3):
@@ -128,10 +325,9 @@ def _read_checked(lines: list[str], name: str) -> tuple[np.ndarray, list[int]]:
                 file=name, line=lineno, col=cells[0][1],
             )
         rows.append(values)
-        numbers.append(lineno)
-    if not rows:
-        raise InputError("no points: the file is empty or holds only comments", file=name)
-    return np.asarray(rows, dtype=np.float64), numbers
+        offsets.append(offset)
+    values_array = np.asarray(rows, dtype=np.float64).reshape(len(rows), width or 2)
+    return values_array, np.asarray(offsets, dtype=np.int64)
 
 
 def _number(cell: str, name: str, lineno: int, col: int) -> float:
@@ -142,6 +338,73 @@ def _number(cell: str, name: str, lineno: int, col: int) -> float:
     if not math.isfinite(value):
         raise InputError(f"{cell!r} is not a finite number", file=name, line=lineno, col=col)
     return value
+
+
+# -- a ring's end, read ahead ----------------------------------------------------------------
+
+
+def _ring_end(ending: Ending, start: FloatArray, dims: int) -> tuple[bool, FloatArray] | None:
+    """(whether the last row is ``start``, the last up to :data:`RING_ROWS` rows before the
+    rows that repeat ``start`` at the end (R, 3)) from the input's end; None when it cannot
+    tell (no end to read, or a row there that the reader will refuse when it gets there)."""
+    size = ENDING_BYTES
+    while True:
+        got = ending(size)
+        if got is None:
+            return None
+        lines, whole = got
+        rows = _last_rows(lines, whole, dims, start)
+        if rows is None:
+            return None
+        points, closing = rows
+        if len(points) >= RING_ROWS or whole:
+            return closing > 0, points
+        if size >= MAX_ENDING_BYTES:
+            return None
+        size *= 16
+
+
+def _last_rows(lines: list[str], whole: bool, dims: int,
+               start: FloatArray) -> tuple[FloatArray, int] | None:
+    """(the last up to RING_ROWS rows before the closing ones (R, 3), how many rows at the end
+    repeat ``start``) of ``lines``, read from the end; None for a row the reader refuses."""
+    found: list[list[float]] = []
+    closing = 0
+    first_row = next((i for i, line in enumerate(lines) if _cells(line)), len(lines))
+    for index in range(len(lines) - 1, -1, -1):
+        cells = _cells(lines[index])
+        if not cells:
+            continue
+        if whole and index == first_row and _is_header(cells):
+            break
+        try:
+            values = [float(cell) for cell, _ in cells]
+        except ValueError:
+            return None
+        if len(values) != dims or not all(math.isfinite(v) for v in values):
+            return None
+        row = values + [0.0] * (3 - dims)
+        if not found and row == start.tolist():
+            closing += 1
+            continue
+        found.append(row)
+        if len(found) >= RING_ROWS:
+            break
+    points = np.asarray(found[::-1], dtype=np.float64).reshape(len(found), 3)
+    return points, closing
+
+
+def _sequence_ending(lines: Sequence[str]) -> Ending:
+    """The end of lines held in memory, as :data:`Ending` gives it."""
+
+    def ending(size: int) -> tuple[list[str], bool]:
+        total, index = 0, len(lines)
+        while index > 0 and total + len(lines[index - 1]) <= size:
+            index -= 1
+            total += len(lines[index])
+        return list(lines[index:]), index == 0
+
+    return ending
 
 
 def looks_like_points(head: str) -> bool:

@@ -15,7 +15,7 @@ from subtraj.core.geometry import unit_ball
 from subtraj.core.paper.machine import simulate
 from subtraj.core.paper.metrics import rms, run_metrics, summary
 from subtraj.core.toolpath import Run
-from subtraj.gcode.points import read_points
+from subtraj.gcode.points import read_point_run
 
 from curves import stream_and_job
 
@@ -109,7 +109,7 @@ def bump_file(tmp_path) -> tuple[str, list[int]]:  # type: ignore[no-untyped-def
 
 def test_eps4_warnings_point_at_the_bump(tmp_path) -> None:  # type: ignore[no-untyped-def]
     path, bump_lines = bump_file(tmp_path)
-    (run,) = read_points(open(path).read().splitlines(), name=path)
+    run = read_point_run(open(path).read().splitlines(), name=path)
     m = run_metrics(*stream_and_job(run, period_s=0.001, feed_mm_min=3000.0))
     chord = [w for w in m.warnings if w.kind == "chord"]
     assert chord, "a 50 um bump at 3000 mm/min and 1 ms must be flagged"

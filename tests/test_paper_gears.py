@@ -14,7 +14,7 @@ import pytest
 from subtraj.core.paper.metrics import run_metrics
 from subtraj.core.paper.sweeps import feed_sweep, level_sweep
 from subtraj.core.toolpath import Run
-from subtraj.gcode.points import read_points
+from subtraj.gcode.points import read_point_run
 
 from curves import stream_and_job
 
@@ -26,7 +26,7 @@ BUBBLES = (0.05, 0.10, 0.20)
 
 @pytest.fixture(scope="module")
 def gears() -> Run:
-    return read_points(GEARS.read_text().splitlines(), name=str(GEARS))[0]
+    return read_point_run(GEARS.read_text().splitlines(), name=str(GEARS))
 
 
 @pytest.fixture(scope="module")

@@ -244,24 +244,60 @@ def test_a_memory_error_is_exit_2_with_advice(monkeypatch: pytest.MonkeyPatch,
     assert target.read_text() == "old\n" and leftovers(tmp_path) == []
 
 
-@installed
-def test_running_out_of_memory_for_real_is_exit_2(tmp_path: Path) -> None:
-    spiral = tmp_path / "spiral.xy"  # two million points, read whole
-    turns = np.linspace(0.0, 200.0 * np.pi, 2_000_000)
-    np.savetxt(spiral, np.column_stack([np.cos(turns), np.sin(turns)]) * (10.0 + turns[:, None]),
+def spiral_file(path: Path, count: int) -> Path:
+    """A point list of ``count`` rows: 100 turns of a spiral out to 638 mm (203 m long)."""
+    turns = np.linspace(0.0, 200.0 * np.pi, count)
+    np.savetxt(path, np.column_stack([np.cos(turns), np.sin(turns)]) * (10.0 + turns[:, None]),
                fmt="%.6f")
-    target = tmp_path / "o.nc"
-    target.write_text("old\n")
+    return path
+
+
+#: Plain-Python kernels (numba's compiler takes much address space of its own) and one BLAS
+#: thread (each thread's buffers do too, and OpenBLAS hangs where it cannot get them).
+SMALL_ENV = {"SUBTRAJ_JIT": "0", "OPENBLAS_NUM_THREADS": "1"}
+
+
+@installed
+@pytest.mark.slow
+def test_two_million_points_convert_in_the_memory_of_a_small_program(tmp_path: Path) -> None:
+    """Memory is flat in the number of points: the spiral that, read whole, took 630 MB and
+    ran out of this limit converts within it (at 10 m/min, so that the plain-Python walk is
+    quick: the steps are not what this is about)."""
+    spiral = spiral_file(tmp_path / "spiral.xy", 2_000_000)
+    target = tmp_path / "o.csv"
     limit = 300 << 20  # a small program converts in this (samples/gears.csv)
 
     def small_memory() -> None:
         resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
 
-    done = command("convert", str(spiral), "--feed", "6000mm/min", "-o", str(target),
-                   preexec_fn=small_memory, env=dict(os.environ, SUBTRAJ_JIT="0"))
-    assert done.returncode == 2, done.stderr
-    one_line(done)
-    assert target.read_text() == "old\n" and leftovers(tmp_path) == []
+    done = command("convert", str(spiral), "--feed", "600000mm/min", "-o", str(target),
+                   preexec_fn=small_memory, env=dict(os.environ, **SMALL_ENV))
+    assert done.returncode == 0, done.stderr
+    summary = done.stderr.decode()
+    assert "2000000 lines" in summary and leftovers(tmp_path) == []
+    table = target.read_text().splitlines()
+    steps = int(summary.split(" steps")[0].rsplit(" ", 1)[1])
+    assert len(table) == steps + 2  # the header and the start, then one row a step
+    assert [float(v) for v in table[1].split(",")[1:3]] == [10.0, 0.0]
+    assert [float(v) for v in table[-1].split(",")[1:3]] == pytest.approx([638.318531, 0.0])
+
+
+@installed
+def test_peak_memory_is_flat_in_the_number_of_points(tmp_path: Path) -> None:
+    """Four times the points, about the same peak memory (read whole, 100,000 more points
+    took 22 MB more: 400,000 points 83 MB more than 100,000)."""
+    peaks = []
+    for count in (100_000, 400_000):
+        spiral = spiral_file(tmp_path / f"s{count}.xy", count)
+        measure = ("import resource, subprocess, sys; subprocess.run(sys.argv[1:], check=True, "
+                   "stdout=subprocess.DEVNULL); "
+                   "print(resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss)")
+        done = subprocess.run(
+            [sys.executable, "-c", measure, str(SUBTRAJ), "convert", str(spiral), "--feed",
+             "600000mm/min", "-o", str(tmp_path / "o.csv")],
+            capture_output=True, timeout=120, check=True, env=dict(os.environ, **SMALL_ENV))
+        peaks.append(int(done.stdout) / 1024)  # KiB on Linux: MiB
+    assert peaks[1] - peaks[0] < 40, peaks
 
 
 @installed
