@@ -78,7 +78,7 @@ def convert_input(
         job = line.job(source.kind, output=kind if output is not None else "none",
                        version=version, metrics=recorder is not None)
         _check_profile(job)
-        loader = _preload(source.size) if source.kind == "gcode" else None
+        loader = _preload(source.size, source.kind)
         try:
             with _progress(source, show) as advance, _named(source.name):
                 items = _items(source, job, advance)
@@ -137,14 +137,17 @@ def _write(items: Iterable[Item], job: Job, source: Input, out: TextIO, kind: st
     return summary
 
 
-def _preload(size_bytes: int) -> threading.Thread | None:
+def _preload(size_bytes: int, kind: str) -> threading.Thread | None:
     """A big input runs compiled: load the kernels in a thread, in the order they are needed
-    (the lexer, which the reader waits for, then the walk and the formatter, while the first
-    runs are read and fitted)."""
+    (G-code: the lexer, which the reader waits for; then the walk and the formatter, while the
+    first runs are read and fitted).  A point list's row is about as long as a CAM line, so
+    the one rule reads its size the same way (its windows alone are too small to ask for
+    compiled kernels, though the list is big)."""
     if not use_compiled(size_bytes // BYTES_PER_STEP) or os.environ.get("SUBTRAJ_JIT") == "0":
         return None
+    lex = (lexer.warm_up,) if kind == "gcode" else ()
     loader = threading.Thread(target=preload,
-                              args=(lexer.warm_up, walk_jit.warm_up, formatting.warm_up),
+                              args=(*lex, walk_jit.warm_up, formatting.warm_up),
                               name="subtraj-kernel-loader", daemon=True)
     loader.start()
     return loader

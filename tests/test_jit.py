@@ -41,3 +41,23 @@ def test_preload_in_a_thread_then_the_same_points(monkeypatch: pytest.MonkeyPatc
     python = sample_fixed_chord(curve, 0.01)
     assert np.array_equal(compiled.points_mm, python.points_mm)
     assert np.array_equal(compiled.arc_mm, python.arc_mm)
+
+
+def test_a_big_input_loads_its_kernels_first(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The CLI's preload by the input's size: G-code starts with its lexer, a point list (no
+    lexer) with the walk; SUBTRAJ_JIT=0 loads nothing."""
+    from subtraj.cli import conversion
+    from subtraj.gcode import formatting, lexer
+
+    loaded: list[tuple[object, ...]] = []
+    monkeypatch.setattr(conversion, "preload", lambda *warm_ups: loaded.append(warm_ups))
+    monkeypatch.delenv("SUBTRAJ_JIT", raising=False)
+    big = 100 * jit.JIT_MIN_STEPS * conversion.BYTES_PER_STEP
+    for kind in ("gcode", "points"):
+        loader = conversion._preload(big, kind)
+        assert loader is not None
+        loader.join()
+    assert loaded == [(lexer.warm_up, jit.warm_up, formatting.warm_up),
+                      (jit.warm_up, formatting.warm_up)]
+    monkeypatch.setenv("SUBTRAJ_JIT", "0")
+    assert conversion._preload(big, "points") is None
