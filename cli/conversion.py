@@ -20,7 +20,7 @@ import click
 import numpy as np
 
 from subtraj.cli import prescan
-from subtraj.cli.inputs import Input, open_input
+from subtraj.cli.inputs import Input, PointLines, open_input
 from subtraj.cli.options import CommandLine
 from subtraj.cli.output import atomic_text_output
 from subtraj.cli.spool import Spool
@@ -145,9 +145,11 @@ def _check_profile(job: Job) -> None:
 
 
 def _points(source: Input, job: Job, advance: Callable[[int], None] | None) -> Iterable[Item]:
-    """A point list's items (``advance``: called with the bytes read, for a progress bar)."""
-    lines = source.stream if advance is None else _counted(source.stream, advance)
-    return read_points(lines, name=source.name, closed=job.curve.closed)
+    """A point list's items, read in parts (``advance``: called with the bytes read, for a
+    progress bar)."""
+    rows = PointLines(source)
+    lines = rows if advance is None else _counted(rows, advance)
+    return read_points(lines, name=source.name, closed=job.curve.closed, ending=rows.ending)
 
 
 def _scan(source: Input, job: Job, spool: Spool, advance: Callable[[int], None] | None
@@ -201,8 +203,10 @@ def _write(items: Iterable[Item], job: Job, source: Input, out: Any, kind: str,
 
 def _preload(size_bytes: int, kind: str) -> threading.Thread | None:
     """A big input runs compiled: load the kernels in a thread, in the order they are needed
-    (the lexer, which the reader waits for, then the walk and the formatter, while the first
-    runs are read and fitted)."""
+    (G-code: the lexer, which the reader waits for; then the walk and the formatter, while the
+    first runs are read and fitted).  A point list's row is about as long as a CAM line, so
+    the one rule reads its size the same way (its windows alone are too small to ask for
+    compiled kernels, though the list is big)."""
     if not use_compiled(size_bytes // BYTES_PER_STEP) or os.environ.get("SUBTRAJ_JIT") == "0":
         return None
     first = (lexer.warm_up,) if kind == "gcode" else ()  # a point list has no lexer

@@ -95,3 +95,25 @@ def test_a_big_point_list_runs_compiled(tmp_path: Path) -> None:
                               env={k: v for k, v in os.environ.items() if k != "SUBTRAJ_JIT"})
         assert done.returncode == 0, done.stderr
         assert done.stdout.strip() == wanted
+
+
+def test_a_big_input_loads_its_kernels_first(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The CLI's preload by the input's size: G-code starts with its lexer, a point list (no
+    lexer) with the walk; SUBTRAJ_JIT=0 loads nothing."""
+    from subtraj.cli import conversion
+    from subtraj.core import geometry
+    from subtraj.core.curves import banded_solve
+    from subtraj.gcode import formatting, lexer
+
+    loaded: list[tuple[object, ...]] = []
+    monkeypatch.setattr(conversion, "preload", lambda *warm_ups: loaded.append(warm_ups))
+    monkeypatch.delenv("SUBTRAJ_JIT", raising=False)
+    big = 100 * jit.JIT_MIN_STEPS * conversion.BYTES_PER_STEP
+    for kind in ("gcode", "points"):
+        loader = conversion._preload(big, kind)
+        assert loader is not None
+        loader.join()
+    after = (jit.warm_up, geometry.warm_up, formatting.warm_up, banded_solve.warm_up)
+    assert loaded == [(lexer.warm_up, *after), after]
+    monkeypatch.setenv("SUBTRAJ_JIT", "0")
+    assert conversion._preload(big, "points") is None
