@@ -203,8 +203,10 @@ def test_walk_properties(run: tuple[np.ndarray, bool, float], scheme: str) -> No
     # every chord but the last equals L
     assert np.abs(lengths[:-1] / chord - 1).max(initial=0) < 1e-9
     assert lengths[-1] <= chord * (1 + 1e-9)
-    # a closed curve shorter than one chord is one step back to its start
-    assert lengths[-1] > 0 or (closed and curve.length_mm <= chord)
+    # a closed curve that never leaves the ball of one chord around its start is one step
+    # back to its start (no chord of length L fits in it)
+    reach = float(np.linalg.norm(curve.vertices_mm - curve.vertices_mm[0], axis=1).max())
+    assert lengths[-1] > 0 or (closed and reach <= chord * (1 + 1e-9))
     # monotone progress along the polyline, whole path covered, end reached
     assert (np.diff(samples.arc_mm) > 0).all()
     assert samples.arc_mm[-1] == pytest.approx(curve.length_mm, rel=1e-12, abs=1e-12)
