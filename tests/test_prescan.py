@@ -140,7 +140,8 @@ def test_input_without_line_ends_is_refused_within_the_line_limit(tmp_path: Path
             "from subtraj.cli.main import main; sys.argv = ['subtraj'] + sys.argv[1:]; main()")
     done = subprocess.run([sys.executable, "-c", code, "convert", str(program), "-o",
                            str(tmp_path / "o.ngc")], capture_output=True, text=True,
-                          timeout=120, env={**os.environ, "SUBTRAJ_JIT": "0"})
+                          timeout=120, env={**os.environ, "SUBTRAJ_JIT": "0",
+                                            "OPENBLAS_NUM_THREADS": "1"})
     assert done.returncode == 2, done.stderr
     assert done.stderr.strip() == f"{program}:1:253: line too long: more than 252 characters"
 

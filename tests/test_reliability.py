@@ -313,7 +313,8 @@ def test_memory_stays_flat_however_many_steps_a_window_walks(tmp_path: Path) -> 
         resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
 
     done = command("convert", str(points), "--feed", "1mm/min", "--to", "csv", "-o",
-                   os.devnull, preexec_fn=small_memory)
+                   os.devnull, preexec_fn=small_memory,
+                   env=dict(os.environ, OPENBLAS_NUM_THREADS="1"))  # its buffers per CPU
     assert done.returncode == 0, done.stderr
     assert b"5019770 steps" in done.stderr
 
