@@ -92,34 +92,33 @@ def convert_input(
                        version=version, metrics=recorder is not None)
         _check_profile(job)
         loader = _preload(source.size, source.kind)
-        try:
-            with contextlib.ExitStack() as stack:
-                stack.enter_context(_named(source.name))
-                # numbers out of float range are refused by the checks that name them; numpy's
-                # own warnings about them are not for the user
-                stack.enter_context(np.errstate(over="ignore", invalid="ignore",
-                                                divide="ignore"))
-                advance = stack.enter_context(_progress(source, show))
-                warnings: tuple[str, ...] = ()
-                if source.kind == "gcode":
-                    spool = stack.enter_context(Spool())
-                    scan = _scan(source, job, spool, advance)
-                    warnings = prescan.verdict(scan, job, source.name, max_steps=line.max_steps)
-                    if loader is None:  # a small file with much to fit (arcs, long runs)
-                        loader = _preload(scan.points * WORK_PER_POINT * BYTES_PER_STEP, "gcode")
-                    items: Iterable[Item] = spool.items()
-                else:
-                    items = _points(source, job, advance)
-                if output is None:
-                    assert recorder is not None
-                    summary, written = convert(items, job, recorder), 0
-                else:
-                    with atomic_text_output(output) as out:
-                        counted = _CountedText(out)
-                        summary = _write(items, job, source, counted, kind, recorder)
-                        written = counted.chars
-        except BaseException:
-            raise  # a refusal does not wait for the kernels to load (a daemon thread)
+        with contextlib.ExitStack() as stack:
+            stack.enter_context(_named(source.name))
+            # numbers out of float range are refused by the checks that name them; numpy's
+            # own warnings about them are not for the user
+            stack.enter_context(np.errstate(over="ignore", invalid="ignore",
+                                            divide="ignore"))
+            advance = stack.enter_context(_progress(source, show))
+            warnings: tuple[str, ...] = ()
+            if source.kind == "gcode":
+                spool = stack.enter_context(Spool())
+                scan = _scan(source, job, spool, advance)
+                warnings = prescan.verdict(scan, job, source.name, max_steps=line.max_steps)
+                if loader is None:  # a small file with much to fit (arcs, long runs)
+                    loader = _preload(scan.points * WORK_PER_POINT * BYTES_PER_STEP, "gcode")
+                items: Iterable[Item] = spool.items()
+            else:
+                items = _points(source, job, advance)
+            if output is None:
+                assert recorder is not None
+                summary, written = convert(items, job, recorder), 0
+            else:
+                with atomic_text_output(output) as out:
+                    counted = _CountedText(out)
+                    summary = _write(items, job, source, counted, kind, recorder)
+                    written = counted.chars
+        # only a conversion that went through waits for the loader: a refusal exits at once
+        # (the loader is a daemon thread)
         if loader is not None:
             loader.join()
     return Outcome(source.name, job, summary, source.size, written, warnings)

@@ -41,11 +41,15 @@ PROGRAM = "\n".join([
 ]) + "\n"
 
 
+def feed_path(tmp_path: Path, text: str, name: str) -> lcnc_analysis.FeedPath:
+    program = tmp_path / name
+    program.write_text(text)
+    return lcnc_analysis.program_path(program)
+
+
 @pytest.fixture()
 def path(tmp_path: Path) -> lcnc_analysis.FeedPath:
-    program = tmp_path / "p.ngc"
-    program.write_text(PROGRAM)
-    return lcnc_analysis.program_path(program)
+    return feed_path(tmp_path, PROGRAM, "p.ngc")
 
 
 def chain(path: lcnc_analysis.FeedPath, line: int) -> np.ndarray:
@@ -154,9 +158,7 @@ OTHER_WORDS = "\n".join([
 
 @pytest.fixture()
 def other(tmp_path: Path) -> lcnc_analysis.FeedPath:
-    program = tmp_path / "o.ngc"
-    program.write_text(OTHER_WORDS)
-    return lcnc_analysis.program_path(program)
+    return feed_path(tmp_path, OTHER_WORDS, "o.ngc")
 
 
 def test_arcs_with_m_words_turns_and_a_refused_centre(other: lcnc_analysis.FeedPath) -> None:
