@@ -35,28 +35,18 @@ from subtraj.cli.conversion import convert_input, output_kind, summary_line, war
 from subtraj.cli.main import EXIT_BAD_INPUT, EXIT_INTERNAL, EXIT_OK, EXIT_SIGNAL_BASE, failure
 from subtraj.cli.options import CommandLine
 from subtraj.cli.output import Staged, check_output, commit, discard, stage
+from subtraj.cli.processes import death, die_with, usable_cpus
 from subtraj.cli.signals import deferred, forked, signal_number
 from subtraj.cli.version import package_version
 from subtraj.core.errors import BatchError, UsageError
 
 __all__ = ["convert_batch", "batch_outputs", "usable_cpus"]
 
-#: prctl(2): the signal a process gets when its parent dies.
-_PR_SET_PDEATHSIG = 1
-
 #: How often a worker that is done checks that its parent is still there (seconds).
 _PARENT_CHECK_S = 0.5
 
 #: What one input came to: an exit status (0 done) and the line that says so.
 Result = tuple[int, str]
-
-
-def usable_cpus() -> int:
-    """The CPUs this process may run on (its affinity mask where the system has one)."""
-    try:
-        return len(os.sched_getaffinity(0))
-    except (AttributeError, OSError):  # pragma: no cover - not Linux
-        return os.cpu_count() or 1
 
 
 def convert_one(path: str, output: str, line: CommandLine, kind: str) -> Result:
@@ -69,18 +59,6 @@ def convert_one(path: str, output: str, line: CommandLine, kind: str) -> Result:
     return EXIT_OK, "\n".join([*warnings_of(outcome), summary_line(outcome)])
 
 
-def _die_with(parent: int) -> None:
-    """Linux: SIGTERM this worker when its parent dies, however it dies."""
-    if sys.platform != "linux":  # pragma: no cover
-        return
-    with contextlib.suppress(Exception):  # best effort: the parent stops its workers itself
-        import ctypes
-
-        ctypes.CDLL(None, use_errno=True).prctl(_PR_SET_PDEATHSIG, signal.SIGTERM)
-    if os.getppid() != parent:  # the parent died before prctl took effect
-        os.kill(os.getpid(), signal.SIGTERM)
-
-
 def _work(conn: Any, parent: int, path: str, output: str, line: CommandLine,
           kind: str) -> None:
     """A worker process: convert one input into its staged file, send back the result and
@@ -88,7 +66,7 @@ def _work(conn: Any, parent: int, path: str, output: str, line: CommandLine,
     remove the file, so that nothing is left behind."""
     try:
         forked()  # the parent forked it while holding the stop signals back
-        _die_with(parent)
+        die_with(parent, signal.SIGTERM)  # the worker removes its file, then exits
         conn.send(convert_one(path, output, line, kind))
         while not conn.poll(_PARENT_CHECK_S) and os.getppid() == parent:
             pass
@@ -116,17 +94,6 @@ class _Running:
     conn: Any  # the parent's end of the pipe to it (the result, then the parent's word)
 
 
-def _death(exitcode: int | None) -> str:
-    if exitcode is not None and exitcode < 0:
-        name = signal.Signals(-exitcode).name
-        hint = "; out of memory?" if -exitcode == signal.SIGKILL else ""
-        return f"worker died (signal {-exitcode}, {name}{hint})"
-    if exitcode is not None and exitcode > EXIT_SIGNAL_BASE:
-        with contextlib.suppress(ValueError):
-            return f"worker stopped by {signal.Signals(exitcode - EXIT_SIGNAL_BASE).name}"
-    return f"worker died (exit status {exitcode})"
-
-
 def _finish(done: _Running) -> Result:
     """The result of a worker that is done or dead: its file renamed into place, or removed."""
     result: Result | None = None
@@ -145,7 +112,7 @@ def _finish(done: _Running) -> Result:
         done.conn.send(True)  # the file is in place or gone: the worker may end
     done.conn.close()
     done.process.join()
-    return result or (EXIT_BAD_INPUT, f"subtraj: {path}: {_death(done.process.exitcode)}")
+    return result or (EXIT_BAD_INPUT, f"subtraj: {path}: {death(done.process.exitcode)}")
 
 
 def _stop_all(running: Iterable[_Running]) -> None:

@@ -24,12 +24,13 @@ from subtraj.cli.inputs import Input, PointLines, open_input
 from subtraj.cli.options import CommandLine
 from subtraj.cli.output import atomic_text_output
 from subtraj.cli.spool import Spool
+from subtraj.cli.workers import WindowWorkers, worker_count
 from subtraj.core import geometry
 from subtraj.core.curves import banded_solve
 from subtraj.core.errors import SubtrajError, UsageError
-from subtraj.core.jit import preload, use_compiled
+from subtraj.core.jit import ahead_of_time, preload, use_compiled
 from subtraj.core.job import Job
-from subtraj.core.pipeline import Recorder, Sink, Summary, convert
+from subtraj.core.pipeline import Recorder, Sink, Summary, convert, writes_blocks
 from subtraj.core.toolpath import Item, Run, Verbatim
 from subtraj.core.walk import jit as walk_jit
 from subtraj.gcode import formatting, lexer
@@ -100,6 +101,7 @@ def convert_input(
                                             divide="ignore"))
             advance = stack.enter_context(_progress(source, show))
             warnings: tuple[str, ...] = ()
+            to_fit = source.size // BYTES_PER_STEP  # a point list: about a point a row
             if source.kind == "gcode":
                 spool = stack.enter_context(Spool())
                 scan = _scan(source, job, spool, advance)
@@ -107,15 +109,17 @@ def convert_input(
                 if loader is None:  # a small file with much to fit (arcs, long runs)
                     loader = _preload(scan.points * WORK_PER_POINT * BYTES_PER_STEP, "gcode")
                 items: Iterable[Item] = spool.items()
+                to_fit = scan.points
             else:
                 items = _points(source, job, advance)
+            workers = stack.enter_context(_workers(job, to_fit, recorder))
             if output is None:
                 assert recorder is not None
                 summary, written = convert(items, job, recorder), 0
             else:
                 with atomic_text_output(output) as out:
                     counted = _CountedText(out)
-                    summary = _write(items, job, source, counted, kind, recorder)
+                    summary = _write(items, job, source, counted, kind, recorder, workers)
                     written = counted.chars
         # only a conversion that went through waits for the loader: a refusal exits at once
         # (the loader is a daemon thread)
@@ -186,8 +190,20 @@ class _CountedText:
         return self.stream.write(text)
 
 
+@contextlib.contextmanager
+def _workers(job: Job, points: int, recorder: Recorder | None) -> Iterator[WindowWorkers | None]:
+    """Worker processes for a big conversion whose pieces are small (G-code blocks; a servo
+    table's window is too big to send whole) and not recorded for the metrics; else None."""
+    count = worker_count(points)
+    if count == 0 or recorder is not None or not writes_blocks(job):
+        yield None
+        return
+    with WindowWorkers(job, count) as workers:
+        yield workers
+
+
 def _write(items: Iterable[Item], job: Job, source: Input, out: Any, kind: str,
-           recorder: Recorder | None) -> Summary:
+           recorder: Recorder | None, workers: WindowWorkers | None = None) -> Summary:
     writer: GcodeWriter | CsvWriter
     if kind == "csv":
         writer = CsvWriter(out, period_s=job.period_s)
@@ -195,7 +211,7 @@ def _write(items: Iterable[Item], job: Job, source: Input, out: Any, kind: str,
         writer = GcodeWriter(out, job, source_name=source.name, newline=source.newline,
                              standalone=source.kind == "points")
     sink: Sink = writer if recorder is None else recorder.tee(writer)
-    summary = convert(items, job, sink)
+    summary = convert(items, job, sink, window_map=workers)
     writer.close()
     return summary
 
@@ -205,8 +221,9 @@ def _preload(size_bytes: int, kind: str) -> threading.Thread | None:
     (G-code: the lexer, which the reader waits for; then the walk and the formatter, while the
     first runs are read and fitted).  A point list's row is about as long as a CAM line, so
     the one rule reads its size the same way (its windows alone are too small to ask for
-    compiled kernels, though the list is big)."""
-    if not use_compiled(size_bytes // BYTES_PER_STEP) or os.environ.get("SUBTRAJ_JIT") == "0":
+    compiled kernels, though the list is big).  Kernels built ahead of time need no loading."""
+    if (ahead_of_time() or not use_compiled(size_bytes // BYTES_PER_STEP)
+            or os.environ.get("SUBTRAJ_JIT") == "0"):
         return None
     first = (lexer.warm_up,) if kind == "gcode" else ()  # a point list has no lexer
     loader = threading.Thread(target=preload,

@@ -1,12 +1,13 @@
-"""The installed version of subtraj."""
+"""subtraj's version: the one place it is written (``pyproject.toml`` reads it from here, so the
+installed metadata says the same; reading the metadata costs an ``importlib.metadata`` import,
+about 40 ms of every run)."""
 
 from __future__ import annotations
 
-from importlib.metadata import PackageNotFoundError, version
+#: The package version.
+VERSION = "0.1.0"
 
 
 def package_version() -> str:
-    try:
-        return version("subtraj")
-    except PackageNotFoundError:  # pragma: no cover - running from an uninstalled tree
-        return "0.0.0+unknown"
+    """The version of the running subtraj."""
+    return VERSION

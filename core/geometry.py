@@ -8,6 +8,7 @@ from __future__ import annotations
 import numpy as np
 
 from subtraj.core.jit import compiled, use_compiled
+from subtraj.core.nearest_kernel import nearest_loop
 from subtraj.core.toolpath import FloatArray, IntArray
 
 __all__ = [
@@ -93,46 +94,6 @@ def warm_up() -> None:
         path = np.zeros((2, dim))
         path[1, 0] = 1.0
         loop(np.zeros((1, dim)), path, np.zeros(1, dtype=np.int64), 1, np.empty(1), np.empty(1))
-
-
-def nearest_loop(points: FloatArray, path: FloatArray, hint: IntArray, window: int,
-                 dist: FloatArray, param: FloatArray) -> None:
-    """:func:`nearest_vectorised` point by point, into ``dist`` and ``param`` (K,): the same
-    arithmetic in the same order (numba compiles it; see :mod:`subtraj.core.jit`)."""
-    last = path.shape[0] - 2
-    dims = points.shape[1]
-    for k in range(points.shape[0]):
-        best_d = np.inf
-        best_param = 0.0
-        for offset in range(-window, window + 1):
-            seg = min(max(hint[k] + offset, 0), last)
-            denom = 0.0
-            along = 0.0
-            for d in range(dims):
-                ab = path[seg + 1, d] - path[seg, d]
-                if d == 0:
-                    denom = ab * ab
-                    along = (points[k, d] - path[seg, d]) * ab
-                else:
-                    denom += ab * ab
-                    along += (points[k, d] - path[seg, d]) * ab
-            t = 0.0
-            if denom > 0.0:
-                t = min(max(along / denom, 0.0), 1.0)
-            d2 = 0.0
-            for d in range(dims):
-                ab = path[seg + 1, d] - path[seg, d]
-                e = points[k, d] - (path[seg, d] + t * ab)
-                if d == 0:
-                    d2 = e * e
-                else:
-                    d2 += e * e
-            here = np.sqrt(d2)
-            if here < best_d:
-                best_d = here
-                best_param = seg + t
-        dist[k] = best_d
-        param[k] = best_param
 
 
 def nearest_vectorised(

@@ -35,7 +35,8 @@ from subtraj.core.prepare import Preparer, RunEnd, Window
 from subtraj.core.stream import Piece, Stream
 from subtraj.core.toolpath import FloatArray, IntArray, Item, Run, Verbatim, frozen
 
-__all__ = ["Sink", "Recorder", "Summary", "convert", "curve_of"]
+__all__ = ["Sink", "Recorder", "Summary", "Certified", "WindowMap", "convert", "certify_window",
+           "light_window", "writes_blocks", "curve_of"]
 
 
 class Sink(Protocol):
@@ -77,7 +78,7 @@ class Recorder:
             self.inner.run_start(run)
 
     def piece(self, piece: Piece) -> None:
-        if id(piece.stream) not in self._seen:
+        if piece.stream is not None and id(piece.stream) not in self._seen:
             self._seen.add(id(piece.stream))
             self.streams.append(piece.stream)
         if self.inner is not None:
@@ -115,11 +116,73 @@ class Summary:
         self.pieces += 1
         self.max_bound_mm = max(self.max_bound_mm, bound_mm)
 
+    def merge(self, other: Summary) -> None:
+        """Add the pieces, steps and gouges of ``other`` (one window's, from a worker)."""
+        if other.pieces:
+            self.levels = other.levels if self.pieces == 0 else (
+                min(self.levels[0], other.levels[0]), max(self.levels[1], other.levels[1]))
+        self.pieces += other.pieces
+        self.steps += other.steps
+        self.max_bound_mm = max(self.max_bound_mm, other.max_bound_mm)
+        self.gouges.extend(other.gouges)
 
-def convert(items: Iterable[Item], job: Job, sink: Sink) -> Summary:
-    """Convert a reader's items into ``sink``; raises SubtrajError (located) on bad input."""
+
+class Certified:
+    """One window's certified output, as :func:`certify_window` gives it: its pieces, what it
+    adds to the summary, or the error (located) that stopped it."""
+
+    def __init__(self, pieces: list[Piece], summary: Summary,
+                 error: SubtrajError | None = None) -> None:
+        self.pieces = pieces
+        self.summary = summary
+        self.error = error
+
+
+def certify_window(window: Window, job: Job, *, streams: bool = True) -> Certified:
+    """:func:`convert`'s work on one window, whole (for a worker process: the pieces and the
+    summary come back together, an error too).  ``window.run`` may be a light copy of the
+    run (:func:`light_window`): the window holds everything the fit needs.  streams=False:
+    the pieces leave their stream out (a writer needs none; it is most of their size)."""
     summary = Summary()
-    for event in Preparer(job).windows(items):
+    try:
+        pieces = list(_certified(window, job, summary))
+    except SubtrajError as err:
+        return Certified([], summary, _located(err, window))
+    if not streams:
+        pieces = [replace(piece, stream=None) for piece in pieces]
+    return Certified(pieces, summary)
+
+
+def light_window(window: Window) -> Window:
+    """``window`` with its run's point arrays left out (the run can be a whole part of a long
+    program): what a worker needs to certify it, cheap to send."""
+    run = window.run
+    dims = run.points_mm.shape[1] if run.points_mm.ndim == 2 else 3
+    empty = frozen(np.zeros((0, dims)))
+    return replace(window, run=replace(run, points_mm=empty, lines=frozen(np.zeros(0, np.int64)),
+                                       arcs=None))
+
+
+class WindowMap(Protocol):
+    """Certifies the windows among ``events`` elsewhere (worker processes), giving every event
+    back in order, each window with its :class:`Certified` (other events with None)."""
+
+    def __call__(self, events: Iterable[Window | Verbatim | RunEnd],
+                 job: Job) -> Iterator[tuple[Window | Verbatim | RunEnd, Certified | None]]:
+        ...
+
+
+def convert(items: Iterable[Item], job: Job, sink: Sink, *,
+            window_map: WindowMap | None = None) -> Summary:
+    """Convert a reader's items into ``sink``; raises SubtrajError (located) on bad input.
+
+    window_map : certify the windows elsewhere, a whole window at a time (the output is the
+        same); None: here, piece by piece as they are made (memory stays one piece's)."""
+    summary = Summary()
+    events: Iterable[Window | Verbatim | RunEnd] = Preparer(job).windows(items)
+    mapped = ((event, None) for event in events) if window_map is None else window_map(
+        events, job)
+    for event, done in mapped:
         if isinstance(event, Verbatim):
             sink.verbatim(event)
             summary.verbatim += 1
@@ -133,14 +196,26 @@ def convert(items: Iterable[Item], job: Job, sink: Sink) -> Summary:
         else:
             if event.starts_run:
                 sink.run_start(event.run)
-            try:
-                for piece in _certified(event, job, summary):
-                    sink.piece(piece)
-            except SubtrajError as err:
-                first = event.own[0] + (1 if event.own[0] + 1 < len(event.lines) else 0)
-                raise err.located(line=int(event.lines[first])) from None
+            if done is None:
+                try:
+                    for piece in _certified(event, job, summary):
+                        sink.piece(piece)
+                except SubtrajError as err:
+                    raise _located(err, event) from None
+            else:
+                if done.error is not None:
+                    raise done.error
+                summary.merge(done.summary)
+                for piece in done.pieces:
+                    sink.piece(replace(piece, run=event.run))
             summary.lines = max(summary.lines, int(event.lines[event.own[1]]))
     return summary
+
+
+def _located(err: SubtrajError, window: Window) -> SubtrajError:
+    """``err`` at the input line of the window's first own move."""
+    first = window.own[0] + (1 if window.own[0] + 1 < len(window.lines) else 0)
+    return err.located(line=int(window.lines[first]))
 
 
 def _certified(window: Window, job: Job, summary: Summary) -> Iterator[Piece]:
@@ -256,6 +331,12 @@ def curve_of(
 def _plain_blocks(job: Job) -> bool:
     """G-code blocks at one feed along the subdivision curve (no feed limit, no baseline)."""
     return job.feed.chord_error_mm is None and not job.curve.nurbs
+
+
+def writes_blocks(job: Job) -> bool:
+    """The output is G-code blocks as long as the band allows, a few per window (not a block
+    or a row per servo period)."""
+    return job.output.kind == "gcode" and _plain_blocks(job)
 
 
 def _stream(window: Window, curve: SubdividedCurve, job: Job, feed_mm_min: float,

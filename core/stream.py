@@ -97,9 +97,10 @@ class Piece:
     the input describes (G-code: the programmed moves; points: the curve), rounding
     excluded.  decimals : digits after the point to write (output units of the run).
     run : the run it belongs to (units, axes written).  stream : the stream it was cut from
-    (curve, level, ...), for the metrics.  blend_mm : how far the controller's planner may
-    round the piece's joins and stay inside the band (the ``{band}`` of the profile's path
-    mode; None: the profile sets no path mode).
+    (curve, level, ...), for the metrics (None where a worker process certified it for a
+    writer alone, see :func:`subtraj.core.pipeline.certify_window`).  blend_mm : how far
+    the controller's planner may round the piece's joins and stay inside the band (the
+    ``{band}`` of the profile's path mode; None: the profile sets no path mode).
     """
 
     points_mm: FloatArray
@@ -107,7 +108,7 @@ class Piece:
     bound_mm: float
     decimals: int
     run: Run
-    stream: Stream
+    stream: Stream | None
     blend_mm: float | None = None
 
     @property

@@ -18,7 +18,7 @@ from collections.abc import Iterable, Iterator
 from typing import Protocol
 
 from subtraj.core.errors import InputError
-from subtraj.core.jit import kernel_for
+from subtraj.core.jit import kernel_for, loaded
 from subtraj.gcode.lex_kernel import lex
 from subtraj.gcode.lexer import Chunk, apply_dialect, lex_buffer, lex_text
 
@@ -76,9 +76,10 @@ def lexed_chunks(stream: ByteStream, *, size: int = 0, name: str = "<input>",
         lines = b"".join([*carry, data[:cut]])
         carry = [data[cut:]]
         carried = len(carry[0])
-        # the first buffer in plain Python: a program refused near its top is refused before
-        # the compiled kernels have loaded (they load meanwhile, in the CLI's thread)
-        kernel = lex if done <= FIRST_BUFFER_BYTES else kernel_for(
+        # the first buffer in plain Python unless compiled kernels are at hand: a program
+        # refused near its top is refused before numba has loaded them (it does meanwhile, in
+        # the CLI's thread)
+        kernel = lex if done <= FIRST_BUFFER_BYTES and not loaded() else kernel_for(
             lex, max(size, done) // BYTES_PER_STEP)
         for chunk in lex_buffer(lines, line, kernel):
             line += len(chunk)

@@ -1,4 +1,5 @@
-"""The banded solver: both paths agree with LAPACK, pivoting included."""
+"""The banded solver: it agrees with LAPACK, pivoting included, and its compiled and row-by-row
+forms give the same numbers."""
 
 from __future__ import annotations
 
@@ -8,12 +9,12 @@ import scipy.linalg
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from subtraj.core.curves.banded_solve import SMALL_MAX, solve_banded
+from subtraj.core.curves.banded_solve import solve_banded
 
 
 @pytest.mark.parametrize(
-    "n,lower,upper", [(1, 0, 0), (2, 1, 1), (7, 1, 1), (60, 2, 3), (120, 4, 1), (SMALL_MAX, 3, 3),
-                      (SMALL_MAX + 50, 3, 3)],
+    "n,lower,upper", [(1, 0, 0), (2, 1, 1), (7, 1, 1), (60, 2, 3), (120, 4, 1), (400, 3, 3),
+                      (5000, 1, 1), (3000, 3, 3)],
 )
 def test_matches_lapack(n: int, lower: int, upper: int) -> None:
     rng = np.random.default_rng(n + lower)
@@ -47,8 +48,8 @@ def test_zero_pivot_is_singular() -> None:
        st.integers(min_value=0, max_value=2**32 - 1))
 def test_the_compiled_kernel_and_the_row_elimination_agree_bit_for_bit(
         n: int, lower: int, upper: int, columns: int, seed: int) -> None:
-    """Small systems are solved by the compiled kernel once numba is loaded and row by row
-    with numpy before: the output must not depend on which (ties, singular ones included)."""
+    """Systems are solved by the compiled kernel where it is at hand and row by row with numpy
+    otherwise: the output must not depend on which (ties, singular ones included)."""
     from subtraj.core.curves.banded_solve import band_eliminate, eliminate_rows
     from subtraj.core.jit import compiled
 

@@ -27,8 +27,13 @@ def write_points(path: Path, rows: str) -> Path:
 
 
 def test_version() -> None:
+    from importlib.metadata import version
+
+    from subtraj.cli.version import VERSION
+
     result = run("--version")
-    assert result.exit_code == 0 and "subtraj" in result.output
+    assert result.exit_code == 0 and "subtraj" in result.output and VERSION in result.output
+    assert version("subtraj") == VERSION  # the installed metadata reads it from the source
 
 
 def test_gcode_to_stdout(tmp_path: Path) -> None:

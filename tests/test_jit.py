@@ -1,10 +1,12 @@
 """Which walk kernel runs: the one rule of core.walk.jit, and a preload (run in a thread by
-the CLI for big inputs) gives the same compiled kernel that later walks use."""
+the CLI for big inputs, where the kernels are compiled at run time) gives the same compiled
+kernel that later walks use."""
 
 from __future__ import annotations
 
 import os
 import threading
+from collections.abc import Iterator
 from pathlib import Path
 
 import numpy as np
@@ -12,6 +14,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from subtraj.core import jit as core_jit
 from subtraj.core.curves import build_curve
 from subtraj.core.walk import jit, kernel
 from subtraj.core.walk.sampler import sample_fixed_chord
@@ -19,8 +22,18 @@ from subtraj.core.walk.sampler import sample_fixed_chord
 needs_numba = pytest.mark.skipif(jit.compiled(kernel.walk) is None, reason="numba is missing")
 
 
+@pytest.fixture
+def at_run_time(monkeypatch: pytest.MonkeyPatch) -> Iterator[None]:
+    """The kernels as numba compiles them at run time: the build's are ignored."""
+    monkeypatch.setenv("SUBTRAJ_AOT", "0")
+    core_jit._built.cache_clear()
+    yield
+    monkeypatch.delenv("SUBTRAJ_AOT")
+    core_jit._built.cache_clear()
+
+
 @needs_numba
-def test_the_rule(monkeypatch: pytest.MonkeyPatch) -> None:
+def test_the_rule(monkeypatch: pytest.MonkeyPatch, at_run_time: None) -> None:
     monkeypatch.setenv("SUBTRAJ_JIT", "0")
     assert jit.walk_function(10 * jit.JIT_MIN_STEPS) is kernel.walk
     monkeypatch.setenv("SUBTRAJ_JIT", "1")
@@ -31,8 +44,19 @@ def test_the_rule(monkeypatch: pytest.MonkeyPatch) -> None:
     assert jit.walk_function(10) is jit.compiled(kernel.walk)
 
 
+def test_built_ahead_of_time_every_job_runs_compiled(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.delenv("SUBTRAJ_JIT", raising=False)
+    if not jit.ahead_of_time():
+        pytest.skip("the kernels were not built ahead of time (test_aot says why)")
+    assert jit.walk_function(10) is jit.compiled(kernel.walk)
+    assert jit.use_compiled(1) and jit.loaded()
+    monkeypatch.setenv("SUBTRAJ_JIT", "0")
+    assert jit.walk_function(10 * jit.JIT_MIN_STEPS) is kernel.walk
+
+
 @needs_numba
-def test_preload_in_a_thread_then_the_same_points(monkeypatch: pytest.MonkeyPatch) -> None:
+def test_preload_in_a_thread_then_the_same_points(monkeypatch: pytest.MonkeyPatch,
+                                                   at_run_time: None) -> None:
     monkeypatch.delenv("SUBTRAJ_JIT", raising=False)
     loader = threading.Thread(target=jit.preload)
     loader.start()
@@ -74,30 +98,40 @@ def test_nearest_compiled_and_vectorised_agree_exactly(dims: int, path_points: i
         assert np.array_equal(dist, want_d) and np.array_equal(param, want_p)
 
 
-def test_a_big_point_list_runs_compiled(tmp_path: Path) -> None:
-    """A point list big enough for the rule loads the kernels (the block planner among them)
-    as a big G-code program does; a small one does not."""
+@pytest.mark.parametrize("form", ["ahead of time", "run time"])
+def test_a_big_point_list_runs_compiled(tmp_path: Path, form: str) -> None:
+    """Compiled at run time, a point list big enough for the rule loads numba and the kernels
+    (the block planner among them) as a big G-code program does, and a small one does not;
+    built ahead of time, both run compiled and neither imports numba."""
     import subprocess
     import sys
 
+    if form == "ahead of time" and not jit.ahead_of_time():
+        pytest.skip("the kernels were not built ahead of time (test_aot says why)")
     code = ("import sys; from subtraj.cli.main import main; from subtraj.core import jit\n"
             "sys.argv[0] = 'subtraj'\n"
             "try:\n    main()\nexcept SystemExit:\n    pass\n"
-            "print('compiled' if jit.loaded() else 'plain')")
+            "print('compiled' if jit.loaded() else 'plain', 'numba' in sys.modules)")
     t = np.linspace(0.0, 40.0 * np.pi, 30_000)
-    for count, wanted in ((30_000, "compiled"), (300, "plain")):
+    env = {k: v for k, v in os.environ.items() if k not in ("SUBTRAJ_JIT", "SUBTRAJ_AOT")}
+    if form == "run time":
+        env["SUBTRAJ_AOT"] = "0"
+        cases = ((30_000, "compiled True"), (300, "plain False"))
+    else:
+        cases = ((30_000, "compiled False"), (300, "compiled False"))
+    for count, wanted in cases:
         points = tmp_path / f"p{count}.csv"
         np.savetxt(points, np.column_stack([np.cos(t), np.sin(t)])[:count] * 5.0, fmt="%.5f",
                    delimiter=",")
         done = subprocess.run([sys.executable, "-c", code, "convert", str(points), "--feed",
                                "6000mm/min", "-o", str(tmp_path / "o.ngc")],
-                              capture_output=True, text=True, timeout=300,
-                              env={k: v for k, v in os.environ.items() if k != "SUBTRAJ_JIT"})
+                              capture_output=True, text=True, timeout=300, env=env)
         assert done.returncode == 0, done.stderr
         assert done.stdout.strip() == wanted
 
 
-def test_a_big_input_loads_its_kernels_first(monkeypatch: pytest.MonkeyPatch) -> None:
+def test_a_big_input_loads_its_kernels_first(monkeypatch: pytest.MonkeyPatch,
+                                             at_run_time: None) -> None:
     """The CLI's preload by the input's size: G-code starts with its lexer, a point list (no
     lexer) with the walk; SUBTRAJ_JIT=0 loads nothing."""
     from subtraj.cli import conversion
@@ -117,3 +151,13 @@ def test_a_big_input_loads_its_kernels_first(monkeypatch: pytest.MonkeyPatch) ->
     assert loaded == [(lexer.warm_up, *after), after]
     monkeypatch.setenv("SUBTRAJ_JIT", "0")
     assert conversion._preload(big, "points") is None
+
+
+def test_built_kernels_need_no_loading(monkeypatch: pytest.MonkeyPatch) -> None:
+    from subtraj.cli import conversion
+
+    if not jit.ahead_of_time():
+        pytest.skip("the kernels were not built ahead of time (test_aot says why)")
+    monkeypatch.delenv("SUBTRAJ_JIT", raising=False)
+    assert conversion._preload(100 * jit.JIT_MIN_STEPS * conversion.BYTES_PER_STEP,
+                               "gcode") is None

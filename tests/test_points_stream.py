@@ -231,6 +231,62 @@ def test_small_windows_in_parts_keep_the_ends_and_the_chords(
     assert np.count_nonzero(step < CHORD_MM * (1 - 1e-9)) <= 2 * windows
 
 
+#: A point list whose window seam (4 points a window, 3 of context, parts of one row) falls on
+#: the tip of a tight turn: the walk's first point after the tip is more than a chord away,
+#: so the piece starts with a walk from the tip (found by the property test above).
+HAIRPIN = np.array([
+    (1.25000000, 0.00000000),
+    (1.24271848, 0.10766161),
+    (1.22114927, 0.21266779),
+    (1.18610573, 0.31247989),
+    (1.13890194, 0.40478739),
+    (1.08129243, 0.48760861),
+    (1.01539177, 0.55937633),
+    (0.94357778, 0.61900399),
+    (0.86838277, 0.66592973),
+    (0.79237802, 0.70013610),
+    (0.71805679, 0.72214454),
+    (0.64772119, 0.73298490),
+    (0.58337845, 0.73414148),
+    (0.52665109, 0.72747812),
+    (0.47870540, 0.71514580),
+    (0.44020144, 0.69947708),
+    (0.41126689, 0.68287237),
+    (0.39149597, 0.66768322),
+    (0.37997346, 0.65609827),
+    (0.37532268, 0.65003694),
+    (0.37577520, 0.65105605),
+    (0.37925896, 0.66027362),
+    (0.38350079, 0.67831334),
+    (0.38613839, 0.70527250),
+    (0.38483671, 0.74071470),
+    (0.37740311, 0.78368781),
+    (0.36189607, 0.83276622),
+    (0.33672225, 0.88611558),
+    (0.30071751, 0.94157690),
+    (0.25320790, 0.99676612),
+    (0.19404793, 1.04918458),
+    (0.12363422, 1.09633514),
+    (0.04289394, 1.13583864),
+    (-0.04675153, 1.16554524),
+    (-0.14344593, 1.18363543),
+    (-0.24497777, 1.18870600),
+    (-0.34887669, 1.17983710),
+    (-0.45252184, 1.15663699),
+])
+
+
+def test_a_tight_turn_at_a_window_seam_keeps_every_step_within_the_chord() -> None:
+    text = rows(HAIRPIN)
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setattr("subtraj.core.prepare.windows.WINDOW_POINTS", 4)
+        patch.setattr("subtraj.core.prepare.windows.OVERLAP_POINTS", 3)
+        out = walk(read_points(text, name="p.csv", part_rows=1))
+    step = np.linalg.norm(np.diff(out, axis=0), axis=1)
+    assert step.max() <= CHORD_MM * (1 + 1e-9)
+    assert np.array_equal(out[0], HAIRPIN[0]) and np.array_equal(out[-1], HAIRPIN[-1])
+
+
 def test_a_ring_in_parts_reaches_its_corners_and_closes() -> None:
     """A long square (corners at its vertices, the first point mid-side): the walk starts and
     ends on the first point and passes every corner exactly."""

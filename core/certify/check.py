@@ -39,6 +39,7 @@ from subtraj.core.prepare.windows import Window
 from subtraj.core.stream import Piece, Stream
 from subtraj.core.toolpath import FloatArray, IntArray
 from subtraj.core.walk import blocks
+from subtraj.core.walk.sampler import chord_per_vertex, walk_until
 
 __all__ = ["Verdict", "certify", "refine", "straight", "DENSIFY_ROUNDS", "KEEP_STEPS"]
 
@@ -228,6 +229,16 @@ def _owned(window: Window, stream: Stream, merge_short: bool,
         if len(inner) == 0:
             continue
         pts, seg, arcs = samples.points_mm[inner], samples.segment[inner], arc[inner]
+        if first and np.linalg.norm(pts[0] - held_p[0]) > float(
+                np.interp(lo, s, stream.chord_mm)) * (1.0 + 1e-9):
+            # the walk went round a tight turn at the data point: its first point after it
+            # is more than a chord away; walk from the data point to there instead
+            bridge = walk_until(curve, chord_per_vertex(curve, stream.chord_mm),
+                                interp=stream.interp,
+                                segment=int(held_s[0]), arc_mm=lo, point_mm=held_p[0],
+                                stop_arc_mm=float(arcs[0]))
+            pts, seg, arcs = (np.vstack([bridge[0], pts]), np.concatenate([bridge[1], seg]),
+                              np.concatenate([bridge[2], arcs]))
         if merge_short and first and len(pts) > 1 and \
                 np.linalg.norm(pts[0] - held_p[0]) < min_step * (1 - 1e-6):
             pts, seg, arcs = pts[1:], seg[1:], arcs[1:]  # the data point starts a whole step
@@ -256,6 +267,9 @@ def straight(window: Window) -> bool:
     pts = window.points_mm[a : b + 1]
     if len(pts) == 2:
         return True
+    middle, _ = point_segment_distance(pts[len(pts) // 2], pts[0], pts[-1])
+    if not middle <= 1e-9:  # most windows curve: one point off the line says so
+        return False
     dist, t = point_segment_distance(pts, pts[0], pts[-1])
     return bool(dist.max() <= 1e-9 and np.all(np.diff(t) >= 0))
 

@@ -12,11 +12,11 @@ from typing import Any
 import numpy as np
 
 from subtraj.core import jit
-from subtraj.core.jit import JIT_MIN_STEPS, compiled, loaded, use_compiled
+from subtraj.core.jit import JIT_MIN_STEPS, ahead_of_time, compiled, loaded, use_compiled
 from subtraj.core.walk import kernel
 
 __all__ = ["use_compiled", "compiled", "walk_function", "preload", "warm_up", "loaded",
-           "JIT_MIN_STEPS"]
+           "ahead_of_time", "JIT_MIN_STEPS"]
 
 
 def walk_function(steps: int) -> Callable[..., Any]:

@@ -19,8 +19,8 @@ from subtraj.core.toolpath import FloatArray, IntArray
 from subtraj.core.walk.jit import walk_function
 from subtraj.core.walk.kernel import empty_offsets
 
-__all__ = ["Samples", "sample_fixed_chord", "walk_chunks", "join_samples", "StepSampler",
-           "chord_per_vertex", "Interp", "CHUNK_STEPS"]
+__all__ = ["Samples", "sample_fixed_chord", "walk_chunks", "walk_until", "join_samples",
+           "StepSampler", "chord_per_vertex", "Interp", "CHUNK_STEPS"]
 
 Interp = Literal["exact", "paper"]
 
@@ -106,6 +106,37 @@ def walk_chunks(
             yield _samples(*held, s, chord_v)
         held = chunk
         points, seg, arc = chunk
+
+
+def walk_until(curve: SubdividedCurve, chord_v: FloatArray, *, interp: Interp, segment: int,
+               arc_mm: float, point_mm: FloatArray,
+               stop_arc_mm: float) -> tuple[FloatArray, IntArray, FloatArray]:
+    """The walk from ``point_mm`` (on polyline segment ``segment`` at arc length ``arc_mm``)
+    up to arc length ``stop_arc_mm``: its points (K, D), segments and arc lengths, the start
+    left out, every point before ``stop_arc_mm``.  chord_v : (P,) the chord per vertex.
+
+    Every point of the polyline between the last of them and the walk's next point lies
+    within one chord of that last point (the walk takes the first crossing of the chord's
+    circle), so a point there joins on with a step no longer than the chord."""
+    x, s = curve.vertices_mm, curve.arc_mm
+    dim = x.shape[1]
+    kernel = walk_function(0)
+    steps = 64
+    out_p, out_seg, out_sig = (np.empty((steps, dim)), np.empty(steps, dtype=np.int64),
+                               np.empty(steps))
+    parts: list[tuple[FloatArray, IntArray, FloatArray]] = []
+    at = np.array(point_mm, dtype=np.float64)
+    seg, arc = int(min(segment, len(x) - 2)), float(arc_mm)
+    while True:
+        n, done = kernel(x, s, chord_v, interp == "exact", seg, arc, at, empty_offsets(dim),
+                         False, steps, out_p, out_seg, out_sig)
+        keep = int(np.searchsorted(out_sig[:n], stop_arc_mm, side="left"))
+        parts.append((out_p[:keep].copy(), out_seg[:keep].copy(), out_sig[:keep].copy()))
+        if keep < n or done or n == 0:
+            break
+        at, seg, arc = out_p[n - 1].copy(), int(out_seg[n - 1]), float(out_sig[n - 1])
+    return (np.vstack([p for p, _, _ in parts]), np.concatenate([g for _, g, _ in parts]),
+            np.concatenate([a for _, _, a in parts]))
 
 
 def _samples(points: FloatArray, seg: IntArray, arc: FloatArray, s: FloatArray,
