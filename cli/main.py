@@ -154,8 +154,16 @@ def cli() -> None:
 
 
 
+#: BLAS thread pools, one thread each unless the user says otherwise: subtraj's arrays are a
+#: window's, too small for threads to pay, and idle pool threads spin on the CPUs that the
+#: window workers use (set before numpy is first imported: the commands import it on use).
+BLAS_THREADS = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
+
+
 def main() -> None:
     """Console-script entry point."""
+    for name in BLAS_THREADS:
+        os.environ.setdefault(name, "1")
     handle_stop_signals()
     cli(prog_name="subtraj")
 

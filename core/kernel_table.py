@@ -27,6 +27,8 @@ KERNELS: tuple[tuple[str, str, str, tuple[str, ...]], ...] = (
      ("f8[2]r", "f8[1]r", "i8", "i8", "f8", "f8[2]", "i8[1]", "f8[1]")),
     ("subtraj.core.nearest_kernel", "nearest_loop", "none",
      ("f8[2]r", "f8[2]r", "i8[1]r", "i8", "f8[1]", "f8[1]")),
+    ("subtraj.core.curves.blossom_kernel", "blossom_loop", "none",
+     ("f8[1]r", "f8[2]r", "i8", "i8", "i8[2]", "f8[2]")),
     ("subtraj.core.curves.band_kernel", "band_eliminate", "boolean",
      ("i8", "i8", "f8[2]r", "f8[2]")),
     ("subtraj.gcode.format_kernel", "format_rows", "UniTuple(int64, 3)",

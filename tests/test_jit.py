@@ -161,3 +161,33 @@ def test_built_kernels_need_no_loading(monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.delenv("SUBTRAJ_JIT", raising=False)
     assert conversion._preload(100 * jit.JIT_MIN_STEPS * conversion.BYTES_PER_STEP,
                                "gcode") is None
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.integers(min_value=1, max_value=12), st.integers(min_value=1, max_value=30),
+       st.integers(min_value=0, max_value=2**32 - 1), st.booleans())
+def test_blossoms_compiled_and_vectorised_agree_exactly(pieces: int, count: int, seed: int,
+                                                        on_knots: bool) -> None:
+    """The compiled row-by-row blossoms give the vectorised ones' numbers, bit for bit:
+    arguments on knots, off the ends (clipped to the first and last piece) and repeated."""
+    from subtraj.core.curves import spline
+    from subtraj.core.curves.blossom_kernel import blossom_loop
+    from subtraj.core.jit import compiled
+
+    loop = compiled(blossom_loop)
+    assert loop is not None
+    rng = np.random.default_rng(seed)
+    inner = np.cumsum(rng.integers(1, 20, size=pieces + 1)) * 0.1  # no empty interval
+    knots = np.concatenate([np.repeat(inner[0], 3), inner, np.repeat(inner[-1], 3)])
+    args = np.sort(np.round(rng.uniform(-1.0, inner[-1] + 1.0, size=(count, 3)), 1), axis=1)
+    if on_knots:
+        args[:, 1] = rng.choice(knots, size=count)
+        args = np.sort(args, axis=1)
+    span = (3, len(knots) - 5)
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setenv("SUBTRAJ_JIT", "0")  # the vectorised form
+        want_cols, want_weights = spline.blossom_rows(knots, args, span)
+    for kernel_ in (loop, blossom_loop):
+        cols, weights = np.empty((count, 4), dtype=np.int64), np.empty((count, 4))
+        kernel_(knots, args, span[0], span[1], cols, weights)
+        assert np.array_equal(cols, want_cols) and np.array_equal(weights, want_weights)

@@ -186,8 +186,10 @@ def _solve(
     near = np.abs(offset) <= 2 * DEGREE
     lower = int(max(0, -offset[near].min()))
     upper = int(max(0, offset[near].max()))
-    band = np.zeros((lower + upper + 1, m))
-    np.add.at(band, (upper - offset[near], cols[near]), values[near])
+    # entry (r, c) summed in input order, as np.add.at would (bincount is the fast form)
+    flat = (upper - offset[near]) * m + cols[near]
+    summed = np.bincount(flat, weights=values[near], minlength=(lower + upper + 1) * m)
+    band = np.asarray(summed, dtype=np.float64).reshape(lower + upper + 1, m)
     far = ~near & (values != 0.0)
     if not far.any():
         return solve_banded(lower, upper, band, rhs)

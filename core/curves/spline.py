@@ -27,7 +27,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from subtraj.core.curves.blossom_kernel import blossom_loop
 from subtraj.core.errors import GeometryError
+from subtraj.core.jit import compiled, use_compiled
 from subtraj.core.toolpath import FloatArray, IntArray
 
 __all__ = [
@@ -116,9 +118,19 @@ def blossom_rows(
     ``pieces`` range of valid, non-empty intervals).  Returns cols (J, 4) int64 (control
     indices mu - 3 .. mu) and weights (J, 4) float64 (the Oslo algorithm, product of the
     de Boor matrices R_1(x1) R_2(x2) R_3(x3)); exact zeros where an argument equals a knot.
+    Compiled row by row where the kernels are at hand (:func:`blossom_loop`, the same
+    numbers), vectorised otherwise.
     """
     t = knots
     x = np.asarray(args, dtype=np.float64)
+    if use_compiled(len(x)):
+        loop = compiled(blossom_loop)
+        if loop is not None:
+            cols = np.empty((len(x), DEGREE + 1), dtype=np.int64)
+            out = np.empty((len(x), DEGREE + 1))
+            loop(np.ascontiguousarray(t, dtype=np.float64), np.ascontiguousarray(x),
+                 int(pieces[0]), int(pieces[1]), cols, out)
+            return cols, out
     mu = np.searchsorted(t, x[:, 1], side="right") - 1
     mu = np.clip(mu, pieces[0], pieces[1])
     weights = np.ones((len(x), 1))
