@@ -28,11 +28,14 @@ from programs import cam_program
 SAMPLES = Path(__file__).resolve().parent.parent / "samples"
 
 
-def timed(command: list[str], home: str, out: str) -> tuple[float, float, float]:
-    """(wall s, CPU s, peak RSS MiB) of one run of ``command`` (stdout to ``out``)."""
+def timed(command: list[str], home: str, out: str,
+          env: dict[str, str] | None = None) -> tuple[float, float, float]:
+    """(wall s, CPU s, peak RSS MiB) of one run of ``command`` (stdout to ``out``; ``env``
+    added to the environment)."""
     with open(out, "wb") as sink:
         done = subprocess.run(["/usr/bin/time", "-f", "%e %U %S %M", *command], stdout=sink,
-                              stderr=subprocess.PIPE, env=dict(os.environ, HOME=home), cwd=home)
+                              stderr=subprocess.PIPE, env={**os.environ, "HOME": home,
+                                                           **(env or {})}, cwd=home)
     if done.returncode:
         sys.exit(done.stderr.decode()[-2000:])
     wall, user, system, kib = done.stderr.decode().strip().splitlines()[-1].split()

@@ -5,10 +5,12 @@ Cases (:func:`programs.cam_program`: a 20 mm lead-in line, then short ``G1`` seg
 smooth contour): 200,000, 1,000,000 and 5,000,000 lines at the programmed F600; the
 200,000-line program at ``--feed`` 60 and 6000 mm/min; and with a segment 200 times as long
 every 1,000 (long lines among short ones); the same contours as point lists, to G-code and to
-a CSV servo table at 6000 mm/min.  Each run is timed with ``/usr/bin/time`` (wall
-s, peak RSS MiB of the child), best of ``--repeat``, after one run that fills numba's cache;
-``rs274 -g`` reads each distinct program the same way.  Memory is flat where the peak stays
-the same from 200k to 5M lines; the ratio is subtraj's time over rs274's in this run.
+a CSV servo table at 6000 mm/min.  Each run is timed with ``/usr/bin/time`` (wall s, CPU s,
+peak RSS MiB of the process), best of ``--repeat``, after one warm-up run; the runs of a case
+alternate: subtraj as it runs by default (its window workers on every CPU where the job is
+big), subtraj in one process (``SUBTRAJ_WORKERS=0``), and ``rs274 -g`` reading the same
+program.  Memory is flat where the peak stays the same from 200k to 5M lines; the ratio is
+subtraj's time over rs274's in this run.
 
 Usage: ``python benchmarks/bench_scaling.py [--repeat N] [--largest LINES] [--json FILE]``.
 """
@@ -19,7 +21,6 @@ import argparse
 import json
 import os
 import shutil
-import subprocess
 import sys
 import tempfile
 from pathlib import Path
@@ -40,10 +41,9 @@ def points_of(program: Path, points: Path) -> None:
                 out.write(f"{x[1:]},{y[1:]}\n")
 
 
-def best(command: list[str], home: str, repeat: int) -> tuple[float, float]:
-    """(best wall s, peak RSS MiB) of ``repeat`` runs of ``command``."""
-    runs = [timed(command, home, os.devnull) for _ in range(repeat)]
-    return min(r[0] for r in runs), max(r[2] for r in runs)
+def best(runs: list[tuple[float, float, float]]) -> tuple[float, float, float]:
+    """(best wall s, best CPU s, peak RSS MiB) of ``runs`` (each :func:`bench_cam.timed`)."""
+    return (min(r[0] for r in runs), min(r[1] for r in runs), max(r[2] for r in runs))
 
 
 def main() -> None:
@@ -75,19 +75,26 @@ def main() -> None:
             for suffix in (".ngc", ".csv"):
                 cases.append((f"{lines:,} points -> {suffix[1:]}", points,
                               ["--feed", "6000mm/min", "-o", str(Path(home) / f"out{suffix}")]))
-        read_s: dict[Path, float] = {}
         for name, path, extra in cases:
             out = str(Path(home) / "out.ngc")
             command = [subtraj, "convert", str(path), *(["-o", out] if "-o" not in extra else []),
                        *extra]
-            subprocess.run(command, capture_output=True, env=dict(os.environ, HOME=home))
-            wall, rss = best(command, home, args.repeat)
-            if rs274 and path not in read_s and path.suffix == ".ngc":
-                read_s[path] = best([rs274, "-t", str(SAMPLES / "tools.tbl"), "-g", str(path)],
-                                    home, args.repeat)[0]
-            row = {"case": name, "subtraj_s": wall, "rss_mib": round(rss, 1),
-                   "rs274_s": read_s.get(path),
-                   "ratio": round(wall / read_s[path], 2) if path in read_s else None}
+            reads = rs274 is not None and path.suffix == ".ngc"
+            forms = {"default": (command, {}), "one process": (command, {"SUBTRAJ_WORKERS": "0"})}
+            if reads:
+                forms["rs274"] = ([rs274, "-t", str(SAMPLES / "tools.tbl"), "-g", str(path)], {})
+            runs: dict[str, list[tuple[float, float, float]]] = {form: [] for form in forms}
+            for line, env in forms.values():  # warm-up (caches, pages)
+                timed(line, home, os.devnull, env)
+            for _ in range(args.repeat):
+                for form, (line, env) in forms.items():
+                    runs[form].append(timed(line, home, os.devnull, env))
+            wall, cpu, rss = best(runs["default"])
+            alone = best(runs["one process"])[0]
+            read = best(runs["rs274"])[0] if reads else None
+            row = {"case": name, "subtraj_s": wall, "cpu_s": round(cpu, 2),
+                   "rss_mib": round(rss, 1), "one_process_s": alone, "rs274_s": read,
+                   "ratio": round(wall / read, 2) if read else None}
             rows.append(row)
             print(json.dumps(row), flush=True)
     if args.json is not None:

@@ -5,7 +5,9 @@ The pipeline's windows are independent: each is fitted, walked and proven on its
 (:func:`~subtraj.core.pipeline.light_window`), to forked worker processes in turn and takes
 the results back in the same order, so the writer and the output are exactly those of a
 conversion in one process.  At most :data:`AHEAD` windows per worker are out at a time:
-memory stays a few windows'.  A worker reads what it is sent in a thread of its own, so the
+memory stays a few windows'.  The first few windows are certified in the parent, and the
+workers start only if they were big (:data:`MIN_WINDOW_POINTS`): small windows cost more to
+send than to certify.  A worker reads what it is sent in a thread of its own, so the
 parent never waits on a worker that waits on the parent.
 
 Workers share nothing but what they are sent.  They ignore SIGINT (the parent handles it and
@@ -38,13 +40,20 @@ from subtraj.core.pipeline import Certified, certify_window, light_window
 from subtraj.core.prepare import RunEnd, Window
 from subtraj.core.toolpath import Verbatim
 
-__all__ = ["WindowWorkers", "WorkerDied", "worker_count", "MIN_POINTS_PER_WORKER", "AHEAD"]
+__all__ = ["WindowWorkers", "WorkerDied", "worker_count", "MIN_POINTS_PER_WORKER", "AHEAD",
+           "MIN_WINDOW_POINTS", "PROBE_WINDOWS"]
 
 #: A conversion is shared among workers only with at least this many points to fit per worker
 #: (below, starting the workers and sending the windows cost more than they save).
 MIN_POINTS_PER_WORKER = 40_000
 #: Windows sent to one worker and not yet given back, at most.
 AHEAD = 2
+#: The workers start once the windows certified here hold :data:`PROBE_WINDOWS` times this
+#: many points, this many or more on average, within the first :data:`PROBE_WINDOWS`
+#: windows: smaller windows cost more to send and take back than they take to certify (a
+#: program cut into short stretches by long moves runs slower in workers).
+MIN_WINDOW_POINTS = 2000
+PROBE_WINDOWS = 4
 
 Event = Window | Verbatim | RunEnd
 
@@ -70,25 +79,37 @@ def worker_count(points: int) -> int:
 
 
 class WindowWorkers:
-    """``count`` forked workers for one conversion's ``job``: a
-    :class:`~subtraj.core.pipeline.WindowMap`.  Use it as a context manager: leaving it
-    stops the workers (at once after a failure or a stop signal)."""
+    """Up to ``count`` forked workers for one conversion's ``job``: a
+    :class:`~subtraj.core.pipeline.WindowMap`.  The first :data:`PROBE_WINDOWS` windows are
+    certified here; the workers start after them if the windows are big enough
+    (:data:`MIN_WINDOW_POINTS`), else every window is.  Use it as a context manager: leaving
+    it stops the workers (at once after a failure or a stop signal)."""
 
     def __init__(self, job: Job, count: int) -> None:
+        self.job = job
+        self.count = count
+        self._workers: list[tuple[Any, Any]] = []  # (process, the parent's end of its pipe)
+
+    @property
+    def started(self) -> int:
+        """How many workers are running."""
+        return len(self._workers)
+
+    def start(self) -> None:
+        """Fork the workers."""
         import multiprocessing
 
         context: Any = multiprocessing.get_context("fork")
         for stream in (sys.stdout, sys.stderr):  # a worker must not write a copy of their
             with contextlib.suppress(Exception):  # buffers when it ends
                 stream.flush()
-        self._workers: list[tuple[Any, Any]] = []  # (process, the parent's end of its pipe)
         try:
-            for number in range(count):
+            for number in range(self.count):
                 with deferred():  # a stop now would leave a worker unrecorded
                     conn, child_conn = context.Pipe()
                     process = context.Process(target=_serve, daemon=True,
                                               name=f"subtraj-window-worker-{number}",
-                                              args=(child_conn, os.getpid(), job))
+                                              args=(child_conn, os.getpid(), self.job))
                     try:
                         process.start()
                     finally:
@@ -123,14 +144,26 @@ class WindowWorkers:
 
     def __call__(self, events: Iterable[Event],
                  job: Job) -> Iterator[tuple[Event, Certified | None]]:
-        """Every event of ``events`` in order, each window with its certified output."""
-        count = len(self._workers)
-        assert count, "the workers were stopped"
+        """Every event of ``events`` in order, each window with its certified output (None:
+        certified by the caller, as it comes)."""
         ahead: collections.deque[tuple[Event, int | None]] = collections.deque()
         out = 0  # windows sent and not given back yet
         turn = 0
+        probed: list[int] = []
         for event in events:
+            if isinstance(event, Window) and not self._workers:
+                if len(probed) == PROBE_WINDOWS:  # probed, and the windows are small
+                    yield event, None
+                    continue
+                probed.append(len(event.points_mm))
+                # big enough once they hold the points of PROBE_WINDOWS windows of the
+                # smallest size that pays, at that size or more on average
+                if sum(probed) < max(PROBE_WINDOWS, len(probed)) * MIN_WINDOW_POINTS:
+                    yield event, None
+                    continue
+                self.start()
             if isinstance(event, Window):
+                count = len(self._workers)
                 while out >= AHEAD * count:
                     entry = ahead.popleft()
                     out -= entry[1] is not None

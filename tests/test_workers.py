@@ -199,3 +199,37 @@ def test_a_batch_worker_starts_no_workers_of_its_own(monkeypatch: pytest.MonkeyP
     process.start()
     assert parent.recv() == 0
     process.join()
+
+
+@needs_workers
+def test_workers_start_only_for_big_windows(tmp_path: Path,
+                                            monkeypatch: pytest.MonkeyPatch) -> None:
+    """Windows of a few hundred points (short stretches between long moves) cost more to
+    send than to certify: the conversion keeps them; full windows go to the workers."""
+    from click.testing import CliRunner
+
+    from subtraj.cli.main import cli
+
+    started: list[int] = []
+    start = workers.WindowWorkers.start
+
+    def counted(self: workers.WindowWorkers) -> None:
+        started.append(self.count)
+        start(self)
+
+    monkeypatch.setattr(workers.WindowWorkers, "start", counted)
+    monkeypatch.setenv("SUBTRAJ_WORKERS", "2")
+    short = ["G21 G90", "G0 X5 Y0", "G1 F900"]
+    theta = 0.0
+    for i in range(20_000):  # round a 5 mm circle, with a 10 mm chord every 400: corners
+        theta += (10.0 if i % 400 == 399 else 0.05) / 5.0
+        short.append(f"X{5.0 * math.cos(theta):.4f} Y{5.0 * math.sin(theta):.4f}")
+    cases = {"short stretches": "\n".join([*short, "M2", ""]),
+             "one long contour": program(tmp_path / "long.ngc", 1, 20_000).read_text()}
+    for name, text in cases.items():
+        source = tmp_path / f"{name.replace(' ', '_')}.ngc"
+        source.write_text(text)
+        started.clear()
+        result = CliRunner().invoke(cli, ["convert", str(source), "-o", str(tmp_path / "o.ngc")])
+        assert result.exit_code == 0, result.stderr
+        assert started == ([] if name == "short stretches" else [2]), name
