@@ -193,7 +193,10 @@ class GcodeWriter:
             points = points[-1:]
         feeds = np.asarray(piece.feed_mm_min[-len(points):]) * scale
         digits = self.profile.max_digits
-        distinct, which = np.unique(feeds, return_inverse=True)
+        if feeds.min() == feeds.max():  # one feed (most pieces): what np.unique would say
+            distinct, which = feeds[:1], np.zeros(len(feeds), dtype=np.intp)
+        else:
+            distinct, which = np.unique(feeds, return_inverse=True)
         words = [feed_text(f, digits) for f in distinct.tolist()]
         # F where the written feed changes (feeds that write the same word are one)
         first = {word: index for index, word in reversed(list(enumerate(words)))}

@@ -260,18 +260,9 @@ def _owned(window: Window, stream: Stream, merge_short: bool,
 
 
 def straight(window: Window) -> bool:
-    """The owned points lie on one straight segment, in order (a plunge, a straight line)."""
-    if window.closed:
-        return False
-    a, b = window.own
-    pts = window.points_mm[a : b + 1]
-    if len(pts) == 2:
-        return True
-    middle, _ = point_segment_distance(pts[len(pts) // 2], pts[0], pts[-1])
-    if not middle <= 1e-9:  # most windows curve: one point off the line says so
-        return False
-    dist, t = point_segment_distance(pts, pts[0], pts[-1])
-    return bool(dist.max() <= 1e-9 and np.all(np.diff(t) >= 0))
+    """The owned points lie on one straight segment, in order (a plunge, a straight line):
+    :attr:`Window.straight`, worked out once per window."""
+    return window.straight
 
 
 def _with_feeds(points: FloatArray, segment: IntArray, arc: FloatArray,

@@ -156,15 +156,20 @@ def _derivative_row(
     j holds the coefficient of basis j of degree 3 - order), less row ``minus`` if given, as
     (columns, values)."""
 
+    known: dict[tuple[int, int], dict[int, float]] = {}  # each (r, k) once: a row is reused
+
     def row(r: int, k: int) -> dict[int, float]:
         if r == 0:
             return {k: 1.0}
         if k < r:
             return {}
-        denom = t[k + DEGREE + 1 - r] - t[k]
-        scale = (DEGREE + 1 - r) / denom if denom > 0 else 0.0
-        here, before = row(r - 1, k), row(r - 1, k - 1)
-        return {c: scale * (here.get(c, 0.0) - before.get(c, 0.0)) for c in {*here, *before}}
+        if (r, k) not in known:
+            denom = float(t[k + DEGREE + 1 - r]) - float(t[k])
+            scale = (DEGREE + 1 - r) / denom if denom > 0 else 0.0
+            here, before = row(r - 1, k), row(r - 1, k - 1)
+            known[r, k] = {c: scale * (here.get(c, 0.0) - before.get(c, 0.0))
+                           for c in {*here, *before}}
+        return known[r, k]
 
     out = row(order, j)
     if minus is not None:

@@ -21,11 +21,12 @@ from __future__ import annotations
 
 from collections.abc import Generator, Iterable, Iterator
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
 from subtraj.core.budget import ARC_SHARE
-from subtraj.core.geometry import REPEAT_MM
+from subtraj.core.geometry import REPEAT_MM, point_segment_distance
 from subtraj.core.job import Job
 from subtraj.core.prepare.corners import corner_mask
 from subtraj.core.prepare.moves import polyline_of
@@ -60,6 +61,23 @@ class Window:
     reference_error_mm: float
     run: Run
     starts_run: bool
+
+    @cached_property
+    def straight(self) -> bool:
+        """The owned points lie on one straight segment, in order (a plunge, a straight
+        line): every one within 1e-9 mm of the chord from the first to the last, going
+        forwards."""
+        if self.closed:
+            return False
+        a, b = self.own
+        pts = self.points_mm[a : b + 1]
+        if len(pts) == 2:
+            return True
+        middle, _ = point_segment_distance(pts[len(pts) // 2], pts[0], pts[-1])
+        if not middle <= 1e-9:  # most windows curve: one point off the line says so
+            return False
+        dist, t = point_segment_distance(pts, pts[0], pts[-1])
+        return bool(dist.max() <= 1e-9 and np.all(np.diff(t) >= 0))
 
 
 @dataclass(frozen=True)
