@@ -4,11 +4,11 @@ The pipeline's windows are independent: each is fitted, walked and proven on its
 (:func:`subtraj.core.pipeline.certify_window`).  :class:`WindowWorkers` sends them, light
 (:func:`~subtraj.core.pipeline.light_window`), to forked worker processes in turn and takes
 the results back in the same order, so the writer and the output are exactly those of a
-conversion in one process.  At most :data:`AHEAD` windows per worker are out at a time:
-memory stays a few windows'.  The first few windows are certified in the parent, and the
-workers start only if they were big (:data:`MIN_WINDOW_POINTS`): small windows cost more to
-send than to certify.  A worker reads what it is sent in a thread of its own, so the
-parent never waits on a worker that waits on the parent.
+conversion in one process.  Windows go in batches of about :data:`BATCH_POINTS` points (a
+CAM program's many short runs make many small windows, which cost more to send one by one
+than to certify), and at most :data:`AHEAD` batches per worker are out at a time: memory
+stays a few batches'.  A worker reads what it is sent in a thread of its own, so the parent
+never waits on a worker that waits on the parent.
 
 Workers share nothing but what they are sent.  They ignore SIGINT (the parent handles it and
 stops them), and on Linux die with the parent however it dies, so a stopped or killed
@@ -41,19 +41,15 @@ from subtraj.core.prepare import RunEnd, Window
 from subtraj.core.toolpath import Verbatim
 
 __all__ = ["WindowWorkers", "WorkerDied", "worker_count", "MIN_POINTS_PER_WORKER", "AHEAD",
-           "MIN_WINDOW_POINTS", "PROBE_WINDOWS"]
+           "BATCH_POINTS"]
 
 #: A conversion is shared among workers only with at least this many points to fit per worker
 #: (below, starting the workers and sending the windows cost more than they save).
 MIN_POINTS_PER_WORKER = 40_000
-#: Windows sent to one worker and not yet given back, at most.
+#: Batches sent to one worker and not yet given back, at most.
 AHEAD = 2
-#: The workers start once the windows certified here hold :data:`PROBE_WINDOWS` times this
-#: many points, this many or more on average, within the first :data:`PROBE_WINDOWS`
-#: windows: smaller windows cost more to send and take back than they take to certify (a
-#: program cut into short stretches by long moves runs slower in workers).
-MIN_WINDOW_POINTS = 2000
-PROBE_WINDOWS = 4
+#: Points of the windows of one batch (a window bigger than that is a batch of its own).
+BATCH_POINTS = 8192
 
 Event = Window | Verbatim | RunEnd
 
@@ -79,21 +75,15 @@ def worker_count(points: int) -> int:
 
 
 class WindowWorkers:
-    """Up to ``count`` forked workers for one conversion's ``job``: a
-    :class:`~subtraj.core.pipeline.WindowMap`.  The first :data:`PROBE_WINDOWS` windows are
-    certified here; the workers start after them if the windows are big enough
-    (:data:`MIN_WINDOW_POINTS`), else every window is.  Use it as a context manager: leaving
-    it stops the workers (at once after a failure or a stop signal)."""
+    """``count`` forked workers for one conversion's ``job``: a
+    :class:`~subtraj.core.pipeline.WindowMap` (they start when the first windows come).  Use
+    it as a context manager: leaving it stops the workers (at once after a failure or a stop
+    signal)."""
 
     def __init__(self, job: Job, count: int) -> None:
         self.job = job
         self.count = count
         self._workers: list[tuple[Any, Any]] = []  # (process, the parent's end of its pipe)
-
-    @property
-    def started(self) -> int:
-        """How many workers are running."""
-        return len(self._workers)
 
     def start(self) -> None:
         """Fork the workers."""
@@ -144,60 +134,62 @@ class WindowWorkers:
 
     def __call__(self, events: Iterable[Event],
                  job: Job) -> Iterator[tuple[Event, Certified | None]]:
-        """Every event of ``events`` in order, each window with its certified output (None:
-        certified by the caller, as it comes)."""
-        ahead: collections.deque[tuple[Event, int | None]] = collections.deque()
-        out = 0  # windows sent and not given back yet
-        turn = 0
-        probed: list[int] = []
+        """Every event of ``events`` in order, each window with its certified output."""
+        count = self.count
+        ahead: collections.deque[tuple[Event, int | None]] = collections.deque()  # batch no.
+        sending: list[Window] = []  # the batch being filled
+        points = 0
+        sent = 0  # batches sent
+        taken: dict[int, collections.deque[Certified | BaseException]] = {}  # batch -> results
         for event in events:
-            if isinstance(event, Window) and not self._workers:
-                if len(probed) == PROBE_WINDOWS:  # probed, and the windows are small
+            if not isinstance(event, Window):
+                if ahead:
+                    ahead.append((event, None))
+                else:
                     yield event, None
-                    continue
-                probed.append(len(event.points_mm))
-                # big enough once they hold the points of PROBE_WINDOWS windows of the
-                # smallest size that pays, at that size or more on average
-                if sum(probed) < max(PROBE_WINDOWS, len(probed)) * MIN_WINDOW_POINTS:
-                    yield event, None
-                    continue
+                continue
+            if not self._workers:  # the first window: the workers start
                 self.start()
-            if isinstance(event, Window):
-                count = len(self._workers)
-                while out >= AHEAD * count:
-                    entry = ahead.popleft()
-                    out -= entry[1] is not None
-                    yield self._back(entry)
-                self._send(turn, light_window(event))
-                ahead.append((event, turn))
-                out += 1
-                turn = (turn + 1) % count
-            elif ahead:
-                ahead.append((event, None))
-            else:
-                yield event, None
+            if sending and points + len(event.points_mm) > BATCH_POINTS:
+                self._send(sent % count, sending)
+                sent, sending, points = sent + 1, [], 0
+            # what is ready first (an event with no window before it), then the oldest batch
+            # while too many are out
+            while ahead and (ahead[0][1] is None or sent - ahead[0][1] >= AHEAD * count):
+                yield self._back(ahead.popleft(), taken, count)
+            sending.append(event)
+            points += len(event.points_mm)
+            ahead.append((event, sent))
+        if sending:
+            self._send(sent % count, sending)
         while ahead:
-            yield self._back(ahead.popleft())
+            yield self._back(ahead.popleft(), taken, count)
 
-    def _send(self, worker: int, window: Window) -> None:
+    def _send(self, worker: int, windows: list[Window]) -> None:
         process, conn = self._workers[worker]
         try:
-            conn.send(window)
+            conn.send([light_window(window) for window in windows])
         except OSError:  # a broken pipe: it died
             raise self._died(process) from None
 
-    def _back(self, entry: tuple[Event, int | None]) -> tuple[Event, Certified | None]:
-        event, worker = entry
-        if worker is None:
+    def _back(self, entry: tuple[Event, int | None],
+              taken: dict[int, collections.deque[Certified | BaseException]],
+              count: int) -> tuple[Event, Certified | None]:
+        event, batch = entry
+        if batch is None:
             return event, None
-        process, conn = self._workers[worker]
-        try:
-            done = conn.recv()
-        except (EOFError, OSError):
-            raise self._died(process) from None
+        if batch not in taken:  # batches come back from each worker in the order sent
+            process, conn = self._workers[batch % count]
+            try:
+                taken[batch] = collections.deque(conn.recv())
+            except (EOFError, OSError):
+                raise self._died(process) from None
+        results = taken[batch]
+        done = results.popleft()
+        if not results:
+            del taken[batch]
         if isinstance(done, BaseException):  # a bug in the worker: raised here, as it was
             raise done
-        assert isinstance(done, Certified)
         return event, done
 
     @staticmethod
@@ -207,8 +199,9 @@ class WindowWorkers:
 
 
 def _serve(conn: Any, parent: int, job: Job) -> None:
-    """A worker: certify each window it is sent and send the result back, until it is sent
-    None or the parent is gone."""
+    """A worker: certify each batch of windows it is sent and send the results back (a
+    result, or the exception that stopped a window, per window), until it is sent None or
+    the parent is gone."""
     try:
         forked()
     except KeyboardInterrupt:  # a stop that reached the parent as it forked: the parent's
@@ -217,26 +210,30 @@ def _serve(conn: Any, parent: int, job: Job) -> None:
     for signum in (signal.SIGTERM, signal.SIGHUP, signal.SIGQUIT):
         signal.signal(signum, signal.SIG_DFL)
     die_with(parent, signal.SIGKILL)  # it holds nothing to clean up
-    windows: queue.SimpleQueue[Window | None] = queue.SimpleQueue()
-    threading.Thread(target=_read, args=(conn, windows), daemon=True).start()
-    while (window := windows.get()) is not None:
-        try:
-            done: Certified | BaseException = certify_window(window, job, streams=False)
-        except Exception as error:  # noqa: BLE001 - the parent raises it, as if it were here
-            done = error
+    batches: queue.SimpleQueue[list[Window] | None] = queue.SimpleQueue()
+    threading.Thread(target=_read, args=(conn, batches), daemon=True).start()
+    while (batch := batches.get()) is not None:
+        done: list[Certified | BaseException] = []
+        for window in batch:
+            try:
+                done.append(certify_window(window, job, streams=False))
+            except Exception as error:  # noqa: BLE001 - the parent raises it at its window
+                done.append(error)
         try:
             conn.send(done)
         except Exception as error:  # noqa: BLE001 - could not be pickled: its text, then
-            conn.send(RuntimeError(f"{type(error).__name__} in a window worker: {error}"))
+            conn.send([RuntimeError(f"{type(error).__name__} in a window worker: {error}")]
+                      * len(batch))
 
 
-def _read(conn: Any, windows: queue.SimpleQueue[Window | None]) -> None:
+def _read(conn: Any, batches: queue.SimpleQueue[list[Window] | None]) -> None:
     """Read what the parent sends as it comes (so its sends never wait on this worker's)."""
     try:
         while True:
-            window = conn.recv()
-            windows.put(window)
-            if window is None:
+            batch = conn.recv()
+            batches.put(batch)
+            if batch is None:
                 return
     except (EOFError, OSError):  # the parent is gone
-        windows.put(None)
+        batches.put(None)
+

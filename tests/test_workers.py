@@ -202,34 +202,21 @@ def test_a_batch_worker_starts_no_workers_of_its_own(monkeypatch: pytest.MonkeyP
 
 
 @needs_workers
-def test_workers_start_only_for_big_windows(tmp_path: Path,
-                                            monkeypatch: pytest.MonkeyPatch) -> None:
-    """Windows of a few hundred points (short stretches between long moves) cost more to
-    send than to certify: the conversion keeps them; full windows go to the workers."""
-    from click.testing import CliRunner
-
-    from subtraj.cli.main import cli
-
-    started: list[int] = []
-    start = workers.WindowWorkers.start
-
-    def counted(self: workers.WindowWorkers) -> None:
-        started.append(self.count)
-        start(self)
-
-    monkeypatch.setattr(workers.WindowWorkers, "start", counted)
-    monkeypatch.setenv("SUBTRAJ_WORKERS", "2")
-    short = ["G21 G90", "G0 X5 Y0", "G1 F900"]
+@pytest.mark.slow
+def test_many_small_windows_in_batches(tmp_path: Path) -> None:
+    """Short stretches between long moves make small windows, sent a batch at a time: the
+    same bytes as in one process, verbatim lines and runs in their places."""
+    lines = ["G21 G90", "G0 X5 Y0", "G1 F900"]
     theta = 0.0
-    for i in range(20_000):  # round a 5 mm circle, with a 10 mm chord every 400: corners
+    for i in range(30_000):  # round a 5 mm circle, with a 10 mm chord every 400: corners
         theta += (10.0 if i % 400 == 399 else 0.05) / 5.0
-        short.append(f"X{5.0 * math.cos(theta):.4f} Y{5.0 * math.sin(theta):.4f}")
-    cases = {"short stretches": "\n".join([*short, "M2", ""]),
-             "one long contour": program(tmp_path / "long.ngc", 1, 20_000).read_text()}
-    for name, text in cases.items():
-        source = tmp_path / f"{name.replace(' ', '_')}.ngc"
-        source.write_text(text)
-        started.clear()
-        result = CliRunner().invoke(cli, ["convert", str(source), "-o", str(tmp_path / "o.ngc")])
-        assert result.exit_code == 0, result.stderr
-        assert started == ([] if name == "short stretches" else [2]), name
+        lines.append(f"X{5.0 * math.cos(theta):.4f} Y{5.0 * math.sin(theta):.4f}")
+        if i % 3000 == 2999:  # a run ends: a dwell between two runs
+            lines += ["G4 P0.1", "G1 F900"]
+    source = tmp_path / "short.ngc"
+    source.write_text("\n".join([*lines, "M2", ""]))
+    alone, shared = convert(source, tmp_path / "a.ngc", 0), convert(source, tmp_path / "w.ngc", 2)
+    assert alone.returncode == 0 and shared.returncode == 0, shared.stderr
+    assert (tmp_path / "w.ngc").read_bytes() == (tmp_path / "a.ngc").read_bytes()
+    pieces = int(re.search(r"runs \((\d+) pieces\)", shared.stderr).group(1))  # type: ignore[union-attr]
+    assert pieces > 100  # many windows, many batches
