@@ -42,6 +42,22 @@ def timed(command: list[str], home: str, out: str,
     return float(wall), float(user) + float(system), float(kib) / 1024.0
 
 
+Form = tuple[list[str], dict[str, str]]  # a command and what it adds to the environment
+
+
+def interleaved(forms: dict[str, Form], home: str,
+                repeat: int) -> dict[str, list[tuple[float, float, float]]]:
+    """:func:`timed` runs of every form, one warm-up run of each first, then ``repeat``
+    rounds taking the forms in turn (so that the machine's load hits them alike)."""
+    for command, env in forms.values():
+        timed(command, home, os.devnull, env)
+    runs: dict[str, list[tuple[float, float, float]]] = {form: [] for form in forms}
+    for _ in range(repeat):
+        for form, (command, env) in forms.items():
+            runs[form].append(timed(command, home, os.devnull, env))
+    return runs
+
+
 def summary(runs: list[tuple[float, float, float]]) -> dict[str, float]:
     return {"best_s": min(r[0] for r in runs), "median_s": statistics.median(r[0] for r in runs),
             "cpu_s": min(r[1] for r in runs), "rss_mib": max(r[2] for r in runs)}

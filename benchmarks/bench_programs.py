@@ -1,10 +1,11 @@
 """Benchmark: ``subtraj convert`` on G-code programs you give it, against LinuxCNC's ``rs274``
 reading each one.
 
-For every program: the wall time of subtraj as it runs by default (window workers on every
-CPU where the job is big), of subtraj in one process (``SUBTRAJ_WORKERS=0``) and of
-``rs274 -t samples/tools.tbl -g`` reading it, each the best of ``--repeat`` runs taken in
-turn, after one warm-up; subtraj's peak RSS, exit status and summary line.  Real CAM programs
+For every program: subtraj's exit status and summary line, and for a program it converts the
+wall time of subtraj as it runs by default (window workers on every CPU where the job is
+big), of subtraj in one process (``SUBTRAJ_WORKERS=0``) and of ``rs274 -t samples/tools.tbl
+-g`` reading it, each the best of ``--repeat`` runs taken in turn after one warm-up, and
+subtraj's peak RSS.  Real CAM programs
 (many short runs, arcs, tool changes) are the hard case: each run is fitted and proven on its
 own, whatever its size.
 
@@ -22,17 +23,17 @@ import sys
 import tempfile
 from pathlib import Path
 
+from bench_cam import Form, interleaved
+
 SAMPLES = Path(__file__).resolve().parent.parent / "samples"
 
 
-def run(command: list[str], env: dict[str, str]) -> tuple[float, float, int, str]:
-    """(wall s, peak RSS MiB, exit status, last stderr line) of one run."""
-    done = subprocess.run(["/usr/bin/time", "-f", "%e %M", *command], capture_output=True,
-                          text=True, env={**os.environ, **env}, stdin=subprocess.DEVNULL,
-                          check=False)
+def first_run(command: list[str], home: str) -> tuple[int, str]:
+    """(exit status, last stderr line) of a run of ``command`` (it warms the page cache)."""
+    done = subprocess.run(command, capture_output=True, text=True, check=False,
+                          env={**os.environ, "HOME": home}, stdin=subprocess.DEVNULL)
     lines = done.stderr.strip().splitlines()
-    wall, kib = lines[-1].split()
-    return float(wall), float(kib) / 1024.0, done.returncode, lines[-2] if len(lines) > 1 else ""
+    return done.returncode, lines[-1] if lines else ""
 
 
 def main() -> None:
@@ -47,30 +48,24 @@ def main() -> None:
     rows = []
     with tempfile.TemporaryDirectory() as home:
         out = str(Path(home) / "out.ngc")
-        for program in args.programs:
-            forms: dict[str, tuple[list[str], dict[str, str]]] = {
-                "default": ([subtraj, "convert", str(program), "-o", out], {"HOME": home}),
-                "one process": ([subtraj, "convert", str(program), "-o", out],
-                                {"HOME": home, "SUBTRAJ_WORKERS": "0"}),
-            }
-            if rs274:
-                forms["rs274"] = ([rs274, "-t", str(SAMPLES / "tools.tbl"), "-g", str(program)],
-                                  {"HOME": home})
-            for command, env in forms.values():  # warm-up (page cache)
-                run(command, env)
-            runs: dict[str, list[tuple[float, float, int, str]]] = {f: [] for f in forms}
-            for _ in range(args.repeat):
-                for form, (command, env) in forms.items():
-                    runs[form].append(run(command, env))
-            best = {form: min(r[0] for r in got) for form, got in runs.items()}
-            _, _, status, said = runs["default"][0]
-            row = {"program": program.name, "bytes": program.stat().st_size,
-                   "subtraj_s": best["default"], "one_process_s": best["one process"],
-                   "rss_mib": round(max(r[1] for r in runs["default"]), 1),
-                   "rs274_s": best.get("rs274"),
-                   "ratio": round(best["default"] / best["rs274"], 2) if "rs274" in best
-                   and best["rs274"] > 0 else None,
-                   "status": status, "summary": said[-160:]}
+        for program in (path.resolve() for path in args.programs):
+            command = [subtraj, "convert", str(program), "-o", out]
+            status, said = first_run(command, home)
+            row: dict[str, object] = {"program": program.name, "bytes": program.stat().st_size,
+                                      "status": status, "summary": said[-160:]}
+            if status == 0:  # a refused program is reported, not timed
+                forms: dict[str, Form] = {"default": (command, {}),
+                                          "one process": (command, {"SUBTRAJ_WORKERS": "0"})}
+                if rs274:
+                    forms["rs274"] = ([rs274, "-t", str(SAMPLES / "tools.tbl"), "-g",
+                                       str(program)], {})
+                runs = interleaved(forms, home, args.repeat)
+                best = {form: min(r[0] for r in got) for form, got in runs.items()}
+                row.update(subtraj_s=best["default"], one_process_s=best["one process"],
+                           rss_mib=round(max(r[2] for r in runs["default"]), 1),
+                           rs274_s=best.get("rs274"),
+                           ratio=round(best["default"] / best["rs274"], 2)
+                           if best.get("rs274") else None)
             rows.append(row)
             print(json.dumps(row), flush=True)
     if args.json is not None:

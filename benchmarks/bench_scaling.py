@@ -19,13 +19,12 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 import shutil
 import sys
 import tempfile
 from pathlib import Path
 
-from bench_cam import timed
+from bench_cam import Form, interleaved
 from programs import cam_program
 
 SAMPLES = Path(__file__).resolve().parent.parent / "samples"
@@ -80,15 +79,11 @@ def main() -> None:
             command = [subtraj, "convert", str(path), *(["-o", out] if "-o" not in extra else []),
                        *extra]
             reads = rs274 is not None and path.suffix == ".ngc"
-            forms = {"default": (command, {}), "one process": (command, {"SUBTRAJ_WORKERS": "0"})}
+            forms: dict[str, Form] = {"default": (command, {}),
+                                      "one process": (command, {"SUBTRAJ_WORKERS": "0"})}
             if reads:
                 forms["rs274"] = ([rs274, "-t", str(SAMPLES / "tools.tbl"), "-g", str(path)], {})
-            runs: dict[str, list[tuple[float, float, float]]] = {form: [] for form in forms}
-            for line, env in forms.values():  # warm-up (caches, pages)
-                timed(line, home, os.devnull, env)
-            for _ in range(args.repeat):
-                for form, (line, env) in forms.items():
-                    runs[form].append(timed(line, home, os.devnull, env))
+            runs = interleaved(forms, home, args.repeat)
             wall, cpu, rss = best(runs["default"])
             alone = best(runs["one process"])[0]
             read = best(runs["rs274"])[0] if reads else None

@@ -41,7 +41,8 @@ from subtraj.core.prepare import RunEnd, Window
 from subtraj.core.toolpath import Verbatim
 
 __all__ = ["WindowWorkers", "WorkerDied", "worker_count", "MIN_POINTS_PER_WORKER", "AHEAD",
-           "BATCH_POINTS"]
+           "BATCH_POINTS",
+           "MAX_WAITING"]
 
 #: A conversion is shared among workers only with at least this many points to fit per worker
 #: (below, starting the workers and sending the windows cost more than they save).
@@ -50,6 +51,8 @@ MIN_POINTS_PER_WORKER = 40_000
 AHEAD = 2
 #: Points of the windows of one batch (a window bigger than that is a batch of its own).
 BATCH_POINTS = 8192
+#: Events (verbatim lines, run ends) held back behind windows still out, at most.
+MAX_WAITING = 4096
 
 Event = Window | Verbatim | RunEnd
 
@@ -143,10 +146,16 @@ class WindowWorkers:
         taken: dict[int, collections.deque[Certified | BaseException]] = {}  # batch -> results
         for event in events:
             if not isinstance(event, Window):
-                if ahead:
-                    ahead.append((event, None))
-                else:
+                if not ahead:
                     yield event, None
+                    continue
+                ahead.append((event, None))
+                if len(ahead) > MAX_WAITING:  # a long stretch of verbatim lines: the batch
+                    if sending:  # goes now, and what waits on it is given back
+                        self._send(sent % count, sending)
+                        sent, sending, points = sent + 1, [], 0
+                    while ahead:
+                        yield self._back(ahead.popleft(), taken, count)
                 continue
             if not self._workers:  # the first window: the workers start
                 self.start()

@@ -220,3 +220,31 @@ def test_many_small_windows_in_batches(tmp_path: Path) -> None:
     assert (tmp_path / "w.ngc").read_bytes() == (tmp_path / "a.ngc").read_bytes()
     pieces = int(re.search(r"runs \((\d+) pieces\)", shared.stderr).group(1))  # type: ignore[union-attr]
     assert pieces > 100  # many windows, many batches
+
+
+@needs_workers
+def test_verbatim_stretches_do_not_pile_up(tmp_path: Path,
+                                           monkeypatch: pytest.MonkeyPatch) -> None:
+    """Verbatim lines behind a window that is out wait only up to a bound (then the batch
+    goes and they are written): the same bytes as in one process."""
+    from click.testing import CliRunner
+
+    from subtraj.cli.main import cli
+
+    monkeypatch.setattr(workers, "MAX_WAITING", 8)
+    lines = ["G21 G90", "G0 X0 Y0"]
+    for run in range(6):
+        lines += ["G1 F900"] + [f"X{i * 0.02:.4f} Y{run + 2.0 * math.sin(i * 0.01):.4f}"
+                                for i in range(1, 3000)]
+        lines += [f"M{7 + k % 2}" for k in range(50)]  # 50 verbatim lines between runs
+        lines.append(f"G0 X0 Y{run + 1}")
+    source = tmp_path / "p.ngc"
+    source.write_text("\n".join([*lines, "M2", ""]))
+    written = []
+    for count in ("0", "2"):
+        monkeypatch.setenv("SUBTRAJ_WORKERS", count)
+        out = tmp_path / f"o{count}.ngc"
+        result = CliRunner().invoke(cli, ["convert", str(source), "-o", str(out)])
+        assert result.exit_code == 0, result.stderr
+        written.append(out.read_bytes())
+    assert written[0] == written[1]
