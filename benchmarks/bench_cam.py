@@ -45,6 +45,16 @@ def timed(command: list[str], home: str, out: str,
 Form = tuple[list[str], dict[str, str]]  # a command and what it adds to the environment
 
 
+def three_ways(command: list[str], rs274: str | None, program: Path) -> dict[str, Form]:
+    """subtraj's ``command`` as it runs by default and in one process (``SUBTRAJ_WORKERS=0``),
+    and ``rs274`` (if given) reading ``program``: the forms a case is timed in."""
+    forms: dict[str, Form] = {"default": (command, {}),
+                              "one process": (command, {"SUBTRAJ_WORKERS": "0"})}
+    if rs274 is not None:
+        forms["rs274"] = ([rs274, "-t", str(SAMPLES / "tools.tbl"), "-g", str(program)], {})
+    return forms
+
+
 def interleaved(forms: dict[str, Form], home: str,
                 repeat: int) -> dict[str, list[tuple[float, float, float]]]:
     """:func:`timed` runs of every form, one warm-up run of each first, then ``repeat``

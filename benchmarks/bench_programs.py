@@ -23,9 +23,7 @@ import sys
 import tempfile
 from pathlib import Path
 
-from bench_cam import Form, interleaved
-
-SAMPLES = Path(__file__).resolve().parent.parent / "samples"
+from bench_cam import interleaved, three_ways
 
 
 def first_run(command: list[str], home: str) -> tuple[int, str]:
@@ -54,12 +52,7 @@ def main() -> None:
             row: dict[str, object] = {"program": program.name, "bytes": program.stat().st_size,
                                       "status": status, "summary": said[-160:]}
             if status == 0:  # a refused program is reported, not timed
-                forms: dict[str, Form] = {"default": (command, {}),
-                                          "one process": (command, {"SUBTRAJ_WORKERS": "0"})}
-                if rs274:
-                    forms["rs274"] = ([rs274, "-t", str(SAMPLES / "tools.tbl"), "-g",
-                                       str(program)], {})
-                runs = interleaved(forms, home, args.repeat)
+                runs = interleaved(three_ways(command, rs274, program), home, args.repeat)
                 best = {form: min(r[0] for r in got) for form, got in runs.items()}
                 row.update(subtraj_s=best["default"], one_process_s=best["one process"],
                            rss_mib=round(max(r[2] for r in runs["default"]), 1),

@@ -24,10 +24,8 @@ import sys
 import tempfile
 from pathlib import Path
 
-from bench_cam import Form, interleaved
+from bench_cam import interleaved, three_ways
 from programs import cam_program
-
-SAMPLES = Path(__file__).resolve().parent.parent / "samples"
 
 
 def points_of(program: Path, points: Path) -> None:
@@ -79,11 +77,8 @@ def main() -> None:
             command = [subtraj, "convert", str(path), *(["-o", out] if "-o" not in extra else []),
                        *extra]
             reads = rs274 is not None and path.suffix == ".ngc"
-            forms: dict[str, Form] = {"default": (command, {}),
-                                      "one process": (command, {"SUBTRAJ_WORKERS": "0"})}
-            if reads:
-                forms["rs274"] = ([rs274, "-t", str(SAMPLES / "tools.tbl"), "-g", str(path)], {})
-            runs = interleaved(forms, home, args.repeat)
+            runs = interleaved(three_ways(command, rs274 if reads else None, path), home,
+                              args.repeat)
             wall, cpu, rss = best(runs["default"])
             alone = best(runs["one process"])[0]
             read = best(runs["rs274"])[0] if reads else None
