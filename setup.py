@@ -23,9 +23,19 @@ FOLDERS = {"subtraj.core": "core", "subtraj.gcode": "gcode", "subtraj.cli": "cli
 
 
 def source_module(name: str) -> ModuleType:
-    """The module ``name`` (``subtraj.core.walk.kernel``, say) loaded from its source file."""
+    """The module ``name`` (``subtraj.core.walk.kernel``, say) loaded from its source file, as
+    ``_subtraj_build.<name>`` in packages whose path is the source folder, so that a kernel's
+    relative import of another kernel's module finds it there."""
     package = next(p for p in FOLDERS if name == p or name.startswith(p + "."))
-    path = ROOT / FOLDERS[package] / Path(*name[len(package) + 1:].split(".")).with_suffix(".py")
+    folder = ROOT / FOLDERS[package]
+    parts = name[len(package) + 1:].split(".")
+    for depth in range(len(parts)):  # the packages above the module, empty but for __path__
+        dotted = ".".join([f"_subtraj_build.{package}", *parts[:depth]])
+        if dotted not in sys.modules:
+            stub = ModuleType(dotted)
+            stub.__path__ = [str(folder.joinpath(*parts[:depth]))]
+            sys.modules[dotted] = stub
+    path = folder / Path(*parts).with_suffix(".py")
     spec = importlib.util.spec_from_file_location(f"_subtraj_build.{name}", path)
     assert spec is not None and spec.loader is not None
     module = importlib.util.module_from_spec(spec)
@@ -37,6 +47,7 @@ def source_module(name: str) -> ModuleType:
 def kernel_extensions() -> list:
     """The extension of compiled kernels, or none where numba is missing."""
     try:
+        from numba import njit
         from numba.core import types
         from numba.pycc import CC
     except ImportError as error:
@@ -55,7 +66,7 @@ def kernel_extensions() -> list:
     cc = CC(table.EXTENSION.rsplit(".", 1)[-1])
     for module_name, function, result, params in table.KERNELS:
         signature = eval(result, {}, vars(types))(*(param(p) for p in params))  # numba's types
-        kernel = getattr(source_module(module_name), function)
+        kernel = table.with_helpers(getattr(source_module(module_name), function), njit)
         cc.export(table.export_name(module_name, function), signature)(kernel)
     extension = cc.distutils_extension()
     extension.name = table.EXTENSION

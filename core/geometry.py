@@ -61,7 +61,8 @@ def point_segment_distance(
     ab = b - a
     denom = (ab * ab).sum(axis=-1)
     positive = denom > 0.0
-    t = np.clip(((p - a) * ab).sum(axis=-1) / np.where(positive, denom, 1.0), 0.0, 1.0)
+    t = np.minimum(np.maximum(((p - a) * ab).sum(axis=-1) / np.where(positive, denom, 1.0), 0.0),
+                   1.0)
     t = np.where(positive, t, 0.0)
     diff = p - (a + t[..., None] * ab)
     return np.sqrt((diff * diff).sum(axis=-1)), t
@@ -121,7 +122,7 @@ def nearest_vectorised(
         best_d = np.full(hi - lo, np.inf)
         best_param = np.zeros(hi - lo)
         for offset in range(-window, window + 1):
-            seg = np.clip(hint[lo:hi] + offset, 0, last)
+            seg = np.minimum(np.maximum(hint[lo:hi] + offset, 0), last)
             a = [column[seg] for column in columns]
             ab = [column[seg + 1] - start for column, start in zip(columns, a, strict=True)]
             denom = ab[0] * ab[0]
@@ -130,7 +131,7 @@ def nearest_vectorised(
                 denom += ab[d] * ab[d]
                 along += (p[d] - a[d]) * ab[d]
             positive = denom > 0.0
-            t = np.clip(along / np.where(positive, denom, 1.0), 0.0, 1.0)
+            t = np.minimum(np.maximum(along / np.where(positive, denom, 1.0), 0.0), 1.0)
             t = np.where(positive, t, 0.0)
             e = p[0] - (a[0] + t * ab[0])
             d2 = e * e

@@ -34,7 +34,7 @@ from typing import Any
 
 import numpy as np
 
-from subtraj.core.kernel_table import EXTENSION, KERNELS, export_name
+from subtraj.core.kernel_table import EXTENSION, KERNELS, export_name, with_helpers
 
 __all__ = ["use_compiled", "compiled", "kernel_for", "preload", "loaded", "ahead_of_time",
            "checked", "JIT_MIN_STEPS"]
@@ -116,24 +116,26 @@ def checked(kernel: Callable[..., Any], name: str,
             dtype, rank = param.split("[")
             arrays.append((index, _DTYPES[dtype], int(rank[0]), not rank.endswith("r")))
         else:
-            scalars.append((index, param))
+            scalars.append((index, *_SCALARS[param], _SCALAR_NAMES[param]))
+
+    ndarray = np.ndarray
 
     def run(*args: Any) -> Any:
         if len(args) != len(params):
             raise TypeError(f"{name} takes {len(params)} arguments, got {len(args)}")
         for index, dtype, rank, writes in arrays:
             value = args[index]
-            if not (isinstance(value, np.ndarray) and value.dtype == dtype
-                    and value.ndim == rank and value.flags.c_contiguous
-                    and (value.flags.writeable or not writes)):
+            if not (type(value) is ndarray or isinstance(value, ndarray)) or not (
+                    value.dtype == dtype and value.ndim == rank
+                    and ((flags := value.flags).c_contiguous
+                         and (not writes or flags.writeable))):
                 raise TypeError(f"{name}: argument {index} must be a C-contiguous "
                                 f"{'writable ' if writes else ''}{rank}-D {dtype} array, got "
                                 f"{_describe(value)}")
-        for index, kind in scalars:
+        for index, wanted, refused, kind in scalars:
             value = args[index]
-            wanted, refused = _SCALARS[kind]
             if not isinstance(value, wanted) or isinstance(value, refused):
-                raise TypeError(f"{name}: argument {index} must be {_SCALAR_NAMES[kind]}, "
+                raise TypeError(f"{name}: argument {index} must be {kind}, "
                                 f"got {type(value).__name__}")
         return kernel(*args)
 
@@ -157,7 +159,9 @@ def _compile(function: Callable[..., Any]) -> Callable[..., Any] | None:
         import numba
     except ImportError:  # pragma: no cover - numba is a dependency, but stay usable without
         return None
-    result: Callable[..., Any] = numba.njit(cache=True, nogil=True)(function)
+    helper = numba.njit(cache=True, nogil=True)
+    result: Callable[..., Any] = numba.njit(cache=True, nogil=True)(
+        with_helpers(function, helper))  # type: ignore[arg-type]
     return result
 
 

@@ -2,8 +2,9 @@
 tables without building a :class:`~subtraj.gcode.lexer.Block`.
 
 * :class:`MoveTable`: per chunk, vectorised, which lines are nothing but ``[N] [G1|G2|G3]
-  [X] [Y] [Z] [I] [J] [R] [F]`` and comments, and their numbers;
-* :func:`fast_move`: one such line, a G1 or a G17 G2/G3 from a known start, as its event;
+  [X] [Y] [Z] [I] [J] [R] [F] [S]`` and comments, and their numbers;
+* :func:`fast_move`: one such line, a G1 or a G17 G2/G3 from a known start, as its event,
+  or a G0 or a G1 with S (laser rasters write one on every move) as the verbatim move it is;
 * :func:`plain_lines`: consecutive plain ``G1`` lines as one
   :class:`~subtraj.gcode.events.FeedLines` batch of arrays.
 
@@ -36,16 +37,18 @@ BATCH_LINES = 1024
 #: Fewer plain lines than this in a row take the line-by-line path (arrays do not pay).
 BATCH_MIN_LINES = 8
 
-# The columns of MoveTable.cells, and the letter of each: X Y Z I J R F, then the G code.
-_LETTERS = "XYZIJRFG"
+# The columns of MoveTable.cells, and the letter of each: X Y Z I J R F, the G code, S.
+_LETTERS = "XYZIJRFGS"
 _G = 7
+_S = 8
 # letter code -> its column; N is skipped (-2); any other letter: not a fast line (-1)
 _COLUMN = np.full(128, -1, dtype=np.int64)
 _COLUMN[[ord(letter) for letter in _LETTERS]] = np.arange(len(_LETTERS))
 _COLUMN[ord("N")] = -2
 # lines with these flags (or an error, or a slow number) take the general path
 _GENERAL = k.LF_ACTIVE | k.LF_BLOCK_DELETE | k.LF_PERCENT | k.LF_PROGRAM | k.LF_SLOW
-_G_CODE = {10: "G1", 20: "G2", 30: "G3"}
+# left_alone's reason for a feed line with S
+_WITH_S = "other words on the line (S)"
 
 # Feed objects on the fast path: a frozen dataclass's __init__ pays one object.__setattr__
 # per field; filling __dict__ makes the same object at a third of the cost.  (Feed must
@@ -59,10 +62,10 @@ _FEED_DEFAULTS = {
 class MoveTable:
     """The fast paths' view of a chunk's lines, made once per chunk.
 
-    fast : (L,) bool, lines of nothing but N, one G1/G2/G3, X Y Z I J R F (each once) and
-    comments (none active), without an error; cells : (L, 8) float64, their X Y Z I J R F
-    (program units) and G code in tenths, NaN where not given.
-    plain : fast, no G but G1, no I J R.  For the batches: ``run_end[i]``, the first line
+    fast : (L,) bool, lines of nothing but N, one G0/G1/G2/G3, X Y Z I J R F S (each once) and
+    comments (none active), without an error; cells : (L, 9) float64, their X Y Z I J R F
+    (program units), G code in tenths and S, NaN where not given.
+    plain : fast, no G but G1, no I J R S.  For the batches: ``run_end[i]``, the first line
     from i that is not plain (L if none); ``feed_lines``, the plain lines with F.
     """
 
@@ -81,12 +84,14 @@ class MoveTable:
         fast = ((lines[:, k.L_ERROR] == 0) & (lines[:, k.L_FLAGS] & _GENERAL == 0)
                 & (np.bincount(owner[column == -1], minlength=count) == 0)  # other letters
                 & (np.bincount(owner[is_g], minlength=count) <= 1)
-                & (np.isnan(motion) | (motion == 10) | (motion == 20) | (motion == 30))
+                & (np.isnan(motion) | (motion == 0) | (motion == 10) | (motion == 20)
+                   | (motion == 30))
                 & has[:, :5].any(axis=1))  # no X Y Z I J: not a move fast_move takes
         self.cells = cells
         self.fast = fast.tolist()
         self.has_x, self.has_y, self.has_z = has[:, 0], has[:, 1], has[:, 2]
-        plain = fast & (np.isnan(motion) | (motion == 10)) & ~has[:, 3:6].any(axis=1)
+        plain = (fast & (np.isnan(motion) | (motion == 10)) & ~has[:, 3:6].any(axis=1)
+                 & ~has[:, _S])
         self.plain = plain.tolist()
         stops = np.where(plain, count, np.arange(count))
         self.run_end = np.minimum.accumulate(stops[::-1])[::-1]
@@ -121,12 +126,14 @@ def fast_move(machine: Machine, row: list[float], line: int, text: str) -> Event
     """A ``fast`` line of a :class:`MoveTable` (``row``: its cells): a G1, or a G17 G2/G3
     with I/J or R, from a known start.  None: not for the fast path (the general path
     decides, and raises errors)."""
-    x, y, z, i, j, r, feed, g = row
+    x, y, z, i, j, r, feed, g, speed = row
     motion = machine.motion if g != g else int(g)
     if x != x and y != y and z != z and (motion == 10 or i != i and j != j):
         return None  # blank and comment-only lines too
+    if speed == speed and (motion not in (0, 10) or math.copysign(1.0, speed) < 0):
+        return None  # an arc with S, a negative S: the general path
     machine.seen_text = True  # a '%' from now on closes the program, never opens it
-    if motion == 10:
+    if motion == 0 or motion == 10:
         if i == i or j == j or r == r:
             return None
     elif motion == 20 or motion == 30:
@@ -140,7 +147,7 @@ def fast_move(machine: Machine, row: list[float], line: int, text: str) -> Event
             return None
         machine.feed_mm_min = feed * scale
         machine._refresh_modal()
-    if not machine.feed_mm_min:
+    if not machine.feed_mm_min and motion != 0:
         return None
     sx, sy, sz = machine.x, machine.y, machine.z
     if machine.distance == "G91":
@@ -152,11 +159,19 @@ def fast_move(machine: Machine, row: list[float], line: int, text: str) -> Event
         ey = sy if y != y else y * scale
         ez = sz if z != z else z * scale
     known = sx - sx == 0.0 and sy - sy == 0.0 and sz - sz == 0.0  # start not NaN
+    if motion == 0:  # a rapid, written back as it is
+        machine.motion = 0
+        machine.x, machine.y, machine.z = ex, ey, ez
+        end = machine._position = vec(ex, ey, ez)
+        return Verbatim(line, text, end, machine.modal, True, codes=("G0",) if g == g else ())
     if motion == 10:
         start = machine._position if machine._position is not None else machine.position()
         machine.motion = 10
         machine.x, machine.y, machine.z = ex, ey, ez
         end = machine._position = vec(ex, ey, ez)
+        if speed == speed:  # moves and sets the spindle speed: left as it is
+            return Verbatim(line, text, end, machine.modal, True,
+                            codes=("G1",) if g == g else (), reason=_WITH_S)
         # an unknown axis that the line does not name stays unknown and is not touched
         if known or ((x != x or sx == sx) and (y != y or sy == sy) and (z != z or sz == sz)):
             return _line_feed(line, text, start, end, machine.modal)

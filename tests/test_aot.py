@@ -39,8 +39,15 @@ def test_each_kernel_is_pure_and_exported(module: str, function: str) -> None:
     imported = {alias.name.split(".")[0] for node in ast.walk(tree)
                 if isinstance(node, ast.Import) for alias in node.names}
     imported |= {(node.module or "").split(".")[0] for node in ast.walk(tree)
-                 if isinstance(node, ast.ImportFrom)}
+                 if isinstance(node, ast.ImportFrom) and node.level == 0}
     assert imported <= PURE_IMPORTS, f"{module} imports {sorted(imported - PURE_IMPORTS)}"
+    # relative imports: only of other kernels' modules (the build loads them from the tree)
+    package = module.rsplit(".", 1)[0]
+    kernel_modules = {m for m, _, _, _ in KERNELS}
+    for node in ast.walk(tree):
+        if isinstance(node, ast.ImportFrom) and node.level > 0:
+            assert node.level == 1 and f"{package}.{node.module}" in kernel_modules, (
+                f"{module} imports .{node.module}, not a kernel's module")
     if jit.ahead_of_time():
         assert hasattr(importlib.import_module(EXTENSION), export_name(module, function))
         assert jit.compiled(kernel) is not kernel

@@ -294,8 +294,8 @@ def _chord_check(
             worst = max(worst, float(dev.max()))
             if per_interval is not None and data_arc is not None:
                 mid = 0.5 * (chunk.arc[:-1] + chunk.arc[1:])
-                which = np.clip(np.searchsorted(data_arc, mid, side="right") - 1, 0,
-                                len(per_interval) - 1)
+                which = np.minimum(np.maximum(np.searchsorted(data_arc, mid, side="right") - 1,
+                                              0), len(per_interval) - 1)
                 np.maximum.at(per_interval, which, polyline + dev)
             if not polyline + worst <= budget.band_mm:
                 return [], worst, per_interval  # out of the band already: stop walking
@@ -343,7 +343,7 @@ def refine(window: Window, verdict: Verdict, budget: Budget, rounds: int) -> lis
             f"(bound {verdict.bound_mm * 1000:.3g} um)"
         )
     if rounds < DENSIFY_ROUNDS:
-        near = np.unique(np.clip(np.concatenate([bad - 1, bad, bad + 1]), a, b - 1))
+        near = np.unique(np.minimum(np.maximum(np.concatenate([bad - 1, bad, bad + 1]), a), b - 1))
         dense, dense_lines, index = _densify(window.points_mm, window.lines, near)
         return [replace(window, points_mm=dense, lines=dense_lines,
                         own=(int(index[a]), int(index[b])))]

@@ -21,13 +21,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from subtraj.core.certify.pairs_kernel import BACKTRACK, pair_bound
 from subtraj.core.geometry import nearest_on_polyline
+from subtraj.core.jit import compiled, use_compiled
 from subtraj.core.toolpath import FloatArray, IntArray
 
 __all__ = ["BandCheck", "band_bound"]
-
-#: Pairs may step back along the reference by this much (in segment units) for rounding.
-_BACKTRACK = 1e-9
 
 
 @dataclass(frozen=True)
@@ -53,10 +52,12 @@ def band_bound(
     (M, N >= 2).  output_hint : (M,) reference segment near each output vertex;
     reference_hint : (N,) output segment near each reference vertex.  The nearest point is
     searched within ``window`` segments of the hint; a poor hint only makes the bound larger.
+    The pairing is compiled where the kernels are at hand (:func:`pair_bound`, the same
+    numbers).
     """
     m, n = len(output), len(reference)
-    hint_out = np.clip(np.asarray(output_hint, dtype=np.int64), 0, n - 2)
-    hint_ref = np.clip(np.asarray(reference_hint, dtype=np.int64), 0, m - 2)
+    hint_out = np.minimum(np.maximum(np.asarray(output_hint, dtype=np.int64), 0), n - 2)
+    hint_ref = np.minimum(np.maximum(np.asarray(reference_hint, dtype=np.int64), 0), m - 2)
     d_out, u_out = nearest_on_polyline(output, reference, hint_out, window)
     d_ref, v_ref = nearest_on_polyline(reference, output, hint_ref, window)
     # the end points are matched to each other
@@ -64,6 +65,11 @@ def band_bound(
     d_out[-1] = d_ref[-1] = float(np.linalg.norm(output[-1] - reference[-1]))
     u_out[0], u_out[-1] = 0.0, float(n - 1)
     v_ref[0], v_ref[-1] = 0.0, float(m - 1)
+    kernel = compiled(pair_bound) if use_compiled(m + n) else None
+    if kernel is not None:
+        per_interval = np.empty(n - 1)
+        distance = kernel(d_out, u_out, d_ref, v_ref, per_interval)
+        return BandCheck(distance_mm=float(distance), interval_mm=per_interval)
     along_out = np.concatenate([np.arange(m, dtype=np.float64), v_ref])
     along_ref = np.concatenate([u_out, np.arange(n, dtype=np.float64)])
     dist = np.concatenate([d_out, d_ref])
@@ -73,7 +79,7 @@ def band_bound(
     interval = np.clip(np.floor(along_ref).astype(np.int64), 0, n - 2)
     per_interval = np.zeros(n - 1)
     np.maximum.at(per_interval, interval, dist)
-    backwards = np.flatnonzero(np.diff(along_ref) < -_BACKTRACK)
+    backwards = np.flatnonzero(np.diff(along_ref) < -BACKTRACK)
     if len(backwards):
         lo = np.minimum(interval[backwards], interval[backwards + 1])
         hi = np.maximum(interval[backwards], interval[backwards + 1])

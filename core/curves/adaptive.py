@@ -18,14 +18,17 @@ paper's rule decides the level everywhere and adaptivity saves nothing.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
 
+from subtraj.core.curves.adaptive_kernel import adaptive_loop, capacity
 from subtraj.core.curves.levels import MAX_VERTICES, LevelChoice
 from subtraj.core.curves.nonuniform import fit, refine
 from subtraj.core.curves.polyline import SubdividedCurve, polyline_from_vertices
 from subtraj.core.curves.spline import NonUniformSpline, breakpoints, interval_bounds, limit_points
+from subtraj.core.jit import compiled, use_compiled
 from subtraj.core.job import MAX_LEVEL
 from subtraj.core.toolpath import FloatArray, IntArray
 
@@ -40,6 +43,8 @@ class AdaptiveRefinement:
     the data interval each lies in; paper_need / tolerance_need : (I,) the deepest level each
     rule asked for there.  is_data : (I + 1,) bool, breakpoints that are data points.
     segment_mm / bound_mm : (I,) polyline segment lengths and chord-to-curve bounds.
+    walked_mm / arc_mm : (I + 1, D) / (I + 1,) the polyline of the refined spline's limit
+    points (closed: vertex 0 repeated at the end) and its cumulative length.
     """
 
     spline: NonUniformSpline
@@ -49,13 +54,23 @@ class AdaptiveRefinement:
     is_data: np.ndarray
     segment_mm: FloatArray
     bound_mm: FloatArray
+    walked_mm: FloatArray
+    arc_mm: FloatArray
     capped: bool = False
 
 
 def refine_adaptive(
     spline: NonUniformSpline, *, min_chord_mm: float, tolerance_mm: float
 ) -> AdaptiveRefinement:
-    """Insert midpoint knots only where an interval breaks the tolerance or the paper's rule."""
+    """Insert midpoint knots only where an interval breaks the tolerance or the paper's rule.
+
+    Compiled in one call where the kernels are at hand (:func:`adaptive_loop`, the same
+    numbers), level by level in numpy otherwise.
+    """
+    loop = compiled(adaptive_loop) if use_compiled(0) else None
+    if loop is not None:
+        return _refine_compiled(loop, spline, min_chord_mm=min_chord_mm,
+                                tolerance_mm=tolerance_mm)
     closed = spline.closed
     count = len(breakpoints(spline)) - 1
     level = np.zeros(count, dtype=np.int64)
@@ -86,7 +101,40 @@ def refine_adaptive(
         is_data = np.insert(is_data, np.flatnonzero(need) + 1, False)
     return AdaptiveRefinement(
         spline=spline, level=level, paper_need=paper_need, tolerance_need=tol_need,
-        is_data=is_data, segment_mm=segment, bound_mm=bounds, capped=capped,
+        is_data=is_data, segment_mm=segment, bound_mm=bounds, walked_mm=walked, arc_mm=arc,
+        capped=capped,
+    )
+
+
+def _refine_compiled(
+    loop: Callable[..., tuple[int, int]], spline: NonUniformSpline, *, min_chord_mm: float,
+    tolerance_mm: float
+) -> AdaptiveRefinement:
+    knots = np.ascontiguousarray(spline.knots, dtype=np.float64)
+    control = np.ascontiguousarray(spline.control_mm, dtype=np.float64)
+    room = capacity(len(breakpoints(spline)) - 1)
+    while True:
+        dim = control.shape[1]
+        outputs = (np.empty(room + 7), np.empty((room + 3, dim)),
+                   np.empty(room, dtype=np.int64), np.empty(room, dtype=np.int64),
+                   np.empty(room, dtype=np.int64), np.empty(room + 1, dtype=np.uint8),
+                   np.empty(room), np.empty(room), np.empty((room + 1, dim)),
+                   np.empty(room + 1))
+        count, capped = loop(knots, control, bool(spline.closed), float(min_chord_mm),
+                             float(tolerance_mm), MAX_LEVEL, MAX_VERTICES, *outputs)
+        if count >= 0:
+            break
+        room = -count
+    new_knots, new_control, level, paper, tol, data, segment, bound, walked, arc = outputs
+    size = count + 1 if spline.closed else count + 7
+    controls = count if spline.closed else count + 3
+    return AdaptiveRefinement(
+        spline=NonUniformSpline(knots=new_knots[:size], control_mm=new_control[:controls],
+                                closed=spline.closed),
+        level=level[:count], paper_need=paper[:count], tolerance_need=tol[:count],
+        is_data=data[: count + 1].astype(bool), segment_mm=segment[:count],
+        bound_mm=bound[:count], walked_mm=walked[: count + 1], arc_mm=arc[: count + 1],
+        capped=bool(capped),
     )
 
 
@@ -110,7 +158,7 @@ def build_adaptive_curve(
     result = refine_adaptive(
         fit(q, closed, alpha), min_chord_mm=min_chord_mm, tolerance_mm=tolerance_mm
     )
-    walked, arc = polyline_from_vertices(limit_points(result.spline), closed)
+    walked, arc = result.walked_mm, result.arc_mm
     level = result.level
     choice = LevelChoice(
         level=int(level.max()),

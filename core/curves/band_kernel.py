@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["band_eliminate"]
+__all__ = ["band_eliminate", "eliminate_within"]
 
 
 def band_eliminate(lower: int, upper: int, ab: np.ndarray, b: np.ndarray) -> bool:
@@ -14,14 +14,20 @@ def band_eliminate(lower: int, upper: int, ab: np.ndarray, b: np.ndarray) -> boo
     ``b`` (n, k) becomes the solution in place; False for a singular matrix.  Plain loops
     that numba compiles unchanged (:mod:`subtraj.core.jit`): the same numbers either way.
 
-    Row i is held in ``w[i, c]`` = A[i, i - lower + c], c = 0 .. 2 lower + upper (pivoting
-    fills up to ``lower`` columns beyond the upper band)."""
+    ab : LAPACK band form, (lower + upper + 1, n); the rows go to :func:`eliminate_within`."""
     n = ab.shape[1]
-    width = 2 * lower + upper + 1
-    w = np.zeros((n, width))
+    w = np.zeros((n, 2 * lower + upper + 1))
     for i in range(n):
         for j in range(max(0, i - lower), min(n, i + upper + 1)):
             w[i, j - i + lower] = ab[upper + i - j, j]
+    return eliminate_within(lower, upper, w, b)
+
+
+def eliminate_within(lower: int, upper: int, w: np.ndarray, b: np.ndarray) -> bool:
+    """:func:`band_eliminate` on the matrix by rows: row i held in ``w[i, c]`` = A[i, i -
+    lower + c], c = 0 .. 2 lower + upper (pivoting fills up to ``lower`` columns beyond the
+    upper band; ``w`` is overwritten)."""
+    n = w.shape[0]
     reach = lower + upper + 1
     k = b.shape[1]
     for i in range(n):

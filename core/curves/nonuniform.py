@@ -14,6 +14,7 @@ from __future__ import annotations
 import numpy as np
 
 from subtraj.core.curves.banded_solve import solve_banded
+from subtraj.core.curves.fit_kernel import FIT_SINGULAR, FIT_WIDE, fit_open
 from subtraj.core.curves.levels import LevelChoice, predicted_level, refine_to_level, size_cap
 from subtraj.core.curves.polyline import SubdividedCurve
 from subtraj.core.curves.spline import (
@@ -29,6 +30,7 @@ from subtraj.core.curves.spline import (
     spline_rows,
 )
 from subtraj.core.errors import GeometryError
+from subtraj.core.jit import compiled, use_compiled
 from subtraj.core.toolpath import FloatArray, IntArray
 
 __all__ = ["fit", "refine", "refined_knots", "refinement_rows", "build_nonuniform_curve"]
@@ -111,7 +113,8 @@ def fit(points_mm: FloatArray, closed: bool, alpha: float = 1.0) -> NonUniformSp
     points_mm : (N, D) float64, no two consecutive equal.  alpha : 1 chord length,
     0.5 centripetal.  Closed: periodic, N >= 3.  Open: clamped, not-a-knot ends (N >= 4;
     N = 3 a parabola, N = 2 the segment).  Banded solve; the curve passes through every
-    point at a breakpoint (data point i is breakpoint i).
+    point at a breakpoint (data point i is breakpoint i).  An open fit is compiled in one call
+    where the kernels are at hand (:func:`fit_open`, the same numbers).
     """
     q = np.asarray(points_mm, dtype=np.float64)
     n = len(q)
@@ -128,6 +131,14 @@ def fit(points_mm: FloatArray, closed: bool, alpha: float = 1.0) -> NonUniformSp
         raise GeometryError(f"a run needs at least 2 distinct points, got {n}")
     t = np.concatenate([np.repeat(u[0], DEGREE), u, np.repeat(u[-1], DEGREE)])
     m = n + 2
+    kernel = compiled(fit_open) if use_compiled(0) else None
+    if kernel is not None:
+        control = np.empty((m, q.shape[1]))
+        status = kernel(u, np.ascontiguousarray(q), control)
+        if status == FIT_SINGULAR:
+            raise np.linalg.LinAlgError("singular banded matrix")
+        if status != FIT_WIDE:
+            return NonUniformSpline(knots=t, control_mm=control, closed=False)
     zero = NonUniformSpline(knots=t, control_mm=np.zeros((m, 1)), closed=False)
     cols, weights = limit_rows(zero)  # (n, 4): row i interpolates data point i
     if n == 2:  # straight: C'' = 0 at both ends

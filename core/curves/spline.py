@@ -132,7 +132,7 @@ def blossom_rows(
                  int(pieces[0]), int(pieces[1]), cols, out)
             return cols, out
     mu = np.searchsorted(t, x[:, 1], side="right") - 1
-    mu = np.clip(mu, pieces[0], pieces[1])
+    mu = np.minimum(np.maximum(mu, pieces[0]), pieces[1])
     weights = np.ones((len(x), 1))
     for r in range(1, DEGREE + 1):
         xr = x[:, r - 1]
