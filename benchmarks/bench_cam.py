@@ -28,6 +28,11 @@ from programs import cam_program
 SAMPLES = Path(__file__).resolve().parent.parent / "samples"
 
 
+#: What rs274 says, with exit status 1, after reading all of a program without M2 or '%' (a
+#: laser raster's, say): the read is complete, and timed.
+RS274_NO_END = b"File ended with no percent sign or program end"
+
+
 def timed(command: list[str], home: str, out: str,
           env: dict[str, str] | None = None) -> tuple[float, float, float]:
     """(wall s, CPU s, peak RSS MiB) of one run of ``command`` (stdout to ``out``; ``env``
@@ -36,7 +41,7 @@ def timed(command: list[str], home: str, out: str,
         done = subprocess.run(["/usr/bin/time", "-f", "%e %U %S %M", *command], stdout=sink,
                               stderr=subprocess.PIPE, env={**os.environ, "HOME": home,
                                                            **(env or {})}, cwd=home)
-    if done.returncode:
+    if done.returncode and RS274_NO_END not in done.stderr:
         sys.exit(done.stderr.decode()[-2000:])
     wall, user, system, kib = done.stderr.decode().strip().splitlines()[-1].split()
     return float(wall), float(user) + float(system), float(kib) / 1024.0

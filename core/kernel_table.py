@@ -43,6 +43,8 @@ KERNELS: tuple[tuple[str, str, str, tuple[str, ...]], ...] = (
      ("f8[1]r", "f8[2]r", "b1", "f8", "f8", "i8", "i8", "f8[1]", "f8[2]", "i8[1]", "i8[1]",
       "i8[1]", "u1[1]", "f8[1]", "f8[1]", "f8[2]", "f8[1]")),
     ("subtraj.core.curves.fit_kernel", "fit_open", "int64", ("f8[1]r", "f8[2]r", "f8[2]")),
+    ("subtraj.core.prepare.spacing_kernel", "graded_loop", "int64",
+     ("f8[2]r", "i8[1]r", "f8", "f8[2]", "i8[1]", "i8[1]")),
     ("subtraj.gcode.format_kernel", "format_rows", "UniTuple(int64, 3)",
      ("f8[2]r", "i8[1]r", "i8[1]r", "u1[1]r", "i8[1]r", "u1[1]r", "i8[1]r", "i8[1]r", "u1[1]",
       "i8", "i8")),

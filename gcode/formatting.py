@@ -28,6 +28,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
@@ -75,16 +76,11 @@ def format_table(values: np.ndarray, layout: Layout, tails: Sequence[str] = (),
     kernel = compiled(format_rows) if use_compiled(rows) else None
     if kernel is None or rows == 0:
         return _percent(values, layout, tails, tail_index)
-    text = "".join([layout.prefix, *layout.labels, layout.end]).encode("ascii")
-    text_ends = np.cumsum([len(part) for part in (layout.prefix, *layout.labels, layout.end)])
-    tail_text = "".join(tails).encode("ascii")
-    tail_ends = np.cumsum([len(tail) for tail in tails], dtype=np.int64)
-    args = (np.ascontiguousarray(values, dtype=np.float64),
-            np.array(layout.decimals, dtype=np.int64), np.array(layout.modes, dtype=np.int64),
-            np.frombuffer(text, dtype=np.uint8), text_ends.astype(np.int64),
-            np.frombuffer(tail_text, dtype=np.uint8), tail_ends, tail_index)
-    row_bytes = (len(text) + max((len(tail) for tail in tails), default=0)
-                 + sum(2 + max(DIGITS, places + 1) for places in layout.decimals))
+    decimals, modes, text, text_ends, cell_bytes = _layout_arrays(layout)
+    tail_text, tail_ends, tail_bytes = _tail_arrays(tuple(tails))
+    args = (np.ascontiguousarray(values, dtype=np.float64), decimals, modes, text, text_ends,
+            tail_text, tail_ends, tail_index)
+    row_bytes = cell_bytes + tail_bytes
     out = np.empty(min(_BUFFER_BYTES, rows * row_bytes) + row_bytes, dtype=np.uint8)
     parts = []
     row = 0
@@ -95,6 +91,31 @@ def format_table(values: np.ndarray, layout: Layout, tails: Sequence[str] = (),
             parts.append(_percent(values[row : row + 1], layout, tails, tail_index[row:]))
             row += 1
     return "".join(parts)
+
+
+@lru_cache(maxsize=64)
+def _layout_arrays(layout: Layout) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, int]:
+    """The kernel's view of a layout (read-only arrays: decimals, modes, the text and where its
+    parts end) and the most bytes a row's cells and texts take.  Made once per layout: a
+    conversion writes thousands of small pieces in a handful of layouts."""
+    text = "".join([layout.prefix, *layout.labels, layout.end]).encode("ascii")
+    parts = (layout.prefix, *layout.labels, layout.end)
+    arrays = (np.array(layout.decimals, dtype=np.int64), np.array(layout.modes, dtype=np.int64),
+              np.frombuffer(text, dtype=np.uint8),
+              np.cumsum([len(part) for part in parts]).astype(np.int64))
+    for array in arrays:
+        array.setflags(write=False)
+    row_bytes = len(text) + sum(2 + max(DIGITS, places + 1) for places in layout.decimals)
+    return (*arrays, row_bytes)
+
+
+@lru_cache(maxsize=64)
+def _tail_arrays(tails: tuple[str, ...]) -> tuple[np.ndarray, np.ndarray, int]:
+    """The tails' text, where each ends (read-only) and the longest's length."""
+    text = np.frombuffer("".join(tails).encode("ascii"), dtype=np.uint8)
+    ends = np.cumsum([len(tail) for tail in tails], dtype=np.int64)
+    ends.setflags(write=False)
+    return text, ends, max((len(tail) for tail in tails), default=0)
 
 
 def _percent(values: np.ndarray, layout: Layout, tails: Sequence[str],

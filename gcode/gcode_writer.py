@@ -14,6 +14,7 @@ from __future__ import annotations
 import math
 import os
 from collections.abc import Iterable, Sequence
+from functools import lru_cache
 from typing import TextIO
 
 import numpy as np
@@ -62,6 +63,7 @@ def _blocks(job: Job) -> str:
             f"{profile.block_rate or 'any'}/2 a second")
 
 
+@lru_cache(maxsize=256)
 def path_mode_line(template: str, blend_mm: float, unit_mm: float) -> str:
     """The profile's path mode line, its ``{band}`` filled in with ``blend_mm`` in program
     units, rounded down to 1e-6 mm or 1e-7 in (to float precision: 0.01 stays 0.01), so the

@@ -8,15 +8,18 @@ segments, without changing the polyline: piece lengths grow geometrically (facto
 
 from __future__ import annotations
 
-import math
+from collections.abc import Callable
 
 import numpy as np
 
+from subtraj.core.jit import compiled, use_compiled
+from subtraj.core.prepare.spacing_kernel import breaks_along, graded_loop
 from subtraj.core.toolpath import FloatArray, IntArray
 
 __all__ = ["graded_points", "graded_breaks", "GROWTH"]
 
-#: Largest ratio between the lengths of neighbouring pieces after grading.
+#: The ratio by which piece lengths grow away from a short neighbour (neighbouring pieces
+#: differ by at most its square, where the growing pieces meet the even middle).
 GROWTH = 1.5
 
 
@@ -25,29 +28,14 @@ def graded_breaks(length: float, left: float, right: float, growth: float = GROW
 
     left, right : lengths of the neighbouring pieces (``inf`` where there is none).  With
     no break needed (the segment is at most ``growth`` times its shorter neighbour) the list
-    is empty.
+    is empty.  Pieces grow by ``growth`` from either end (each next piece from the end whose
+    piece is shorter) until what remains is at most ``growth`` times the next piece; the rest
+    is cut evenly (:func:`~subtraj.core.prepare.spacing_kernel.breaks_along`).
     """
-    if not length > growth * min(left, right):
-        return []
-    head: list[float] = []  # pieces from the left end
-    tail: list[float] = []  # pieces from the right end
-    next_left, next_right = left * growth, right * growth
-    remaining = length
-    while True:
-        step = min(next_left, next_right)
-        if remaining <= growth * step:
-            break
-        if next_left <= next_right:
-            head.append(next_left)
-            next_left *= growth
-        else:
-            tail.append(next_right)
-            next_right *= growth
-        remaining -= step
-    count = max(1, math.ceil(remaining / min(next_left, next_right) - 1e-9))
-    middle = [remaining / count] * count
-    pieces = head + middle + tail[::-1]
-    return list(np.cumsum(pieces)[:-1])
+    count = breaks_along(length, left, right, growth, np.empty(0), 0, False)
+    out = np.empty(count)
+    breaks_along(length, left, right, growth, out, 0, True)
+    return out.tolist()
 
 
 def graded_points(
@@ -56,11 +44,15 @@ def graded_points(
     """points (N, D), lines (N,) -> the same polyline with points inserted where needed.
 
     Returns (points (M, D), lines (M,), index (N,) the new position of every old point).
-    Inserted points take the source line of the segment's end point.
+    Inserted points take the source line of the segment's end point.  Compiled in one call
+    where the kernels are at hand (:func:`graded_loop`, the same numbers).
     """
     same = np.arange(len(points), dtype=np.int64)
     if len(points) < 3:
         return points, lines, same
+    kernel = compiled(graded_loop) if use_compiled(0) else None
+    if kernel is not None:
+        return _graded_compiled(kernel, points, lines, growth, same)
     seg = np.sqrt((np.diff(points, axis=0) ** 2).sum(axis=1))
     left = np.concatenate([[np.inf], seg[:-1]])
     right = np.concatenate([seg[1:], [np.inf]])
@@ -85,3 +77,20 @@ def graded_points(
     parts_p.append(points[done:])
     parts_l.append(lines[done:])
     return np.vstack(parts_p), np.concatenate(parts_l), same + np.cumsum(inserted)
+
+
+def _graded_compiled(kernel: Callable[..., int], points: FloatArray, lines: IntArray,
+                     growth: float, same: IntArray) -> tuple[FloatArray, IntArray, IntArray]:
+    pts = np.ascontiguousarray(points, dtype=np.float64)
+    lns = np.ascontiguousarray(lines, dtype=np.int64)
+    room = len(pts) + 64
+    while True:
+        out_points, out_lines = np.empty((room, pts.shape[1])), np.empty(room, dtype=np.int64)
+        index = np.empty(len(pts), dtype=np.int64)
+        size = kernel(pts, lns, float(growth), out_points, out_lines, index)
+        if size >= 0:
+            break
+        room = -size
+    if size == len(pts):  # nothing inserted: the input as it is
+        return points, lines, same
+    return out_points[:size], out_lines[:size], index

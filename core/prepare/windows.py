@@ -229,7 +229,8 @@ def _windows(
     count = b - a
     if final:
         pieces = max(1, round(count / WINDOW_POINTS))
-        bounds = np.linspace(a, b, pieces + 1).round().astype(int).tolist()
+        bounds = [a, b] if pieces == 1 else np.linspace(a, b, pieces + 1).round().astype(
+            int).tolist()
     else:
         bounds = [a]
         while bounds[-1] + 2 * WINDOW_POINTS + OVERLAP_POINTS <= b:

@@ -1,5 +1,5 @@
-"""The compiled fit, adaptive refinement and band pairing give the numpy forms' numbers, bit for
-bit: the output of a conversion does not depend on which form ran."""
+"""The compiled fit, adaptive refinement, band pairing and graded spacing give the numpy forms'
+numbers, bit for bit: the output of a conversion does not depend on which form ran."""
 
 from __future__ import annotations
 
@@ -157,3 +157,42 @@ def test_band_pairing_compiled_and_numpy_agree_exactly(seed: int, count: int, ex
     assert np.array_equal(numpy_form.interval_mm, kernel_form.interval_mm)
     if noise == 0.0:
         assert numpy_form.distance_mm < 1e-9
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.floats(min_value=1e-4, max_value=1e3), st.floats(min_value=1e-5, max_value=1e3),
+       st.one_of(st.just(float("inf")), st.floats(min_value=1e-5, max_value=1e3)))
+def test_graded_breaks_grow_from_the_short_neighbours(length: float, left: float,
+                                                      right: float) -> None:
+    from subtraj.core.prepare.spacing import GROWTH, graded_breaks
+
+    breaks = graded_breaks(length, left, right)
+    edges = [0.0, *breaks, length]
+    pieces = np.diff(edges)
+    assert (pieces > 0).all()
+    if not length > GROWTH * min(left, right):
+        assert not breaks  # not needed: none
+    if breaks:  # from either neighbour the pieces grow by at most GROWTH at a time
+        assert pieces[0] <= GROWTH * left * (1 + 1e-9)
+        assert pieces[-1] <= GROWTH * right * (1 + 1e-9) + 1e-10 * length  # sums round
+        ratio = np.maximum(pieces[1:] / pieces[:-1], pieces[:-1] / pieces[1:])
+        assert ratio.max() <= GROWTH**2 * (1 + 1e-9)  # the even middle: up to GROWTH more
+
+
+@settings(max_examples=150, deadline=None)
+@given(st.integers(min_value=0, max_value=2**32 - 1), st.integers(min_value=3, max_value=40),
+       st.sampled_from([2, 3]))
+def test_graded_points_compiled_and_numpy_agree_exactly(seed: int, count: int,
+                                                        dims: int) -> None:
+    """Segments of lengths over eleven orders of magnitude: long ones among short ones."""
+    from subtraj.core.prepare import spacing
+
+    rng = np.random.default_rng(seed)
+    steps = rng.standard_normal((count, dims)) * np.exp(rng.uniform(-6, 5, (count, 1)))
+    points = np.cumsum(steps, axis=0)
+    lines = np.arange(count, dtype=np.int64) * 3 + 1
+    numpy_form, kernel_form = _both(spacing.graded_points, points, lines)
+    for x, y in zip(numpy_form, kernel_form, strict=True):
+        assert x.dtype == y.dtype and np.array_equal(x, y)
+    grown, _, index = kernel_form
+    assert np.array_equal(grown[index], points)  # the old points, in order, unchanged
