@@ -76,7 +76,7 @@ def nearest_on_polyline(
     else vectorised (:func:`nearest_vectorised`); both give the same numbers."""
     count = len(points)
     if use_compiled(count):
-        loop = compiled(nearest_loop)
+        loop = compiled(nearest_loop, check=False)
         if loop is not None:
             dist, param = np.empty(count), np.empty(count)
             loop(np.ascontiguousarray(points, dtype=np.float64),

@@ -67,19 +67,25 @@ def ahead_of_time() -> bool:
     return bool(_built())
 
 
-def compiled(function: Callable[..., Any]) -> Callable[..., Any] | None:
+def compiled(function: Callable[..., Any], *,
+             check: bool = True) -> Callable[..., Any] | None:
     """The compiled form of a plain-Python kernel: built ahead of time, else numba's (loaded
-    on first use), or None without numba."""
+    on first use), or None without numba.
+
+    check : every call's arguments checked against the signature (:func:`checked`).  False
+    gives the built function itself, for a hot caller that passes arrays it has just made
+    with the dtype and layout the signature wants (numba's own form checks its types)."""
     built = _built().get((function.__module__, function.__name__))
     if built is not None:
-        return built
+        return built if check else built.__wrapped__  # type: ignore[attr-defined]
     with _LOADING:
         return _compile(function)
 
 
 @lru_cache(maxsize=1)
 def _built() -> dict[tuple[str, str], Callable[..., Any]]:
-    """The ahead-of-time kernels by (module, function), checked; empty without the build."""
+    """The ahead-of-time kernels by (module, function), checked (the built function itself
+    is the wrapper's ``__wrapped__``); empty without the build."""
     if os.environ.get("SUBTRAJ_AOT", "") == "0":
         return {}
     try:
@@ -139,6 +145,7 @@ def checked(kernel: Callable[..., Any], name: str,
                                 f"got {type(value).__name__}")
         return kernel(*args)
 
+    run.__wrapped__ = kernel  # type: ignore[attr-defined]
     run.__name__ = name.rsplit(".", 1)[-1]
     run.__qualname__ = name
     run.__doc__ = f"{name}, built ahead of time (arguments checked)."

@@ -73,7 +73,7 @@ def format_table(values: np.ndarray, layout: Layout, tails: Sequence[str] = (),
     rows = len(values)
     tail_index = (np.full(rows, -1, dtype=np.int64) if tail_of_row is None
                   else np.ascontiguousarray(tail_of_row, dtype=np.int64))
-    kernel = compiled(format_rows) if use_compiled(rows) else None
+    kernel = compiled(format_rows, check=False) if use_compiled(rows) else None
     if kernel is None or rows == 0:
         return _percent(values, layout, tails, tail_index)
     decimals, modes, text, text_ends, cell_bytes = _layout_arrays(layout)

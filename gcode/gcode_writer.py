@@ -195,10 +195,14 @@ class GcodeWriter:
             points = points[-1:]
         feeds = np.asarray(piece.feed_mm_min[-len(points):]) * scale
         digits = self.profile.max_digits
-        if feeds.min() == feeds.max():  # one feed (most pieces): what np.unique would say
-            distinct, which = feeds[:1], np.zeros(len(feeds), dtype=np.intp)
-        else:
-            distinct, which = np.unique(feeds, return_inverse=True)
+        if feeds.min() == feeds.max():  # one feed (most pieces): F on the first block or none
+            word = feed_text(float(feeds[0]), digits)
+            tail = np.full(len(points), -1, dtype=np.int64)
+            if word != self._feed:
+                tail[0] = 0
+            self._write_blocks(points, axes, decimals, [word], tail, piece)
+            return
+        distinct, which = np.unique(feeds, return_inverse=True)
         words = [feed_text(f, digits) for f in distinct.tolist()]
         # F where the written feed changes (feeds that write the same word are one)
         first = {word: index for index, word in reversed(list(enumerate(words)))}
@@ -206,11 +210,19 @@ class GcodeWriter:
         change = np.ones(len(points), dtype=bool)
         change[0] = words[word_of_row[0]] != self._feed
         change[1:] = word_of_row[1:] != word_of_row[:-1]
-        self.out.write(format_moves(points, axes, decimals, self.newline, words,
-                                    np.where(change, word_of_row, -1)))
-        self._feed = words[word_of_row[-1]]
+        self._write_blocks(points, axes, decimals, words, np.where(change, word_of_row, -1),
+                           piece)
+
+    def _write_blocks(self, points: FloatArray, axes: list[int], decimals: int,
+                      words: list[str], tail: IntArray, piece: Piece) -> None:
+        """The blocks of ``points`` (output units), F ``words[tail[i]]`` on block i (-1:
+        none); afterwards the last F written is in force and the tool at the piece's end."""
+        self.out.write(format_moves(points, axes, decimals, self.newline, words, tail))
+        written = tail[tail >= 0]
+        if len(written):
+            self._feed = words[int(written[-1])]
         self.blocks += len(points)
-        self._at = piece.points_mm[-1] * scale
+        self._at = piece.points_mm[-1] * (1.0 / piece.run.unit_mm)
 
     def close(self) -> None:
         """The end of the program: the header if nothing was written, ``M2`` if standalone."""

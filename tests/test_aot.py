@@ -97,6 +97,26 @@ def test_a_call_is_checked_against_the_signature() -> None:
         assert message in str(refused.value), str(refused.value)
 
 
+def test_the_unchecked_form_is_the_built_function() -> None:
+    """A hot caller that makes its arrays itself takes the built function without the check:
+    the same numbers, no wrapper (a strided array would be misread there, not refused)."""
+    from subtraj.core.nearest_kernel import nearest_loop
+
+    checked_loop = _checked_nearest()
+    raw = jit.compiled(nearest_loop, check=False)
+    extension = importlib.import_module(EXTENSION)
+    assert raw is getattr(extension, export_name("subtraj.core.nearest_kernel", "nearest_loop"))
+    assert raw is not checked_loop and checked_loop.__wrapped__ is raw
+    path = np.array([[0.0, 0.0], [1.0, 0.0], [2.0, 0.0]])
+    points = np.array([[0.5, 1.0], [1.5, -2.0]])
+    got = []
+    for loop in (checked_loop, raw):
+        dist, param = np.empty(2), np.empty(2)
+        loop(points, path, np.array([0, 1]), 1, dist, param)
+        got.append((dist.tolist(), param.tolist()))
+    assert got[0] == got[1] == ([1.0, 2.0], [0.5, 1.5])
+
+
 def _convert(env: dict[str, str], source: Path, out: Path, *extra: str) -> bytes:
     done = subprocess.run([sys.executable, "-m", "subtraj.cli.main", "convert", str(source),
                            "-o", str(out), *extra], capture_output=True, env=env, timeout=600,

@@ -196,3 +196,28 @@ def test_graded_points_compiled_and_numpy_agree_exactly(seed: int, count: int,
         assert x.dtype == y.dtype and np.array_equal(x, y)
     grown, _, index = kernel_form
     assert np.array_equal(grown[index], points)  # the old points, in order, unchanged
+
+
+@settings(max_examples=150, deadline=None)
+@given(st.integers(min_value=0, max_value=2**32 - 1), st.integers(min_value=2, max_value=30),
+       st.integers(min_value=2, max_value=40), st.sampled_from([2, 3]),
+       st.sampled_from([0.0, 1e-7, 1e-3, 0.2]))
+def test_chord_deviation_compiled_and_numpy_agree_exactly(seed: int, vertices: int,
+                                                          steps: int, dims: int,
+                                                          noise: float) -> None:
+    """Steps along a polyline, each passing the vertices between its ends: their distance from
+    the chord, and inf where the vertices' projections go back (noise makes some do)."""
+    from subtraj.core.certify import check
+
+    rng = np.random.default_rng(seed)
+    polyline = np.cumsum(rng.standard_normal((vertices, dims)), axis=0)
+    along = np.sort(rng.uniform(0.0, vertices - 1, steps))
+    along[0], along[-1] = 0.0, vertices - 1
+    segment = np.minimum(along.astype(np.int64), vertices - 2)
+    points = polyline[segment] + (along - segment)[:, None] * (
+        polyline[segment + 1] - polyline[segment])
+    points += rng.normal(0.0, noise, size=points.shape) if noise else 0.0
+    chunk = check._Output(points, segment, along, np.full(steps - 1, 600.0))
+    numpy_form, kernel_form = _both(check._chord_deviation, polyline, chunk)
+    assert numpy_form.shape == (steps - 1,)
+    assert np.array_equal(numpy_form, kernel_form)

@@ -46,7 +46,7 @@ def _formatted(form: str, monkeypatch: pytest.MonkeyPatch) -> Callable[..., str]
     """format_table as ``form``: by ``%``, the plain-Python kernel, the compiled kernel."""
     monkeypatch.setenv("SUBTRAJ_JIT", "0" if form == "percent" else "1")
     if form == "python-kernel":
-        monkeypatch.setattr(formatting, "compiled", lambda function: function)
+        monkeypatch.setattr(formatting, "compiled", lambda function, check=True: function)
     return format_table
 
 

@@ -32,9 +32,12 @@ import numpy as np
 
 from subtraj.core.budget import Budget
 from subtraj.core.certify.frechet import BandCheck, band_bound
+from subtraj.core.certify.pairs_kernel import BACKTRACK
 from subtraj.core.errors import GeometryError
 from subtraj.core.feed.limit import block_chords
 from subtraj.core.geometry import cumulative_length, point_segment_distance
+from subtraj.core.jit import compiled, use_compiled
+from subtraj.core.nearest_kernel import chord_deviation_loop
 from subtraj.core.prepare.windows import Window
 from subtraj.core.stream import Piece, Stream
 from subtraj.core.toolpath import FloatArray, IntArray
@@ -50,8 +53,6 @@ KEEP_STEPS = 1 << 17
 #: G-code blocks keep the polyline within this share of what the band leaves them (rounding
 #: in the distance test must not make the band proof fail).
 BLOCK_SAFETY = 0.999
-#: Projections of a chord's polyline vertices may step back by this share of the chord.
-_BACKTRACK = 1e-9
 
 
 @dataclass(frozen=True)
@@ -309,9 +310,17 @@ def _chord_check(
 
 def _chord_deviation(x: FloatArray, chunk: _Output) -> FloatArray:
     """(K - 1,) the largest distance of the polyline's vertices inside each step from its
-    chord; inf for a step whose vertices do not project onto it in order."""
+    chord; inf for a step whose vertices do not project onto it in order.  Compiled where the
+    kernels are at hand (:func:`chord_deviation_loop`, the same numbers)."""
     points, segment = chunk.points, chunk.segment
     steps = len(points) - 1
+    kernel = compiled(chord_deviation_loop, check=False) if use_compiled(steps) else None
+    if kernel is not None:
+        out = np.empty(steps)
+        kernel(np.ascontiguousarray(x, dtype=np.float64),
+               np.ascontiguousarray(points, dtype=np.float64),
+               np.ascontiguousarray(segment, dtype=np.int64), BACKTRACK, out)
+        return out
     out = np.zeros(steps)
     counts = np.maximum(segment[1:] - segment[:-1], 0)
     total = int(counts.sum())
@@ -324,7 +333,7 @@ def _chord_deviation(x: FloatArray, chunk: _Output) -> FloatArray:
     dist, t = point_segment_distance(x[vertex], a, b)
     np.maximum.at(out, step_of, dist)
     along = step_of + t  # must not decrease within a step
-    back = (step_of[1:] == step_of[:-1]) & (np.diff(along) < -_BACKTRACK)
+    back = (step_of[1:] == step_of[:-1]) & (np.diff(along) < -BACKTRACK)
     out[step_of[1:][back]] = np.inf  # the Fréchet argument fails there: refine it
     return out
 

@@ -65,7 +65,7 @@ def band_bound(
     d_out[-1] = d_ref[-1] = float(np.linalg.norm(output[-1] - reference[-1]))
     u_out[0], u_out[-1] = 0.0, float(n - 1)
     v_ref[0], v_ref[-1] = 0.0, float(m - 1)
-    kernel = compiled(pair_bound) if use_compiled(m + n) else None
+    kernel = compiled(pair_bound, check=False) if use_compiled(m + n) else None
     if kernel is not None:
         per_interval = np.empty(n - 1)
         distance = kernel(d_out, u_out, d_ref, v_ref, per_interval)

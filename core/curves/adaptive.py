@@ -67,7 +67,7 @@ def refine_adaptive(
     Compiled in one call where the kernels are at hand (:func:`adaptive_loop`, the same
     numbers), level by level in numpy otherwise.
     """
-    loop = compiled(adaptive_loop) if use_compiled(0) else None
+    loop = compiled(adaptive_loop, check=False) if use_compiled(0) else None
     if loop is not None:
         return _refine_compiled(loop, spline, min_chord_mm=min_chord_mm,
                                 tolerance_mm=tolerance_mm)

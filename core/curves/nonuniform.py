@@ -131,7 +131,7 @@ def fit(points_mm: FloatArray, closed: bool, alpha: float = 1.0) -> NonUniformSp
         raise GeometryError(f"a run needs at least 2 distinct points, got {n}")
     t = np.concatenate([np.repeat(u[0], DEGREE), u, np.repeat(u[-1], DEGREE)])
     m = n + 2
-    kernel = compiled(fit_open) if use_compiled(0) else None
+    kernel = compiled(fit_open, check=False) if use_compiled(0) else None
     if kernel is not None:
         control = np.empty((m, q.shape[1]))
         status = kernel(u, np.ascontiguousarray(q), control)

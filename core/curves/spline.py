@@ -124,7 +124,7 @@ def blossom_rows(
     t = knots
     x = np.asarray(args, dtype=np.float64)
     if use_compiled(len(x)):
-        loop = compiled(blossom_loop)
+        loop = compiled(blossom_loop, check=False)
         if loop is not None:
             cols = np.empty((len(x), DEGREE + 1), dtype=np.int64)
             out = np.empty((len(x), DEGREE + 1))

@@ -50,7 +50,7 @@ def graded_points(
     same = np.arange(len(points), dtype=np.int64)
     if len(points) < 3:
         return points, lines, same
-    kernel = compiled(graded_loop) if use_compiled(0) else None
+    kernel = compiled(graded_loop, check=False) if use_compiled(0) else None
     if kernel is not None:
         return _graded_compiled(kernel, points, lines, growth, same)
     seg = np.sqrt((np.diff(points, axis=0) ** 2).sum(axis=1))

@@ -19,6 +19,7 @@ carries its own ends across its seam as context (``Run.context``).  Each run is
 
 from __future__ import annotations
 
+import math
 from collections.abc import Generator, Iterable, Iterator
 from dataclasses import dataclass
 from functools import cached_property
@@ -73,11 +74,29 @@ class Window:
         pts = self.points_mm[a : b + 1]
         if len(pts) == 2:
             return True
-        middle, _ = point_segment_distance(pts[len(pts) // 2], pts[0], pts[-1])
-        if not middle <= 1e-9:  # most windows curve: one point off the line says so
-            return False
+        if not _off_chord(pts[len(pts) // 2].tolist(), pts[0].tolist(),
+                          pts[-1].tolist()) <= 1e-9:
+            return False  # most windows curve: one point off the line says so
         dist, t = point_segment_distance(pts, pts[0], pts[-1])
         return bool(dist.max() <= 1e-9 and np.all(np.diff(t) >= 0))
+
+
+def _off_chord(p: list[float], a: list[float], b: list[float]) -> float:
+    """:func:`~subtraj.core.geometry.point_segment_distance` of one point, in Python floats
+    (the same operations in the same order: the same number, without numpy's per-call
+    cost)."""
+    ab = [y - x for x, y in zip(a, b, strict=True)]
+    denom = 0.0
+    along = 0.0
+    for index, (x, y, d) in enumerate(zip(p, a, ab, strict=True)):
+        denom = d * d if index == 0 else denom + d * d
+        along = (x - y) * d if index == 0 else along + (x - y) * d
+    t = min(max(along / denom, 0.0), 1.0) if denom > 0.0 else 0.0
+    total = 0.0
+    for index, (x, y, d) in enumerate(zip(p, a, ab, strict=True)):
+        e = x - (y + t * d)
+        total = e * e if index == 0 else total + e * e
+    return math.sqrt(total)
 
 
 @dataclass(frozen=True)
