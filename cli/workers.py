@@ -36,9 +36,9 @@ from subtraj.cli.signals import deferred, forked
 from subtraj.core.errors import SubtrajError
 from subtraj.core.jit import ahead_of_time
 from subtraj.core.job import Job
-from subtraj.core.pipeline import Certified, certify_window, light_window
+from subtraj.core.pipeline import Certified, certify_window, light_run, light_window
 from subtraj.core.prepare import RunEnd, Window
-from subtraj.core.toolpath import Verbatim
+from subtraj.core.toolpath import Run, Verbatim
 
 __all__ = ["WindowWorkers", "WorkerDied", "worker_count", "MIN_POINTS_PER_WORKER", "AHEAD",
            "BATCH_POINTS",
@@ -177,7 +177,7 @@ class WindowWorkers:
     def _send(self, worker: int, windows: list[Window]) -> None:
         process, conn = self._workers[worker]
         try:
-            conn.send([light_window(window) for window in windows])
+            conn.send(_light_batch(windows))
         except OSError:  # a broken pipe: it died
             raise self._died(process) from None
 
@@ -205,6 +205,19 @@ class WindowWorkers:
     def _died(process: Any) -> WorkerDied:
         process.join(5.0)
         return WorkerDied(f"{death(process.exitcode)} while converting")
+
+
+def _light_batch(windows: list[Window]) -> list[Window]:
+    """The windows as a worker gets them: the windows of one run share one light run (pickle
+    sends a shared object once)."""
+    light: dict[int, Run] = {}  # by the id of the run, alive for the whole list
+    batch = []
+    for window in windows:
+        run = light.get(id(window.run))
+        if run is None:
+            run = light[id(window.run)] = light_run(window.run)
+        batch.append(light_window(window, run))
+    return batch
 
 
 def _serve(conn: Any, parent: int, job: Job) -> None:

@@ -19,7 +19,7 @@ from __future__ import annotations
 import math
 from collections.abc import Iterable, Iterator
 from dataclasses import dataclass, field, replace
-from typing import Protocol
+from typing import Protocol, TypeVar
 
 import numpy as np
 
@@ -36,7 +36,7 @@ from subtraj.core.stream import Piece, Stream
 from subtraj.core.toolpath import FloatArray, IntArray, Item, Run, Verbatim, frozen
 
 __all__ = ["Sink", "Recorder", "Summary", "Certified", "WindowMap", "convert", "certify_window",
-           "light_window", "writes_blocks", "curve_of"]
+           "light_window", "light_run", "with_run", "writes_blocks", "curve_of"]
 
 
 class Sink(Protocol):
@@ -153,14 +153,32 @@ def certify_window(window: Window, job: Job, *, streams: bool = True) -> Certifi
     return Certified(pieces, summary)
 
 
-def light_window(window: Window) -> Window:
-    """``window`` with its run's point arrays left out (the run can be a whole part of a long
-    program): what a worker needs to certify it, cheap to send."""
-    run = window.run
+_WithRun = TypeVar("_WithRun", Window, Piece)
+
+
+def light_run(run: Run) -> Run:
+    """``run`` with its point arrays left out (a run can be a whole part of a long program):
+    what a window's certification needs of it, cheap to send."""
     dims = run.points_mm.shape[1] if run.points_mm.ndim == 2 else 3
-    empty = frozen(np.zeros((0, dims)))
-    return replace(window, run=replace(run, points_mm=empty, lines=frozen(np.zeros(0, np.int64)),
-                                       arcs=None))
+    return replace(run, points_mm=frozen(np.zeros((0, dims))),
+                   lines=frozen(np.zeros(0, np.int64)), arcs=None)
+
+
+def light_window(window: Window, run: Run | None = None) -> Window:
+    """``window`` with :func:`light_run` of its run (or ``run``, that already): what a worker
+    needs to certify it.  Windows of one run sent together share one light run, which pickle
+    then sends once."""
+    return with_run(window, light_run(window.run) if run is None else run)
+
+
+def with_run(item: _WithRun, run: Run) -> _WithRun:
+    """A window or piece as it is but for its run: a shallow copy (its other fields are
+    already checked, and ``dataclasses.replace`` would check them again, at a few µs an item
+    that thousands of small windows add up)."""
+    new = object.__new__(type(item))
+    new.__dict__.update(item.__dict__)  # a frozen dataclass keeps its fields there
+    new.__dict__["run"] = run
+    return new
 
 
 class WindowMap(Protocol):
@@ -207,7 +225,7 @@ def convert(items: Iterable[Item], job: Job, sink: Sink, *,
                     raise done.error
                 summary.merge(done.summary)
                 for piece in done.pieces:
-                    sink.piece(replace(piece, run=event.run))
+                    sink.piece(with_run(piece, event.run))
             summary.lines = max(summary.lines, int(event.lines[event.own[1]]))
     return summary
 

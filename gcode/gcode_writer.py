@@ -175,13 +175,21 @@ class GcodeWriter:
         """The G1 blocks of one piece (its first point is where the tool is)."""
         run = piece.run
         scale = 1.0 / run.unit_mm
-        decimals = piece.decimals
         template = self.profile.path_mode
         if template is not None and piece.blend_mm is not None:
             mode = path_mode_line(template, piece.blend_mm, run.unit_mm)
             if mode != self._mode:  # the planner may round this piece's joins so much
                 self._line(mode)
                 self._mode = mode
+        if len(piece.points_mm) == 2 and not self.standalone:
+            self._one_block(piece, scale)  # most pieces of a program of short runs
+        else:
+            self._blocks(piece, scale)
+
+    def _blocks(self, piece: Piece, scale: float) -> None:
+        """:meth:`piece` by arrays and the formatting kernel."""
+        run = piece.run
+        decimals = piece.decimals
         points = piece.points_mm * scale
         start, points = points[0], points[1:]
         if self.standalone and (self._at is None or not np.array_equal(self._at, start)):
@@ -212,6 +220,30 @@ class GcodeWriter:
         change[1:] = word_of_row[1:] != word_of_row[:-1]
         self._write_blocks(points, axes, decimals, words, np.where(change, word_of_row, -1),
                            piece)
+
+    def _one_block(self, piece: Piece, scale: float) -> None:
+        """:meth:`piece` for a piece of one block, in Python floats: the same operations as
+        the arrays' (``np.round`` is a multiply, ``rint`` and a divide; ``%`` writes what the
+        formatting kernel writes), without their per-call cost."""
+        run = piece.run
+        decimals = piece.decimals
+        start, end = (piece.points_mm * scale).tolist()
+        step = 10.0 ** (-decimals)
+        dims = range(len(end))
+        axes = [a for a in dims if round((end[a] - start[a]) / step) != 0
+                and a not in run.skip_axes]
+        if not axes:  # shorter than the output resolution
+            axes = [a for a in dims if a not in run.skip_axes]
+        ten = 10.0 ** decimals  # round() to an int: rint, and no -0 (what + 0.0 does there)
+        words = "".join(f" {_AXES[a]}{round(end[a] * ten) / ten:.{decimals}f}" for a in axes)
+        word = feed_text(float(piece.feed_mm_min[-1]) * scale, self.profile.max_digits)
+        tail = ""
+        if word != self._feed:
+            tail = f" F{word}"
+            self._feed = word
+        self.out.write(f"G1{words}{tail}{self.newline}")
+        self.blocks += 1
+        self._at = piece.points_mm[-1] * scale
 
     def _write_blocks(self, points: FloatArray, axes: list[int], decimals: int,
                       words: list[str], tail: IntArray, piece: Piece) -> None:

@@ -155,3 +155,50 @@ def test_f_words_stand_where_the_written_feed_changes() -> None:
             now = word
     body = [line for line in out.getvalue().splitlines() if not line.startswith("(")]
     assert body == expected
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.integers(min_value=0, max_value=2**32 - 1), st.integers(min_value=0, max_value=6),
+       st.sampled_from([1.0, 25.4]), st.sampled_from([(), (2,)]))
+def test_a_one_block_piece_is_written_as_the_arrays_write_it(seed: int, decimals: int,
+                                                             unit_mm: float,
+                                                             skip: tuple[int, ...]) -> None:
+    """GcodeWriter writes a piece of one block in Python floats: the bytes of the array path,
+    for steps shorter than the resolution, ties at the last digit, negative zeros, inches and
+    an axis left out."""
+    import dataclasses
+    import io
+
+    from subtraj.core.job import make_job
+    from subtraj.core.stream import Piece
+    from subtraj.core.toolpath import Run
+    from subtraj.gcode.gcode_writer import GcodeWriter
+
+    rng = np.random.default_rng(seed)
+    run = dataclasses.replace(Run.from_points(np.zeros((2, 3))), unit_mm=unit_mm,
+                              skip_axes=skip)
+    pieces = []
+    at = rng.normal(0.0, 50.0, size=3)
+    for _ in range(30):
+        kind = rng.integers(0, 4)
+        move = rng.normal(0.0, [10.0, 1e-3, 10.0 ** -decimals, 0.0][kind], size=3)
+        end = at + move
+        if kind == 3:  # the double nearest a tie of the last digit written
+            end[0] = (int(rng.integers(-2000, 2000)) + 0.5) / 10.0**decimals * unit_mm
+        if rng.random() < 0.2:
+            end[1] = -0.0
+        feed = float(rng.choice([600.0, 600.0000001, 333.33, 1200.0]))
+        pieces.append(Piece(np.array([at, end]), np.array([feed]), 0.0, decimals, run, None))
+        at = end
+    written = []
+    for one_block in (True, False):
+        out = io.StringIO()
+        writer = GcodeWriter(out, make_job("gcode"), source_name="f.nc")
+        for piece in pieces:
+            if one_block:
+                writer.piece(piece)
+            else:
+                writer._blocks(piece, 1.0 / unit_mm)
+        written.append((out.getvalue(), writer.blocks, writer._feed))
+    assert written[0] == written[1]
+    assert written[0][1] == len(pieces)
