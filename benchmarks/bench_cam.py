@@ -73,6 +73,26 @@ def interleaved(forms: dict[str, Form], home: str,
     return runs
 
 
+def figures(runs: dict[str, list[tuple[float, float, float]]]) -> dict[str, float | None]:
+    """The row of a case timed by :func:`interleaved` over :func:`three_ways`: subtraj's best
+    wall and CPU time and peak RSS by default, its best in one process, rs274's best (None if
+    not run) and the ratio of the defaults' best to rs274's."""
+    default = runs["default"]
+    wall = min(r[0] for r in default)
+    read = min(r[0] for r in runs["rs274"]) if runs.get("rs274") else None
+    return {"subtraj_s": wall, "cpu_s": round(min(r[1] for r in default), 2),
+            "rss_mib": round(max(r[2] for r in default), 1),
+            "one_process_s": min(r[0] for r in runs["one process"]), "rs274_s": read,
+            "ratio": round(wall / read, 2) if read else None}
+
+
+def report(rows: list[dict[str, object]], path: Path | None) -> None:
+    """Write ``rows`` to ``path`` as JSON (nothing without a path)."""
+    if path is not None:
+        with open(path, "w", encoding="utf-8") as sink:
+            json.dump(rows, sink, indent=1)
+
+
 def summary(runs: list[tuple[float, float, float]]) -> dict[str, float]:
     return {"best_s": min(r[0] for r in runs), "median_s": statistics.median(r[0] for r in runs),
             "cpu_s": min(r[1] for r in runs), "rss_mib": max(r[2] for r in runs)}

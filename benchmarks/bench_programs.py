@@ -23,7 +23,7 @@ import sys
 import tempfile
 from pathlib import Path
 
-from bench_cam import interleaved, three_ways
+from bench_cam import figures, interleaved, report, three_ways
 
 
 def first_run(command: list[str], home: str) -> tuple[int, str]:
@@ -52,18 +52,11 @@ def main() -> None:
             row: dict[str, object] = {"program": program.name, "bytes": program.stat().st_size,
                                       "status": status, "summary": said[-160:]}
             if status == 0:  # a refused program is reported, not timed
-                runs = interleaved(three_ways(command, rs274, program), home, args.repeat)
-                best = {form: min(r[0] for r in got) for form, got in runs.items()}
-                row.update(subtraj_s=best["default"], one_process_s=best["one process"],
-                           rss_mib=round(max(r[2] for r in runs["default"]), 1),
-                           rs274_s=best.get("rs274"),
-                           ratio=round(best["default"] / best["rs274"], 2)
-                           if best.get("rs274") else None)
+                row.update(figures(interleaved(three_ways(command, rs274, program), home,
+                                               args.repeat)))
             rows.append(row)
             print(json.dumps(row), flush=True)
-    if args.json is not None:
-        with open(args.json, "w", encoding="utf-8") as sink:
-            json.dump(rows, sink, indent=1)
+    report(rows, args.json)
 
 
 if __name__ == "__main__":

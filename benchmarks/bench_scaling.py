@@ -24,7 +24,7 @@ import sys
 import tempfile
 from pathlib import Path
 
-from bench_cam import interleaved, three_ways
+from bench_cam import figures, interleaved, report, three_ways
 from programs import cam_program
 
 
@@ -36,11 +36,6 @@ def points_of(program: Path, points: Path) -> None:
             if line.startswith("X"):
                 x, y = line.split()
                 out.write(f"{x[1:]},{y[1:]}\n")
-
-
-def best(runs: list[tuple[float, float, float]]) -> tuple[float, float, float]:
-    """(best wall s, best CPU s, peak RSS MiB) of ``runs`` (each :func:`bench_cam.timed`)."""
-    return (min(r[0] for r in runs), min(r[1] for r in runs), max(r[2] for r in runs))
 
 
 def main() -> None:
@@ -79,17 +74,10 @@ def main() -> None:
             reads = rs274 is not None and path.suffix == ".ngc"
             runs = interleaved(three_ways(command, rs274 if reads else None, path), home,
                               args.repeat)
-            wall, cpu, rss = best(runs["default"])
-            alone = best(runs["one process"])[0]
-            read = best(runs["rs274"])[0] if reads else None
-            row = {"case": name, "subtraj_s": wall, "cpu_s": round(cpu, 2),
-                   "rss_mib": round(rss, 1), "one_process_s": alone, "rs274_s": read,
-                   "ratio": round(wall / read, 2) if read else None}
+            row = {"case": name, **figures(runs)}
             rows.append(row)
             print(json.dumps(row), flush=True)
-    if args.json is not None:
-        with open(args.json, "w", encoding="utf-8") as out:
-            json.dump(rows, out, indent=1)
+    report(rows, args.json)
 
 
 if __name__ == "__main__":
