@@ -73,6 +73,14 @@ def interleaved(forms: dict[str, Form], home: str,
     return runs
 
 
+def executables() -> tuple[str, str | None]:
+    """The ``subtraj`` of the venv this runs in (else the one on PATH) and ``rs274`` (None if
+    missing)."""
+    beside = Path(sys.executable).with_name("subtraj")
+    subtraj = str(beside) if beside.exists() else shutil.which("subtraj") or "subtraj"
+    return subtraj, shutil.which("rs274")
+
+
 def figures(runs: dict[str, list[tuple[float, float, float]]]) -> dict[str, float | None]:
     """The row of a case timed by :func:`interleaved` over :func:`three_ways`: subtraj's best
     wall and CPU time and peak RSS by default, its best in one process, rs274's best (None if
@@ -104,7 +112,7 @@ def main() -> None:
     parser.add_argument("--repeat", type=int, default=5)
     parser.add_argument("--json", type=Path)
     args = parser.parse_args()
-    executables = args.subtraj or [shutil.which("subtraj") or "subtraj"]
+    builds = args.subtraj or [shutil.which("subtraj") or "subtraj"]
     rows = []
     with tempfile.TemporaryDirectory() as home:
         cases = [("fusion_flower.nc", [str(SAMPLES / "fusion_flower.nc")]),
@@ -116,7 +124,7 @@ def main() -> None:
             cases.append((f"cam {lines:,} lines", [str(path)]))
         for name, arguments in cases:
             outputs = []
-            for index, executable in enumerate(executables):
+            for index, executable in enumerate(builds):
                 out = str(Path(home) / f"out{index}.ngc")
                 command = [executable, "convert", *arguments, "-o", out]
                 subprocess.run(command, capture_output=True, env=dict(os.environ, HOME=home))

@@ -17,13 +17,11 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import shutil
 import subprocess
-import sys
 import tempfile
 from pathlib import Path
 
-from bench_cam import figures, interleaved, report, three_ways
+from bench_cam import executables, figures, interleaved, report, three_ways
 
 
 def first_run(command: list[str], home: str) -> tuple[int, str]:
@@ -40,9 +38,7 @@ def main() -> None:
     parser.add_argument("--repeat", type=int, default=2)
     parser.add_argument("--json", type=Path)
     args = parser.parse_args()
-    beside = Path(sys.executable).with_name("subtraj")  # the venv this runs in
-    subtraj = str(beside) if beside.exists() else shutil.which("subtraj") or "subtraj"
-    rs274 = shutil.which("rs274")
+    subtraj, rs274 = executables()
     rows = []
     with tempfile.TemporaryDirectory() as home:
         out = str(Path(home) / "out.ngc")

@@ -19,12 +19,10 @@ from __future__ import annotations
 
 import argparse
 import json
-import shutil
-import sys
 import tempfile
 from pathlib import Path
 
-from bench_cam import figures, interleaved, report, three_ways
+from bench_cam import executables, figures, interleaved, report, three_ways
 from programs import cam_program
 
 
@@ -44,9 +42,7 @@ def main() -> None:
     parser.add_argument("--largest", type=int, default=5_000_000)
     parser.add_argument("--json", type=Path)
     args = parser.parse_args()
-    beside = Path(sys.executable).with_name("subtraj")  # the venv this runs in
-    subtraj = str(beside) if beside.exists() else shutil.which("subtraj") or "subtraj"
-    rs274 = shutil.which("rs274")
+    subtraj, rs274 = executables()
     rows = []
     with tempfile.TemporaryDirectory() as home:
         cases: list[tuple[str, Path, list[str]]] = []

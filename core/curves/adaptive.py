@@ -113,8 +113,8 @@ def _refine_compiled(
     knots = np.ascontiguousarray(spline.knots, dtype=np.float64)
     control = np.ascontiguousarray(spline.control_mm, dtype=np.float64)
     room = capacity(len(breakpoints(spline)) - 1)
+    dim = control.shape[1]
     while True:
-        dim = control.shape[1]
         outputs = (np.empty(room + 7), np.empty((room + 3, dim)),
                    np.empty(room, dtype=np.int64), np.empty(room, dtype=np.int64),
                    np.empty(room, dtype=np.int64), np.empty(room + 1, dtype=np.uint8),
