@@ -3,19 +3,21 @@ PYTHON ?= python3
 VENV   ?= .venv
 BIN     = $(VENV)/bin
 STAMP   = $(VENV)/.deps-stamp
+# every package, build dependencies included, at the version constraints.txt pins
+PINNED  = -c constraints.txt --build-constraint constraints.txt
 
-.PHONY: demo test lint bench clean install
+.PHONY: demo test lint bench clean install lock
 
-$(STAMP): pyproject.toml
+$(STAMP): pyproject.toml constraints.txt
 	$(PYTHON) -m venv $(VENV)
-	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet '.[dev]'
+	$(BIN)/python -m pip install --quiet -c constraints.txt pip
+	$(BIN)/python -m pip install --quiet $(PINNED) '.[dev]'
 	touch $(STAMP)
 
 # The tests run against the installed package (a regular, non-editable install of this tree).
 install: $(STAMP)
 	rm -rf build  # setuptools' build folder would carry modules that no longer exist
-	$(BIN)/python -m pip install --quiet --no-deps --force-reinstall .
+	$(BIN)/python -m pip install --quiet $(PINNED) --no-deps --force-reinstall .
 
 demo: install
 	@mkdir -p out
@@ -35,3 +37,12 @@ bench: install
 
 clean:
 	rm -rf $(VENV) out build *.egg-info
+
+# constraints.txt anew from what the registry serves today (review the diff, then make test)
+lock:
+	rm -rf .lock-venv && $(PYTHON) -m venv .lock-venv
+	.lock-venv/bin/python -m pip install --quiet --upgrade pip setuptools
+	.lock-venv/bin/python -m pip install --quiet '.[dev]'
+	{ sed -n '1,3p' constraints.txt; .lock-venv/bin/python -m pip freeze --all \
+	  | grep -v '^subtraj' | sort -f; } > constraints.new && mv constraints.new constraints.txt
+	rm -rf .lock-venv

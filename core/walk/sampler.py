@@ -94,9 +94,12 @@ def walk_chunks(
                  np.concatenate([arc[-1:], out_sig[:n]]))
         if done:
             # a tiny last step: the point before it moves onto the end instead
-            whole = chunk if held is None else tuple(
-                np.concatenate([h, c[1:]]) for h, c in zip(held, chunk, strict=True))
-            pts, sg, ar = whole
+            if held is None:
+                pts, sg, ar = chunk
+            else:
+                pts = np.concatenate([held[0], chunk[0][1:]])
+                sg = np.concatenate([held[1], chunk[1][1:]])
+                ar = np.concatenate([held[2], chunk[2][1:]])
             if len(pts) > 2 and np.linalg.norm(pts[-1] - pts[-2]) < tiny:
                 pts, sg, ar = pts[:-1].copy(), sg[:-1].copy(), ar[:-1].copy()
                 pts[-1], sg[-1], ar[-1] = x[last], last - 1, s[last]
