@@ -31,7 +31,7 @@ from typing import Any
 
 import click
 
-from subtraj.cli.conversion import convert_input, output_kind, summary_line, warnings_of
+from subtraj.cli.conversion import convert_input, output_format, summary_line, warnings_of
 from subtraj.cli.main import EXIT_BAD_INPUT, EXIT_INTERNAL, EXIT_OK, EXIT_SIGNAL_BASE, failure
 from subtraj.cli.options import CommandLine
 from subtraj.cli.output import Staged, check_output, commit, discard, stage
@@ -39,6 +39,7 @@ from subtraj.cli.processes import death, die_with, usable_cpus
 from subtraj.cli.signals import deferred, forked, signal_number
 from subtraj.cli.version import package_version
 from subtraj.core.errors import BatchError, UsageError
+from subtraj.gcode.output_format import Format
 
 __all__ = ["convert_batch", "batch_outputs", "usable_cpus"]
 
@@ -49,10 +50,10 @@ _PARENT_CHECK_S = 0.5
 Result = tuple[int, str]
 
 
-def convert_one(path: str, output: str, line: CommandLine, kind: str) -> Result:
+def convert_one(path: str, output: str, line: CommandLine, fmt: Format) -> Result:
     """Convert one input of a batch; every failure becomes its exit status and message."""
     try:
-        outcome = convert_input(path, output, line, kind=kind, version=package_version(),
+        outcome = convert_input(path, output, line, fmt=fmt, version=package_version(),
                                 show=False)
     except Exception as err:  # each input reports its own failure, whatever it is
         return failure(err, path)
@@ -60,14 +61,14 @@ def convert_one(path: str, output: str, line: CommandLine, kind: str) -> Result:
 
 
 def _work(conn: Any, parent: int, path: str, output: str, line: CommandLine,
-          kind: str) -> None:
+          fmt: Format) -> None:
     """A worker process: convert one input into its staged file, send back the result and
     wait until the parent has renamed (or removed) the file; if the parent is gone instead,
     remove the file, so that nothing is left behind."""
     try:
         forked()  # the parent forked it while holding the stop signals back
         die_with(parent, signal.SIGTERM)  # the worker removes its file, then exits
-        conn.send(convert_one(path, output, line, kind))
+        conn.send(convert_one(path, output, line, fmt))
         while not conn.poll(_PARENT_CHECK_S) and os.getppid() == parent:
             pass
         if os.getppid() == parent:
@@ -82,7 +83,7 @@ def _work(conn: Any, parent: int, path: str, output: str, line: CommandLine,
 class _Task:
     path: str
     output: str
-    kind: str
+    fmt: Format
 
 
 @dataclass
@@ -146,7 +147,7 @@ def _run(tasks: list[_Task], line: CommandLine, workers: int) -> list[Result]:
                     conn, child_conn = context.Pipe()
                     process = context.Process(
                         target=_work, daemon=True, name=f"subtraj-{os.path.basename(task.path)}",
-                        args=(child_conn, os.getpid(), task.path, output, line, task.kind))
+                        args=(child_conn, os.getpid(), task.path, output, line, task.fmt))
                     try:
                         process.start()
                     except BaseException:
@@ -193,7 +194,7 @@ def convert_batch(
     outputs = batch_outputs(inputs, directory)
     cpus = usable_cpus()
     workers = min(jobs if jobs is not None else cpus, cpus, len(inputs))
-    tasks = [_Task(i, o, output_kind(to, o)) for i, o in zip(inputs, outputs, strict=True)]
+    tasks = [_Task(i, o, output_format(to, o)) for i, o in zip(inputs, outputs, strict=True)]
     results = _run(tasks, line, workers)
     failed = [status for status, _ in results if status != EXIT_OK]
     for _, message in results:

@@ -1,13 +1,12 @@
 """``subtraj convert``: a toolpath in, a fixed-chord stream out.
 
 The command line becomes a :class:`~subtraj.cli.options.CommandLine`; each input is converted
-by :func:`~subtraj.cli.conversion.convert_input`, which builds its
-:class:`~subtraj.core.job.Job`, reads it (:mod:`subtraj.gcode.reader` or
-:mod:`subtraj.gcode.points`), runs the pipeline (:mod:`subtraj.core.pipeline`) and writes the
-result (:mod:`subtraj.gcode.gcode_writer`, :mod:`subtraj.gcode.csv_writer`).  Several inputs
-go into a directory (:mod:`subtraj.cli.batch`).  Outputs are written safely
-(:mod:`subtraj.cli.output`): an output that is the input, or whose folder is missing, is
-refused before anything is read.
+by :func:`~subtraj.cli.conversion.convert_input`, which makes its
+:class:`~subtraj.gcode.settings.Settings` and runs the program API
+(:mod:`subtraj.gcode.program`: read, then write in the output's format,
+:mod:`subtraj.gcode.formats`).  Several inputs go into a directory (:mod:`subtraj.cli.batch`).
+Outputs are written safely (:mod:`subtraj.cli.output`): an output that is the input, or whose
+folder is missing, is refused before anything is read.
 """
 
 from __future__ import annotations
@@ -17,12 +16,13 @@ from typing import Any
 
 import click
 
-from subtraj.cli.conversion import convert_input, output_kind, summary_line, warn
+from subtraj.cli.conversion import convert_input, output_format, summary_line, warn
 from subtraj.cli.options import CommandLine, job_options
 from subtraj.cli.output import check_output
 from subtraj.cli.version import package_version
 from subtraj.core.errors import UsageError
 from subtraj.core.pipeline import Recorder
+from subtraj.gcode.formats import FORMATS
 
 __all__ = ["convert"]
 
@@ -33,8 +33,9 @@ __all__ = ["convert"]
 )
 @click.option("-o", "--output", default="-", metavar="OUTPUT",
               help="Output file ('-' = stdout; DIR/ for several inputs).")
-@click.option("--to", "to", type=click.Choice(["gcode", "csv"]),
-              help="Output kind (default: from OUTPUT's suffix, else gcode).")
+@click.option("--to", "to", type=click.Choice([fmt.name for fmt in FORMATS]),
+              help="Output format: " + "; ".join(f"{fmt.name}, {fmt.help}" for fmt in FORMATS)
+              + " (default: from OUTPUT's suffix, else gcode).")
 @click.option("--decimals", type=click.IntRange(0, 12),
               help="Digits after the point (default: enough for the chord and the band).")
 @job_options
@@ -48,7 +49,6 @@ def convert(input_paths: tuple[str, ...], output: str, to: str | None,
     Several inputs convert into a directory: ``-o DIR/`` (in parallel with --jobs).
     """
     line = CommandLine.take(values)
-    kind = output_kind(to, output)
     if len(input_paths) > 1 or output.endswith(("/", os.sep)):
         if metrics_path is not None:
             raise UsageError("the metrics report takes one INPUT at a time")
@@ -65,12 +65,12 @@ def convert(input_paths: tuple[str, ...], output: str, to: str | None,
     if metrics_path is not None:
         check_output(metrics_path, input_paths, what="metrics report")
     recorder = Recorder() if metrics_path is not None else None
-    outcome = convert_input(input_paths[0], output, line, kind=kind, version=package_version(),
-                            recorder=recorder)
+    outcome = convert_input(input_paths[0], output, line, fmt=output_format(to, output),
+                            version=package_version(), recorder=recorder)
     warn(outcome)
     click.echo(summary_line(outcome), err=True)
     if recorder is not None:
         from subtraj.cli.report import deliver
 
-        deliver(recorder.streams, outcome.job, outcome.name, metrics_path=metrics_path,
+        deliver(recorder.streams, outcome.settings.job, outcome.name, metrics_path=metrics_path,
                 left_alone=outcome.summary.left_alone)

@@ -18,6 +18,7 @@ from subtraj.cli.output import check_output
 from subtraj.cli.version import package_version
 from subtraj.core.errors import UsageError
 from subtraj.core.pipeline import Recorder
+from subtraj.gcode.formats import DEFAULT_FORMAT
 
 __all__ = ["metrics", "PLOT_SUFFIXES"]
 
@@ -49,11 +50,11 @@ def metrics(input_path: str, json_stdout: bool, plot_path: str | None, **values:
     _check_plot(plot_path, input_path)
     line = CommandLine.take(values)
     recorder = Recorder()
-    outcome = convert_input(input_path, None, line, kind="gcode", version=package_version(),
-                            recorder=recorder)
+    outcome = convert_input(input_path, None, line, fmt=DEFAULT_FORMAT,
+                            version=package_version(), recorder=recorder)
     warn(outcome)
     from subtraj.cli.report import deliver
 
-    deliver(recorder.streams, outcome.job, outcome.name, left_alone=outcome.summary.left_alone,
-            json_stdout=json_stdout,
+    deliver(recorder.streams, outcome.settings.job, outcome.name,
+            left_alone=outcome.summary.left_alone, json_stdout=json_stdout,
             table=not json_stdout, plot_path=plot_path)

@@ -1,10 +1,10 @@
-"""The options of ``convert`` and ``metrics``, declared once, and the one place they become a
-:class:`~subtraj.core.job.Job`.
+"""The options of ``convert`` and ``metrics``, declared once, and the one place they become
+:class:`~subtraj.gcode.settings.Settings`.
 
 :func:`job_options` adds the options that describe a conversion to a click command;
-:meth:`CommandLine.job` checks that every option the user gave applies to the input and the
-output at hand (refusing the ones that do not) and builds the job with
-:func:`~subtraj.core.job.make_job`, which fills in the defaults.
+:meth:`CommandLine.settings` checks that every option the user gave applies to the input and
+the output at hand (refusing the ones that do not) and builds the settings with
+:func:`~subtraj.gcode.settings.make_settings`, which fills in the defaults.
 """
 
 from __future__ import annotations
@@ -17,14 +17,12 @@ import click
 
 from subtraj.cli.params import ACCEL, DURATION, FRACTION, LENGTH, LENGTH_OR_ZERO, SPEED
 from subtraj.core.errors import UsageError
-from subtraj.core.job import MAX_LEVEL, Job, Source, make_job
-from subtraj.gcode.profiles import load_profile
+from subtraj.core.job import DEFAULT_MAX_STEPS, MAX_LEVEL
+from subtraj.gcode.output_format import Format
+from subtraj.gcode.profiles import DEFAULT_PROFILE
+from subtraj.gcode.settings import Settings, make_settings
 
-__all__ = ["job_options", "CommandLine", "CORE_OPTIONS", "FEED_OPTIONS", "MAX_STEPS"]
-
-#: The most servo periods an input may take at its feed (about 28 hours of motion at 1 ms),
-#: unless ``--max-steps`` says otherwise.
-MAX_STEPS = 1e8
+__all__ = ["job_options", "CommandLine", "CORE_OPTIONS", "FEED_OPTIONS"]
 
 #: The options of the conversion itself (help lists them first).
 CORE_OPTIONS: list[Callable[[Callable[..., Any]], Callable[..., Any]]] = [
@@ -60,9 +58,9 @@ CORE_OPTIONS: list[Callable[[Callable[..., Any]], Callable[..., Any]]] = [
     click.option("--corner-angle", type=click.FloatRange(0, 180, min_open=True),
                  show_default="30 G-code, 180 (none) point lists",
                  help="Turns sharper than this (degrees) are corners, reached exactly."),
-    click.option("--profile", default="linuxcnc", show_default=True, metavar="NAME|FILE.yaml",
+    click.option("--profile", default=DEFAULT_PROFILE, show_default=True, metavar="NAME|FILE.yaml",
                  help="G-code output: machine profile (linuxcnc, grbl, generic or a YAML file)."),
-    click.option("--max-steps", type=click.FloatRange(min=1), default=MAX_STEPS,
+    click.option("--max-steps", type=click.FloatRange(min=1), default=DEFAULT_MAX_STEPS,
                  show_default="1e8", metavar="N",
                  help="Refuse (before any work) an input whose moves take more servo periods "
                       "than this at their feed."),
@@ -118,11 +116,6 @@ class CommandLine:
         return CommandLine(taken, given)
 
     @property
-    def max_steps(self) -> float:
-        """``--max-steps`` (its default where the command has no such option)."""
-        return float(self.values.get("max_steps") or MAX_STEPS)
-
-    @property
     def input_kind(self) -> str | None:
         """``--from``, if given."""
         kind: str | None = self.values.get("from_")
@@ -137,11 +130,13 @@ class CommandLine:
                 flag = "--curve"
             raise UsageError(f"{flag} {why}")
 
-    def job(self, source: Source, *, output: str, version: str, metrics: bool) -> Job:
-        """The job for one input of kind ``source`` written as ``output`` ('gcode', 'csv' or
-        'none' for the metrics alone); ``metrics``: a report is made."""
+    def settings(self, source: str, fmt: Format | None, *, version: str,
+                 metrics: bool) -> Settings:
+        """The settings for one input of kind ``source`` written as ``fmt`` (None: the
+        metrics alone, nothing written, which run the default format's numbers);
+        ``metrics``: a report is made."""
         v = self.values
-        if output != "gcode":
+        if fmt is None or not fmt.uses_profile:
             self._refuse("profile", "applies to G-code output only")
         if not metrics:
             self._refuse("simulate_error", "only changes the metrics: give --metrics FILE.json "
@@ -155,9 +150,12 @@ class CommandLine:
                                    "--tool-side as well")
         curve = str(v.get("curve_kind") or "subdivision")
         method = curve if curve == "subdivision" or curve.startswith("nurbs-") else "nurbs-newton"
-        profile = load_profile(str(v.get("profile") or "linuxcnc"))
-        return make_job(
+        return make_settings(
             source,
+            to=fmt if fmt is not None else "gcode",
+            profile=str(v.get("profile") or DEFAULT_PROFILE),
+            version=version,
+            decimals=v.get("decimals"),
             period_s=v.get("period"),
             feed_mm_min=v.get("feed"),
             tolerance_mm=v.get("tolerance"),
@@ -166,17 +164,14 @@ class CommandLine:
             adaptive=v.get("adaptive"),
             level=v.get("level"),
             interp=v.get("interp") or "exact",
-            method=method,  # type: ignore[arg-type]
+            method=method,
             closed=v.get("closed"),
             chord_error_mm=v.get("chord_error"),
             tool_radius_mm=float(v.get("tool_radius") or 0.0),
             tool_side=v.get("tool_side") or "centre",
             max_accel_mm_s2=v.get("max_accel"),
             strict=bool(v.get("strict")),
-            kind="csv" if output == "csv" else "gcode",
-            decimals=v.get("decimals"),
-            profile=profile,
-            version=version,
             bubble=v.get("simulate_error"),
             seed=int(v.get("seed") or 0),
+            max_steps=float(v.get("max_steps") or DEFAULT_MAX_STEPS),
         )

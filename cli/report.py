@@ -14,6 +14,7 @@ from typing import TYPE_CHECKING, Any
 import click
 
 from subtraj.cli.output import atomic_text_output
+from subtraj.cli.version import package_version
 from subtraj.core.job import Job
 from subtraj.core.paper.machine import simulate
 from subtraj.core.paper.metrics import RunMetrics, run_metrics, summary
@@ -72,7 +73,7 @@ def build_report(
     dims = measured[0].run.dims if measured else 2
     limit = job.feed
     report: dict[str, Any] = {
-        "subtraj": job.output.version,
+        "subtraj": package_version(),
         "input": source_name,
         "settings": {
             "period_s": job.period_s,

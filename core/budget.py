@@ -18,7 +18,7 @@ from dataclasses import dataclass
 from typing import Literal
 
 from subtraj.core.errors import UsageError
-from subtraj.core.job import MAX_DECIMALS, Job, Profile
+from subtraj.core.job import MAX_DECIMALS, Controller, Digits, Job
 
 __all__ = ["Budget", "budget_for", "decimals_for_chord", "run_decimals", "ARC_SHARE",
            "FIT_SHARE"]
@@ -40,7 +40,7 @@ class Budget:
     stage must prove (G-code: output to programmed polyline; points: polyline to curve).
     fit_mm : the curve's polyline-to-spline tolerance.  against : what the band is measured
     against: the programmed 'moves' (G-code) or the 'curve' through the points (point lists).
-    profile : the controller the output is for (its planner's block rules).  total_mm : the
+    controller : the machine the output is for (its planner's block rules).  total_mm : the
     whole tolerance (what is not proven used goes to the planner's blending).  merge_short :
     G-code blocks (planned along the curve, no short first or last step).
     """
@@ -51,9 +51,16 @@ class Budget:
     band_mm: float
     fit_mm: float
     against: Literal["moves", "curve"]
-    profile: Profile
+    controller: Controller
     total_mm: float = 0.0
     merge_short: bool = False
+
+    @property
+    def blends(self) -> bool:
+        """The controller's planner blends this run's joins within what the band leaves
+        (blocks for a planner that takes a path tolerance)."""
+        return self.merge_short and self.controller.blends
+
 
 def decimals_for_chord(chord_mm: float, dims: int, unit_mm: float = 1.0) -> int:
     """Digits needed so rounding changes a chord by less than 0.1 % of it.
@@ -78,37 +85,27 @@ def run_decimals(
     unit_mm: float,
     max_abs: float,
     axes: int,
-    profile: Profile,
+    digits: Digits,
     requested: int | None = None,
-    feed_text: str = "",
+    feed: float = 0.0,
     least: int = 0,
 ) -> int:
     """Digits after the point for a run's coordinates, in output units.
 
-    ``requested`` (``--decimals``) wins, else the profile's, else enough for the chord
+    ``requested`` (``--decimals``, or the profile's) wins, else enough for the chord
     (:func:`decimals_for_chord`) and for the planner's kink rule (``least``).  Automatic
-    decimals are lowered to fit the profile's digits per number and line length; requested
-    ones that do not fit, or a line that cannot fit at all, raise :class:`UsageError`.
+    decimals are lowered to what the output's syntax holds (``digits``); requested ones that
+    do not fit, or a block that cannot fit at all, raise :class:`UsageError`.
     max_abs : largest |coordinate| written (output units); axes : words per block;
-    feed_text : the longest F word a block carries.
+    feed : the highest F a block carries (output units per minute; 0: none).
     """
-    explicit = requested if requested is not None else profile.decimals
     automatic = max(decimals_for_chord(chord_mm, 3, unit_mm), least)
-    wanted = min(explicit if explicit is not None else automatic, MAX_DECIMALS)
-    digits = _int_digits(max_abs)
-    fit = wanted
-    if profile.max_digits is not None:
-        fit = min(fit, profile.max_digits - digits)
-    if profile.max_line_length is not None:
-        # "G1" + per axis " X-<digits>.<decimals>" + feed word
-        room = profile.max_line_length - 2 - len(feed_text) - axes * (4 + digits)
-        fit = min(fit, room // axes)
-    if fit < 0 or (explicit is not None and fit < explicit):
-        raise UsageError(
-            f"{wanted} decimals do not fit profile {profile.name!r} "
-            f"(max_digits {profile.max_digits}, max_line_length {profile.max_line_length}) "
-            f"for coordinates up to {max_abs:.3f}"
-        )
+    wanted = min(requested if requested is not None else automatic, MAX_DECIMALS)
+    room = digits.fit(max_abs=max_abs, axes=axes, feed=feed)
+    fit = wanted if room is None else min(wanted, room)
+    if fit < 0 or (requested is not None and fit < requested):
+        raise UsageError(f"{wanted} decimals do not fit {digits.limits()} for coordinates up "
+                         f"to {max_abs:.3f}")
     return fit
 
 
@@ -138,9 +135,9 @@ def _check_resolution(tolerance_mm: float, max_abs_mm: float) -> None:
 
 def _kink_decimals(job: Job, step_s: float, unit_mm: float) -> int:
     """The fewest digits (output units) whose rounding the planner does not see as kinks
-    (G-code for a profile that names its acceleration; 0 otherwise)."""
-    profile = job.output.profile
-    step = profile.kink_step_mm(job.period_s, step_s) if job.output.kind == "gcode" else None
+    (blocks for a controller that names its acceleration; 0 otherwise)."""
+    output = job.output
+    step = output.controller.kink_step_mm(job.period_s, step_s) if output.blocks else None
     if step is None:
         return 0
     return min(MAX_DECIMALS, max(0, math.ceil(math.log10(unit_mm / step) - 1e-9)))
@@ -148,21 +145,22 @@ def _kink_decimals(job: Job, step_s: float, unit_mm: float) -> int:
 
 def budget_for(
     job: Job, *, chord_mm: float, step_s: float, max_abs_mm: float, dims: int, unit_mm: float,
-    reference_error_mm: float, feed_text: str,
+    reference_error_mm: float, feed: float,
 ) -> Budget:
     """The budget of one run: ``chord_mm`` its (programmed) chord, ``step_s`` the time of one
     output step, ``max_abs_mm`` its largest |coordinate|, ``reference_error_mm`` how far its
-    polyline may be from the programmed moves (arc sampling), ``feed_text`` the longest F word
-    its blocks carry.  For G-code the planner's path mode gets ``path_share`` of the band."""
+    polyline may be from the programmed moves (arc sampling), ``feed`` the F its blocks carry
+    (output units per minute; 0: none).  Blocks for a planner that blends get its
+    ``blend_share`` of the band."""
     tolerance = job.curve.tolerance_mm
-    profile = job.output.profile
-    planner = profile.path_share * tolerance if (
-        job.output.kind == "gcode" and profile.path_mode) else 0.0
+    output = job.output
+    controller = output.controller
+    blocks = output.blocks
+    planner = controller.blend_share * tolerance if blocks and controller.blends else 0.0
     kink = _kink_decimals(job, step_s, unit_mm)
-    blocks = job.output.kind == "gcode"
     _check_resolution(tolerance, max_abs_mm)
-    if job.source == "points":
-        requested = job.output.decimals
+    if not job.source.programmed:
+        requested = output.decimals
         decimals = requested
         if decimals is None:  # enough for the chord, the planner and an eighth of the band
             decimals = min(max(decimals_for_chord(chord_mm, dims, unit_mm), kink,
@@ -180,12 +178,11 @@ def budget_for(
                    and least <= MAX_DECIMALS else "")
             )
         return Budget(decimals=decimals, unit_mm=unit_mm, rounding_mm=rounding,
-                      band_mm=band, fit_mm=band, against="curve", profile=profile,
+                      band_mm=band, fit_mm=band, against="curve", controller=controller,
                       total_mm=tolerance, merge_short=blocks)
     decimals = run_decimals(
         chord_mm=chord_mm, unit_mm=unit_mm, max_abs=(max_abs_mm + tolerance) / unit_mm,
-        axes=dims, profile=profile, requested=job.output.decimals, feed_text=feed_text,
-        least=kink,
+        axes=dims, digits=output.digits, requested=output.decimals, feed=feed, least=kink,
     )
     rounding = 0.5 * 10.0 ** (-decimals) * unit_mm * math.sqrt(dims)
     band = tolerance - reference_error_mm - rounding - planner
@@ -196,5 +193,5 @@ def budget_for(
             f"({rounding * 1000:.3g} um) and the planner's blending ({planner * 1000:.3g} um)"
         )
     return Budget(decimals=decimals, unit_mm=unit_mm, rounding_mm=rounding, band_mm=band,
-                  fit_mm=band * FIT_SHARE, against="moves", profile=profile,
+                  fit_mm=band * FIT_SHARE, against="moves", controller=controller,
                   total_mm=tolerance, merge_short=blocks)

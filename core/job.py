@@ -1,27 +1,29 @@
 """The job: one validated, frozen description of a conversion (in the spirit of black's Mode).
 
-A :class:`Job` is built once, by :func:`make_job` (the checking factory), from the command
-line's options, the machine profile and the defaults below; every stage of the pipeline reads
-it and nothing changes it.  Every default of a conversion lives in this module.  Lengths are
-mm, times s, feeds mm/min, accelerations mm/s^2.
+A :class:`Job` is built once, by :func:`make_job` (the checking factory), from the options,
+the controller (a profile's motion keys, :class:`Controller`) and the defaults below; every
+stage of the pipeline reads it and nothing changes it.  Every default of a conversion lives
+in this module.  Lengths are mm, times s, feeds mm/min, accelerations mm/s^2.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field, replace
-from typing import Literal
+from typing import Literal, Protocol
 
 from subtraj.core.errors import UsageError
 
 __all__ = [
     "Source",
+    "InputKind",
+    "INPUT_KINDS",
     "Scheme",
     "Method",
     "ToolSide",
-    "Profile",
-    "code_name",
-    "normal_code",
+    "Controller",
+    "Digits",
+    "ANY_DIGITS",
     "CurveOptions",
     "FeedLimit",
     "Output",
@@ -34,13 +36,13 @@ __all__ = [
     "POLYGON_CORNER_ANGLE_DEG",
     "MAX_DECIMALS",
     "MAX_LEVEL",
+    "DEFAULT_MAX_STEPS",
 ]
 
 Source = Literal["points", "gcode"]
 Scheme = Literal["nonuniform", "uniform"]
 Method = Literal["subdivision", "nurbs-newton", "nurbs-taylor1", "nurbs-taylor2"]
 ToolSide = Literal["centre", "inside", "outside"]
-OutputKind = Literal["gcode", "csv"]
 
 #: Servo period Ts (1 ms, a common servo and trajectory rate).
 DEFAULT_PERIOD_S = 0.001
@@ -62,71 +64,60 @@ POLYGON_CORNER_ANGLE_DEG = 55.0
 MAX_DECIMALS = 12
 #: No curve is subdivided further than this (2^16 points per data interval).
 MAX_LEVEL = 16
-
-
-def code_name(letter: str, tenths: int) -> str:
-    """('G', 901) -> 'G90.1'; ('M', 30) -> 'M3'."""
-    whole, tenth = divmod(tenths, 10)
-    return f"{letter}{whole}.{tenth}" if tenth else f"{letter}{whole}"
-
-
-
-def normal_code(text: str) -> str | None:
-    """'g01' -> 'G1', 'G90.10' -> 'G90.1'; None if not a G or M code."""
-    text = str(text).strip().upper()
-    if len(text) < 2 or text[0] not in "GM":
-        return None
-    try:
-        value = float(text[1:])
-    except ValueError:
-        return None
-    tenths = round(value * 10)
-    if not math.isfinite(value) or value < 0 or abs(value * 10 - tenths) > 1e-6:
-        return None
-    return code_name(text[0], tenths)
-
+#: The most servo periods an input may take at its feed (about 28 hours of motion at 1 ms).
+DEFAULT_MAX_STEPS = 1e8
 
 
 @dataclass(frozen=True)
-class Profile:
-    """What the target controller needs.  None means 'no limit' (or 'choose', for decimals).
+class InputKind:
+    """What an input is to the pipeline (a reader's kind; :data:`INPUT_KINDS`).
 
-    period_s : the servo (or block) period used unless ``--period`` is given.
-    max_feed_mm_min : feed cap.  decimals : digits after the point of generated coordinates
-    (None: enough for the chord and the band).  max_line_length : characters per line after
-    stripping.  max_digits : digits per number.  codes : accepted G/M codes ('G64', 'M3';
-    None = all); refuse : codes refused anyway.  source : where it came from (file name).
-
-    How the controller's trajectory planner wants its blocks (see :meth:`block_s`):
-    block_periods : the fewest servo periods a block may last; block_rate : the most blocks
-    per second the controller hands its planner (None: no limit); lookahead : blocks its
-    planner looks ahead; accel_mm_s2 : the axis acceleration to plan for.  path_mode : the
-    line each run needs (``{band}`` stands for its share of the band, in program units), and
-    path_share that share; default_mode : the path mode where a program sets none (restored
-    after each run).
-
-    What it reads of a program: checksums : ``*NN`` line checksums are allowed;
-    program_end : a program without M2, M30 or a closing '%' is warned about.
+    name : 'gcode' or 'points' (messages).  programmed : the input is the programmed path (a
+    program's moves): the band is proven against its moves, long segments get graded
+    spacing, and each run's digits are fixed before its curve is fitted; otherwise the points
+    sample a curve, and the band lies between the walked polyline and the curve through them.
+    tolerance_mm, corner_angle_deg : this kind's defaults (:data:`DEFAULT_TOLERANCE_MM`,
+    :data:`DEFAULT_CORNER_ANGLE_DEG`).
     """
 
-    name: str = "linuxcnc"
+    name: str
+    programmed: bool
+    tolerance_mm: float
+    corner_angle_deg: float
+
+
+#: The kinds of input, by name.
+INPUT_KINDS: dict[str, InputKind] = {
+    kind.name: kind for kind in (
+        InputKind("gcode", True, DEFAULT_TOLERANCE_MM["gcode"], DEFAULT_CORNER_ANGLE_DEG["gcode"]),
+        InputKind("points", False, DEFAULT_TOLERANCE_MM["points"],
+                  DEFAULT_CORNER_ANGLE_DEG["points"]),
+    )
+}
+
+
+@dataclass(frozen=True)
+class Controller:
+    """The machine the output is for, as far as the numbers go (a profile's motion keys).
+
+    period_s : its servo period, used unless the job gives one (None: DEFAULT_PERIOD_S).
+    max_feed_mm_min : the highest feed it takes (None: no cap).
+    How its trajectory planner wants G-code blocks (see :meth:`block_s`): block_periods : the
+    fewest servo periods a block may last; block_rate : the most blocks per second it hands
+    its planner (None: no limit); lookahead : blocks its planner looks ahead; accel_mm_s2 :
+    the axis acceleration to plan for.  blends : its planner blends block joins within a
+    tolerance that the output sets (a path mode such as ``G64 P``); blend_share : the share
+    of the band that blending may use.
+    """
+
     period_s: float | None = None
     max_feed_mm_min: float | None = None
-    decimals: int | None = None
-    max_line_length: int | None = None
-    max_digits: int | None = None
-    codes: frozenset[str] | None = None
-    refuse: frozenset[str] = frozenset()
     block_periods: int = 1
     block_rate: int | None = None
     lookahead: int | None = None
     accel_mm_s2: float | None = None
-    path_mode: str | None = None
-    path_share: float = 0.0
-    default_mode: str | None = None
-    checksums: bool = True
-    program_end: bool = False
-    source: str = ""
+    blends: bool = False
+    blend_share: float = 0.0
 
     def block_s(self, period_s: float, feed_mm_min: float) -> float:
         """How long one G-code block lasts at ``feed_mm_min``: a whole number of servo
@@ -147,12 +138,35 @@ class Profile:
         if not self.accel_mm_s2:
             return None
         return 0.02 * self.accel_mm_s2 * period_s * block_s
-    def accepts(self, code: str) -> bool:
-        """Whether the controller takes ``code`` ('G64', 'g01', 'M3')."""
-        name = normal_code(code) or code
-        if name in self.refuse:
-            return False
-        return self.codes is None or name in self.codes
+
+
+class Digits(Protocol):
+    """What the output's syntax lets a generated number hold (the writer's format answers;
+    the pipeline asks when it chooses a run's digits)."""
+
+    def fit(self, *, max_abs: float, axes: int, feed: float) -> int | None:
+        """The most digits after the point that fit coordinates up to ``max_abs`` (output
+        units) in a block of ``axes`` coordinates and the F word of ``feed`` (output units
+        per minute; 0: none); None: no limit."""
+        ...
+
+    def limits(self) -> str:
+        """What limits them, for a message ("profile 'grbl' (max_digits 8, ...)")."""
+        ...
+
+
+class _AnyDigits:
+    """No limit on a number's digits (a table's numbers)."""
+
+    def fit(self, *, max_abs: float, axes: int, feed: float) -> int | None:
+        return None
+
+    def limits(self) -> str:
+        return "the output"
+
+
+#: The syntax of an output that limits no number.
+ANY_DIGITS: Digits = _AnyDigits()
 
 
 @dataclass(frozen=True)
@@ -177,7 +191,7 @@ class CurveOptions:
     tolerance_mm: float
     corner_angle_deg: float
     scheme: Scheme = "nonuniform"
-    adaptive: bool = False
+    adaptive: bool = True
     level: int | None = None
     interp: Literal["exact", "paper"] = "exact"
     method: Method = "subdivision"
@@ -215,13 +229,20 @@ class FeedLimit:
 
 @dataclass(frozen=True)
 class Output:
-    """What is written: kind ('gcode' blocks or a 'csv' servo table), decimals (None:
-    automatic), the controller's profile and the version named in the header."""
+    """What the pipeline writes, as far as its numbers go.
 
-    kind: OutputKind = "gcode"
+    blocks : blocks for the controller's trajectory planner (G-code: as long as the band
+        allows, or one per block period of a feed profile); False: one point per servo
+        period (a servo table, or one G-code block per period).
+    controller : the machine the output is for (its planner's block rules).
+    decimals : digits after the point (None: automatic).  digits : what the output's syntax
+        lets a number hold (:class:`Digits`).
+    """
+
+    blocks: bool = True
+    controller: Controller = field(default_factory=Controller)
     decimals: int | None = None
-    profile: Profile = field(default_factory=Profile)
-    version: str = ""
+    digits: Digits = ANY_DIGITS
 
 
 @dataclass(frozen=True)
@@ -238,24 +259,26 @@ class Job:
     """Everything a conversion needs besides its input (see the module docstring).
 
     source : the kind of input.  period_s : servo period Ts.  feed_mm_min : overrides the
-    programmed feed (None: programmed; point lists need it).
+    programmed feed (None: programmed; point lists need it).  max_steps : the most servo
+    periods an input's moves may take at their feed (refused before any work above it).
     """
 
-    source: Source
+    source: InputKind
     period_s: float
     curve: CurveOptions
     feed_mm_min: float | None = None
     feed: FeedLimit = field(default_factory=FeedLimit)
     output: Output = field(default_factory=Output)
     simulation: Simulation = field(default_factory=Simulation)
+    max_steps: float = DEFAULT_MAX_STEPS
 
     def step_s(self, feed_mm_min: float) -> float:
-        """How long one output step lasts: the servo period for a CSV servo table; for
-        G-code the profile's shortest block (blocks at one feed are as long as the band
-        allows; a feed profile is written in blocks of this period)."""
-        if self.output.kind == "csv":
+        """How long one output step lasts: the servo period, or for blocks the controller's
+        shortest block (blocks at one feed are as long as the band allows; a feed profile is
+        written in blocks of this period)."""
+        if not self.output.blocks:
             return self.period_s
-        return self.output.profile.block_s(self.period_s, feed_mm_min)
+        return self.output.controller.block_s(self.period_s, feed_mm_min)
 
     def chord_mm(self, feed_mm_min: float) -> float:
         """L = f * T for a feed in mm/min, T one output step (:meth:`step_s`)."""
@@ -268,9 +291,14 @@ class Job:
         if feed is None:
             raise UsageError("the input has no feed: give one with --feed (e.g. --feed 600mm/min)")
         if not feed > 0:
-            raise UsageError(f"a feed move needs a feed greater than zero, got F{feed:g}")
+            raise UsageError(f"a feed move needs a feed greater than zero, got F{feed:.6f}")
         cap = self.feed.max_feed_mm_min
         return feed if cap is None else min(feed, cap)
+
+    def periods(self, programmed_mm_min: float | None, length_mm: float) -> float:
+        """Servo periods that ``length_mm`` of moves take at the feed a run of programmed
+        feed ``programmed_mm_min`` is cut at."""
+        return length_mm / (self.run_feed_mm_min(programmed_mm_min) / 60.0 * self.period_s)
 
     def with_curve(self, **changes: object) -> Job:
         """A copy with some curve options changed (sweeps, the metrics' reference curves)."""
@@ -283,7 +311,7 @@ def _positive(value: float | None, what: str, unit: str) -> None:
 
 
 def make_job(
-    source: Source,
+    source: Source | InputKind,
     *,
     period_s: float | None = None,
     feed_mm_min: float | None = None,
@@ -301,21 +329,26 @@ def make_job(
     max_accel_mm_s2: float | None = None,
     max_feed_mm_min: float | None = None,
     strict: bool = False,
-    kind: OutputKind = "gcode",
+    blocks: bool = True,
+    controller: Controller | None = None,
     decimals: int | None = None,
-    profile: Profile | None = None,
-    version: str = "",
+    digits: Digits = ANY_DIGITS,
     bubble: float | None = None,
     seed: int = 0,
+    max_steps: float = DEFAULT_MAX_STEPS,
 ) -> Job:
-    """The checking factory: fills in the defaults (and the profile's period and maximum feed)
-    and refuses values and combinations that cannot work, naming the rule they break."""
-    if source not in ("points", "gcode"):
-        raise UsageError(f"the input kind must be 'points' or 'gcode', got {source!r}")
-    machine = profile if profile is not None else Profile()
+    """The checking factory: fills in the defaults (and the controller's period and maximum
+    feed) and refuses values and combinations that cannot work, naming the rule they break.
+    ``source`` : 'gcode', 'points' or an :class:`InputKind`; ``blocks`` and the rest: see
+    :class:`Output`."""
+    kind = INPUT_KINDS.get(source) if isinstance(source, str) else source
+    if kind is None:
+        raise UsageError(f"the input kind must be one of {', '.join(INPUT_KINDS)}, got "
+                         f"{source!r}")
+    machine = controller if controller is not None else Controller()
     period = period_s if period_s is not None else machine.period_s or DEFAULT_PERIOD_S
-    tolerance = tolerance_mm if tolerance_mm is not None else DEFAULT_TOLERANCE_MM[source]
-    corner = corner_angle_deg if corner_angle_deg is not None else DEFAULT_CORNER_ANGLE_DEG[source]
+    tolerance = tolerance_mm if tolerance_mm is not None else kind.tolerance_mm
+    corner = corner_angle_deg if corner_angle_deg is not None else kind.corner_angle_deg
     _positive(period, "the period", "s")
     _positive(feed_mm_min, "the feed", "mm/min")
     _positive(tolerance, "the tolerance", "mm")
@@ -333,10 +366,10 @@ def make_job(
         raise UsageError("adaptive levels need the non-uniform scheme (--scheme nonuniform)")
     if adaptive and level is not None:
         raise UsageError("--adaptive chooses a level per interval: it takes no --level")
-    if adaptive is None:  # the default: per interval wherever the scheme allows it
-        adaptive = scheme == "nonuniform" and level is None and method == "subdivision"
     if method not in ("subdivision", "nurbs-newton", "nurbs-taylor1", "nurbs-taylor2"):
         raise UsageError(f"unknown curve {method!r}")
+    if adaptive is None:  # the default: per interval wherever the scheme allows it
+        adaptive = scheme == "nonuniform" and level is None and method == "subdivision"
     if method != "subdivision":
         if chord_error_mm is not None:
             raise UsageError("the NURBS baseline has no feed limit (--chord-error)")
@@ -355,12 +388,14 @@ def make_job(
         raise UsageError(
             f"the simulated error must be in [0, 100 %) of the step, got {bubble * 100:.3f} %"
         )
-    if source == "gcode" and closed is not None:
+    if kind.programmed and closed is not None:
         raise UsageError("--closed/--open are for point lists (a G-code program says itself "
                          "where its moves go)")
+    if not max_steps >= 1:
+        raise UsageError(f"--max-steps must be at least 1, got {max_steps}")
     caps = [c for c in (max_feed_mm_min, machine.max_feed_mm_min) if c is not None]
     return Job(
-        source=source,
+        source=kind,
         period_s=period,
         feed_mm_min=feed_mm_min,
         curve=CurveOptions(
@@ -372,6 +407,7 @@ def make_job(
             max_accel_mm_s2=max_accel_mm_s2, max_feed_mm_min=min(caps) if caps else None,
             strict=strict,
         ),
-        output=Output(kind=kind, decimals=decimals, profile=machine, version=version),
+        output=Output(blocks=blocks, controller=machine, decimals=decimals, digits=digits),
         simulation=Simulation(bubble=bubble, seed=seed),
+        max_steps=max_steps,
     )

@@ -241,7 +241,8 @@ def _certified(window: Window, job: Job, summary: Summary) -> Iterator[Piece]:
     walked and proven inside the band, or the window refined and done again."""
     run = window.run
     feed = job.run_feed_mm_min(run.feed_mm_min)
-    budget = _budget(window, job, feed) if job.source == "gcode" else None
+    programmed = job.source.programmed
+    budget = _budget(window, job, feed) if programmed else None
     points = budget is None
     work = [(window, 0)]
     while work:
@@ -256,7 +257,7 @@ def _certified(window: Window, job: Job, summary: Summary) -> Iterator[Piece]:
             stream = curve_of(piece_window.points_mm, piece_window.closed, job,
                               feed_mm_min=feed, fit_mm=budget.fit_mm, lines=piece_window.lines,
                               run=run)
-        used = budget if job.source == "gcode" else _finer_for(stream, budget, job)
+        used = budget if programmed else _finer_for(stream, budget, job)
         verdict = certify(piece_window, stream, used)
         if verdict.pieces is not None:
             summary.add(stream, verdict.bound_mm + piece_window.reference_error_mm
@@ -277,8 +278,7 @@ def _budget(window: Window, job: Job, feed: float) -> Budget:
     return budget_for(
         job, chord_mm=job.chord_mm(feed), step_s=job.step_s(feed),
         max_abs_mm=float(np.abs(window.points_mm).max()), dims=run.dims, unit_mm=run.unit_mm,
-        reference_error_mm=window.reference_error_mm,
-        feed_text=" F" + "9" * (len(str(int(feed / run.unit_mm))) + 4),
+        reference_error_mm=window.reference_error_mm, feed=feed / run.unit_mm,
     )
 
 
@@ -286,7 +286,7 @@ def _points_budget(window: Window, job: Job, feed: float) -> Budget:
     """A point list's budget: digits for the programmed chord and the tolerance."""
     return budget_for(job, chord_mm=job.chord_mm(feed), step_s=job.step_s(feed),
                       max_abs_mm=float(np.abs(window.points_mm).max()),
-                      dims=window.run.dims, unit_mm=1.0, reference_error_mm=0.0, feed_text="")
+                      dims=window.run.dims, unit_mm=1.0, reference_error_mm=0.0, feed=0.0)
 
 
 def _finer_for(stream: Stream, budget: Budget, job: Job) -> Budget:
@@ -354,7 +354,7 @@ def _plain_blocks(job: Job) -> bool:
 def writes_blocks(job: Job) -> bool:
     """The output is G-code blocks as long as the band allows, a few per window (not a block
     or a row per servo period)."""
-    return job.output.kind == "gcode" and _plain_blocks(job)
+    return job.output.blocks and _plain_blocks(job)
 
 
 def _stream(window: Window, curve: SubdividedCurve, job: Job, feed_mm_min: float,

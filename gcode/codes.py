@@ -8,6 +8,7 @@ and :func:`check_words` apply rs274ngc's checks to a tokenized line, raising an
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 
 from subtraj.gcode.events import Plane
@@ -16,9 +17,30 @@ from subtraj.gcode.lexer import Block
 __all__ = [
     "CYCLES", "G_GROUP", "REFUSED_G", "M_GROUP", "REFUSED_M", "AXIS_USERS_0", "ALL_AXES",
     "FREE_WORDS", "WORD_USERS", "AXES", "FEED_LINE_WORDS", "FEED_ARC_WORDS", "PLANE_AXES",
-    "PLANE_OFFSETS", "PLANES", "PLANE_NAMES", "UNKNOWN_MOTION", "word_name", "g_groups",
-    "m_groups", "check_words",
+    "PLANE_OFFSETS", "PLANES", "PLANE_NAMES", "UNKNOWN_MOTION", "g_groups",
+    "m_groups", "check_words", "code_name", "normal_code",
 ]
+
+
+def code_name(letter: str, tenths: int) -> str:
+    """('G', 901) -> 'G90.1'; ('M', 30) -> 'M3'."""
+    whole, tenth = divmod(tenths, 10)
+    return f"{letter}{whole}.{tenth}" if tenth else f"{letter}{whole}"
+
+
+def normal_code(text: str) -> str | None:
+    """'g01' -> 'G1', 'G90.10' -> 'G90.1'; None if not a G or M code."""
+    text = str(text).strip().upper()
+    if len(text) < 2 or text[0] not in "GM":
+        return None
+    try:
+        value = float(text[1:])
+    except ValueError:
+        return None
+    tenths = round(value * 10)
+    if not math.isfinite(value) or value < 0 or abs(value * 10 - tenths) > 1e-6:
+        return None
+    return code_name(text[0], tenths)
 
 # G codes (tenths) -> modal group, as rs274ngc groups them (0 = non-modal).
 CYCLES = frozenset({730, 740, 810, 820, 830, 840, 850, 860, 870, 880, 890})
@@ -152,10 +174,6 @@ PLANE_NAMES = {"G17": "XY", "G18": "XZ", "G19": "YZ"}
 
 UNKNOWN_MOTION = -1  # after a '/' line that changed the motion mode
 
-def word_name(code: int, letter: str = "G") -> str:
-    return f"{letter}{code // 10}" + (f".{code % 10}" if code % 10 else "")
-
-
 # ------------------------------------------------------------ validation
 def g_groups(block: Block) -> dict[int, int]:
     groups: dict[int, int] = {}
@@ -172,7 +190,7 @@ def g_groups(block: Block) -> dict[int, int]:
                 groups[group] = groups[group] if code == 800 else code
                 continue
             raise block.error(key, f"two G codes from the same modal group "
-                                   f"({word_name(groups[group])} and {word_name(code)})")
+                                   f"({code_name('G', groups[group])} and {code_name('G', code)})")
         groups[group] = code
     return groups
 
@@ -186,8 +204,8 @@ def m_groups(block: Block) -> dict[int, int]:
             raise block.error(key, REFUSED_M.get(code, "unknown M code"))
         if group in groups:
             raise block.error(key, f"two M codes from the same modal group "
-                                   f"({word_name(groups[group], 'M')} and "
-                                   f"{word_name(code, 'M')})")
+                                   f"({code_name('M', groups[group])} and "
+                                   f"{code_name('M', code)})")
         groups[group] = code
     return groups
 
@@ -200,7 +218,7 @@ def check_words(block: Block, groups: dict[int, int], mgroups: dict[int, int],
     if has_axes:
         if nonmodal in AXIS_USERS_0 and 1 in groups:
             raise block.error(f"G{groups[1]}", "two G codes that both use axis values "
-                              f"({word_name(nonmodal)} and {word_name(groups[1])})")
+                              f"({code_name('G', nonmodal)} and {code_name('G', groups[1])})")
         if groups.get(1) == 800:
             raise block.error("G800", "cannot use axis values with G80")
         if effective == UNKNOWN_MOTION and nonmodal not in AXIS_USERS_0:

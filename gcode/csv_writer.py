@@ -7,24 +7,51 @@ took it there.  Runs that start where the previous one ended do not repeat the r
 
 from __future__ import annotations
 
-from typing import TextIO
+from typing import TYPE_CHECKING
 
 import numpy as np
 
+from subtraj.core.errors import UsageError
 from subtraj.core.stream import Piece
 from subtraj.core.toolpath import FloatArray, Run, Verbatim
 from subtraj.gcode.formatting import FIXED, PLAIN, Layout, format_table
+from subtraj.gcode.output_format import Format, TextOut
 
-__all__ = ["CsvWriter", "CSV_COLUMNS"]
+__all__ = ["CsvWriter", "CsvFormat", "CSV", "CSV_COLUMNS"]
+
+if TYPE_CHECKING:  # the settings name their format: imported for the annotations only
+    from subtraj.gcode.settings import Settings
 
 CSV_COLUMNS = ("t_s", "x_mm", "y_mm", "z_mm", "dx_mm", "dy_mm", "dz_mm", "feed_mm_min")
+
+
+class CsvFormat(Format):
+    """The CSV servo table: one row per servo period."""
+
+    name = "csv"
+    suffixes = (".csv",)
+    help = "a CSV servo table, one row per servo period"
+    takes = frozenset({"points"})
+    step_chars = 40
+    cheaper = ("G-code output (-o FILE.ngc) writes blocks as long as the band allows, which "
+               "the controller's planner samples itself")
+
+    def writer(self, out: TextOut, settings: Settings, *, source_name: str,
+               newline: str = "\n") -> CsvWriter:
+        return CsvWriter(out, period_s=settings.job.period_s)
+
+    def refuse_input(self, kind: str) -> UsageError:
+        return UsageError("G-code input converts to G-code (--to csv takes point lists)")
+
+
+CSV = CsvFormat()
 
 
 class CsvWriter:
     """A CSV servo table (a :class:`~subtraj.core.pipeline.Sink`); out : text stream,
     period_s : the servo period (the time column)."""
 
-    def __init__(self, out: TextIO, *, period_s: float) -> None:
+    def __init__(self, out: TextOut, *, period_s: float) -> None:
         self.out = out
         self.period_s = period_s
         self.time_decimals = max(3, int(np.ceil(-np.log10(period_s))) + 3)
@@ -33,7 +60,8 @@ class CsvWriter:
         out.write(",".join(CSV_COLUMNS) + "\n")
 
     def verbatim(self, block: Verbatim) -> None:
-        """A table has no place for blocks (point lists have none)."""
+        """A table has no place for blocks: its format takes point lists, which have none."""
+        raise ValueError(f"a CSV table cannot hold the block of line {block.line}")
 
     def run_start(self, run: Run) -> None:
         """Nothing to write."""

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
-from subtraj.gcode.codes import AXES, CYCLES, word_name
+from subtraj.gcode.codes import AXES, CYCLES, code_name
 from subtraj.gcode.lexer import Block
 
 if TYPE_CHECKING:
@@ -26,7 +26,7 @@ def canned_cycle(machine: Machine, block: Block, code: int) -> None:
         machine.cycle_level = machine.z
     machine.motion = code
     words = block.words
-    name = word_name(code)
+    name = code_name("G", code)
     key = f"G{code}" if code in block.g else next((a for a in AXES if a in words), "R")
     sticky = machine.cycle
     if entering:

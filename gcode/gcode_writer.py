@@ -14,31 +14,130 @@ from __future__ import annotations
 import math
 import os
 from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
 from functools import lru_cache
-from typing import TextIO
+from typing import TYPE_CHECKING
 
 import numpy as np
 
+from subtraj.core.errors import UsageError
 from subtraj.core.job import Job
 from subtraj.core.stream import Piece
 from subtraj.core.toolpath import FloatArray, IntArray, Run, Verbatim
+from subtraj.gcode.codes import code_name
 from subtraj.gcode.formatting import ROUNDED, Layout, format_table
+from subtraj.gcode.lexer import tokenize
 from subtraj.gcode.numbers import feed_text, fixed
-from subtraj.gcode.profiles import check_line
+from subtraj.gcode.output_format import Format, TextOut
+from subtraj.gcode.profiles import Profile, Writing, check_line
 
-__all__ = ["GcodeWriter", "header_lines", "header_parameters", "format_moves", "path_mode_line"]
+__all__ = ["GcodeWriter", "GcodeFormat", "GCODE", "BlockDigits", "header_lines",
+           "header_parameters", "format_moves", "path_mode_line"]
+
+if TYPE_CHECKING:  # the settings name their format: imported for the annotations only
+    from subtraj.gcode.settings import Settings
 
 _AXES = "XYZ"
+#: The codes of every converted program's blocks.
+BLOCK_CODES = ("G1", "G90", "G91")
+#: The codes of the program made around a point list's runs.
+STANDALONE_CODES = ("G21", "G90", "G0", "M2")
 
 
-def header_parameters(job: Job, source_name: str) -> list[tuple[str, str]]:
+@dataclass(frozen=True)
+class BlockDigits:
+    """What a generated ``G1`` block's numbers may hold under a profile's writing rules
+    (the pipeline's :class:`~subtraj.core.job.Digits`): at most ``max_digits`` digits a
+    number, and the block within ``max_line_length`` characters."""
+
+    writing: Writing
+    profile_name: str
+
+    def fit(self, *, max_abs: float, axes: int, feed: float) -> int | None:
+        digits = max(1, len(str(int(abs(max_abs)))))
+        fit: int | None = None
+        if self.writing.max_digits is not None:
+            fit = self.writing.max_digits - digits
+        if self.writing.max_line_length is not None:
+            # "G1" + per axis " X-<digits>.<decimals>" + the longest F word " F<digits>.dddd"
+            feed_chars = len(f" F{int(feed)}") + 4 if feed else 0
+            room = self.writing.max_line_length - 2 - feed_chars - axes * (4 + digits)
+            fit = room // axes if fit is None else min(fit, room // axes)
+        return fit
+
+    def limits(self) -> str:
+        return (f"profile {self.profile_name!r} (max_digits {self.writing.max_digits}, "
+                f"max_line_length {self.writing.max_line_length})")
+
+
+class GcodeFormat(Format):
+    """A G-code program: blocks for the controller's trajectory planner."""
+
+    name = "gcode"
+    help = "a G-code program for the controller's planner"
+    blocks = True
+    uses_profile = True
+    step_chars = 30
+    cheaper = "a wider --tolerance makes longer blocks"
+
+    def writer(self, out: TextOut, settings: Settings, *, source_name: str,
+               newline: str = "\n") -> GcodeWriter:
+        return GcodeWriter(out, settings, source_name=source_name, newline=newline)
+
+    def digits(self, profile: Profile) -> BlockDigits:
+        return BlockDigits(profile.writing, profile.name)
+
+    def check(self, settings: Settings) -> None:
+        """The profile must accept every code the writer generates, and the F words of the
+        feed asked for must fit."""
+        profile = settings.profile
+        writing = profile.writing
+        needed = [*BLOCK_CODES, *(STANDALONE_CODES if not settings.job.source.programmed
+                                  else ())]
+        for mode in (writing.path_mode, writing.default_mode):
+            if mode is not None:
+                block = tokenize(mode.replace("{band}", "0"), name="profile")
+                needed.extend(code_name("G", tenths) for tenths in block.g)
+        for code in dict.fromkeys(needed):
+            if not writing.accepts(code):
+                raise UsageError(f"profile {profile.name!r} does not accept {code}, which the "
+                                 "converted program needs")
+        if settings.job.feed_mm_min is not None:
+            self.check_feed(settings.job.feed_mm_min, settings)
+
+    def check_feed(self, feed_mm_min: float, settings: Settings) -> None:
+        """The F word of a feed (mm/min, as the job cuts it) must fit and not be zero."""
+        feed_word(settings.job.run_feed_mm_min(feed_mm_min), settings.profile.writing.max_digits,
+                  settings.profile.name)
+
+
+GCODE = GcodeFormat()
+
+
+def feed_word(feed: float, max_digits: int | None, profile_name: str) -> str:
+    """The F value of ``feed`` (output units per minute) that a block carries
+    (:func:`~subtraj.gcode.numbers.feed_text`); refused where its whole part has more than
+    ``max_digits`` digits or it rounds to zero."""
+    text = feed_text(feed, max_digits)
+    whole = text.partition(".")[0].lstrip("-")
+    if max_digits is not None and len(whole) > max_digits:
+        raise UsageError(f"the feed F{text} has {len(whole)} digits; profile {profile_name!r} "
+                         f"reads at most {max_digits} (max_digits)")
+    if not float(text) > 0.0:
+        raise UsageError(f"the feed {feed:.3e} a minute is written F{text}, which the "
+                         "controller reads as zero: give a higher feed")
+    return text
+
+
+def header_parameters(settings: Settings, source_name: str) -> list[tuple[str, str]]:
     """The settings a program's header names, as (key, value) pairs."""
+    job = settings.job
     curve = job.curve
     feed = "programmed" if job.feed_mm_min is None else f"{job.feed_mm_min:.3f} mm/min"
     method = curve.method if curve.nurbs else (
         f"subdivision {curve.scheme}" + (" adaptive" if curve.adaptive else "")
         + ("" if curve.interp == "exact" else f", {curve.interp} interpolation"))
-    profile = job.output.profile
+    profile = settings.profile
     return [
         ("input", os.path.basename(source_name)),
         ("profile", f"{profile.name} [{os.path.basename(profile.source) or 'built in'}]"),
@@ -56,11 +155,11 @@ def _blocks(job: Job) -> str:
     """What the generated blocks are (the header's words)."""
     if job.feed.chord_error_mm is None:
         return "as long as the band allows; the planner blends their joins"
-    profile = job.output.profile
-    if profile.block_periods == 1 and not profile.block_rate:
+    controller = job.output.controller
+    if controller.block_periods == 1 and not controller.block_rate:
         return "one per period of the feed profile"
-    return (f"of the feed profile, at least {profile.block_periods} periods, at most "
-            f"{profile.block_rate or 'any'}/2 a second")
+    return (f"of the feed profile, at least {controller.block_periods} periods, at most "
+            f"{controller.block_rate or 'any'}/2 a second")
 
 
 @lru_cache(maxsize=256)
@@ -101,20 +200,22 @@ def format_moves(
 class GcodeWriter:
     """A G-code program (a :class:`~subtraj.core.pipeline.Sink`).
 
-    out : text stream; job : the conversion; source_name : the input (for the header and
-    errors); newline : the input's line ending, written after every line; standalone : write
-    the program around the runs (point lists).  Every verbatim line is checked against the
-    profile (length, codes).  Call :meth:`close` at the end.
+    out : text stream; settings : the conversion; source_name : the input (for the header and
+    errors); newline : the input's line ending, written after every line.  A point list's
+    program is written whole around its runs (``standalone``).  Every verbatim line is
+    checked against the profile (length, codes).  Call :meth:`close` at the end.
     """
 
-    def __init__(self, out: TextIO, job: Job, *, source_name: str, newline: str = "\n",
-                 standalone: bool = False) -> None:
+    def __init__(self, out: TextOut, settings: Settings, *, source_name: str,
+                 newline: str = "\n") -> None:
         self.out = out
-        self.job = job
-        self.profile = job.output.profile
+        self.settings = settings
+        self.job = settings.job
+        self.profile = settings.profile
+        self.writing = settings.profile.writing
         self.name = source_name
         self.newline = newline
-        self.standalone = standalone
+        self.standalone = not settings.job.source.programmed
         self.blocks = 0
         self._header_done = False
         self._feed: str | None = None  # the F word in force (as written)
@@ -131,8 +232,9 @@ class GcodeWriter:
         if self._header_done:
             return
         self._header_done = True
-        limit = self.profile.max_line_length
-        for text in header_lines(self.job.output.version, header_parameters(self.job, self.name)):
+        limit = self.writing.max_line_length
+        for text in header_lines(self.settings.version,
+                                 header_parameters(self.settings, self.name)):
             if limit is not None and len(text) > limit:
                 text = text[: limit - 1] + ")"
             self._line(text)
@@ -169,13 +271,13 @@ class GcodeWriter:
         if run.incremental:
             self._line("G91")
         if self._mode is not None:
-            self._restore = run.path_mode or self.profile.default_mode
+            self._restore = run.path_mode or self.writing.default_mode
 
     def piece(self, piece: Piece) -> None:
         """The G1 blocks of one piece (its first point is where the tool is)."""
         run = piece.run
         scale = 1.0 / run.unit_mm
-        template = self.profile.path_mode
+        template = self.writing.path_mode
         if template is not None and piece.blend_mm is not None:
             mode = path_mode_line(template, piece.blend_mm, run.unit_mm)
             if mode != self._mode:  # the planner may round this piece's joins so much
@@ -202,16 +304,15 @@ class GcodeWriter:
             axes = [a for a in range(points.shape[1]) if a not in run.skip_axes]
             points = points[-1:]
         feeds = np.asarray(piece.feed_mm_min[-len(points):]) * scale
-        digits = self.profile.max_digits
         if feeds.min() == feeds.max():  # one feed (most pieces): F on the first block or none
-            word = feed_text(float(feeds[0]), digits)
+            word = self._feed_word(float(feeds[0]))
             tail = np.full(len(points), -1, dtype=np.int64)
             if word != self._feed:
                 tail[0] = 0
             self._write_blocks(points, axes, decimals, [word], tail, piece)
             return
         distinct, which = np.unique(feeds, return_inverse=True)
-        words = [feed_text(f, digits) for f in distinct.tolist()]
+        words = [self._feed_word(f) for f in distinct.tolist()]
         # F where the written feed changes (feeds that write the same word are one)
         first = {word: index for index, word in reversed(list(enumerate(words)))}
         word_of_row = np.array([first[word] for word in words])[which.ravel()]
@@ -236,7 +337,7 @@ class GcodeWriter:
             axes = [a for a in dims if a not in run.skip_axes]
         ten = 10.0 ** decimals  # round() to an int: rint, and no -0 (what + 0.0 does there)
         words = "".join(f" {_AXES[a]}{round(end[a] * ten) / ten:.{decimals}f}" for a in axes)
-        word = feed_text(float(piece.feed_mm_min[-1]) * scale, self.profile.max_digits)
+        word = self._feed_word(float(piece.feed_mm_min[-1]) * scale)
         tail = ""
         if word != self._feed:
             tail = f" F{word}"
@@ -244,6 +345,10 @@ class GcodeWriter:
         self.out.write(f"G1{words}{tail}{self.newline}")
         self.blocks += 1
         self._at = piece.points_mm[-1] * scale
+
+    def _feed_word(self, feed: float) -> str:
+        """The F value of ``feed`` (output units per minute), checked against the profile."""
+        return feed_word(feed, self.writing.max_digits, self.profile.name)
 
     def _write_blocks(self, points: FloatArray, axes: list[int], decimals: int,
                       words: list[str], tail: IntArray, piece: Piece) -> None:

@@ -20,7 +20,6 @@ from collections.abc import Callable
 from typing import Literal
 
 from subtraj.core.errors import InputError, quote
-from subtraj.core.job import code_name
 from subtraj.gcode.arc_centres import ArcProblem, arc_ijk, arc_r
 from subtraj.gcode.codes import (
     ALL_AXES,
@@ -33,9 +32,9 @@ from subtraj.gcode.codes import (
     PLANES,
     UNKNOWN_MOTION,
     check_words,
+    code_name,
     g_groups,
     m_groups,
-    word_name,
 )
 from subtraj.gcode.cycles import canned_cycle
 from subtraj.gcode.events import Event, Feed, Modal, Plane, Vec3, Verbatim, vec
@@ -54,7 +53,7 @@ _CONTROL = re.compile(r"[\x00-\x08\x0a-\x1f\x7f]")
 
 def _path_mode(code: int, words: dict[str, float]) -> str:
     """The path control mode a G61 / G61.1 / G64 [P] [Q] line sets, as a line of its own."""
-    text = word_name(code)
+    text = code_name("G", code)
     for letter in "PQ" if code == 640 else "":
         if letter in words:
             text += f" {letter}{fixed(words[letter], 10).rstrip('0').rstrip('.') or '0'}"

@@ -1,85 +1,132 @@
-"""Machine profiles: what a controller accepts, loaded from YAML with ``yaml.safe_load``.
+"""Machine profiles: what a controller reads, what it accepts, and how its planner runs.
 
-A profile (:class:`subtraj.core.job.Profile`) holds the servo (block) period, the maximum
-feed, the decimals of generated numbers, the longest line and the most digits per number the
-controller reads, and the G/M codes it accepts.  The shipped ones (``linuxcnc``, ``grbl``,
-``generic``) live in ``subtraj/gcode/builtin_profiles/*.yaml`` (copies in ``samples/profiles/``);
-``--profile FILE.yaml`` loads a user's own.  Every error names the file and the key (and its line).
+A :class:`Profile` has three parts: :class:`Reading` (how the controller reads a program, and
+so how subtraj reads the input for it), :class:`Writing` (what the output may hold: digits,
+line length, codes, the path mode lines) and its :class:`~subtraj.core.job.Controller` (the
+servo period, the maximum feed and the planner model that the pipeline plans blocks for).
+Every key is declared once, in :data:`subtraj.gcode.profile_keys.KEYS`; this module reads
+profiles by that declaration.  The shipped ones (``linuxcnc``, the default, ``grbl``,
+``generic``) live in ``builtin_profiles/`` beside this module; ``--profile FILE.yaml`` loads a
+user's own.  Every error names the file and the key (and its line): ``FILE:LINE: key 'k':
+what is wrong``.
 """
 
 from __future__ import annotations
 
+import codecs
+import dataclasses
 import os
+from dataclasses import dataclass, field
+from functools import lru_cache
 from typing import Any
 
 import yaml
 
-from subtraj.core.errors import InputError, SubtrajError, UsageError
-from subtraj.core.job import Profile, code_name, normal_code
-from subtraj.core.units import parse_accel_mm_s2, parse_duration_s, parse_speed_mm_min
+from subtraj.core.errors import InputError, UsageError
+from subtraj.core.job import Controller
+from subtraj.gcode.codes import code_name, normal_code
 from subtraj.gcode.lexer import tokenize
+from subtraj.gcode.profile_keys import KEYS, KEYS_BY_NAME, BadValue
 
 __all__ = [
     "Profile",
+    "Reading",
+    "Writing",
     "check_line",
-    "normal_code",
     "load_profile",
     "parse_profile",
+    "read_profile_text",
     "builtin_profiles",
-    "code_name",
-    "PROFILE_KEYS",
+    "reference",
+    "DEFAULT_PROFILE",
     "PROFILE_DIR",
+    "MAX_PROFILE_BYTES",
 ]
 
 #: Where the shipped profiles are (package data beside this module).
 PROFILE_DIR = os.path.join(os.path.dirname(os.path.abspath(__file__)), "builtin_profiles")
+#: The profile used where none is named.
+DEFAULT_PROFILE = "linuxcnc"
+#: A profile file is a few hundred bytes; anything bigger than this is not one.
+MAX_PROFILE_BYTES = 64 * 1024
 
-#: key -> what it holds (for error messages).
-PROFILE_KEYS: dict[str, str] = {
-    "name": "a short name",
-    "description": "free text",
-    "period": "the servo or block period, e.g. 1ms",
-    "max_feed": "the highest feed the controller takes, e.g. 5000mm/min, or null",
-    "decimals": "digits after the point of generated numbers: auto or 0..12",
-    "max_line_length": "the longest line (characters, after stripping), or null",
-    "max_digits": "the most digits in one number, or null",
-    "codes": "the G/M codes the controller accepts: all, or a list like [G0, G1, M3]",
-    "refuse": "codes refused even when codes is all: a list",
-    "block_periods": "the fewest servo periods one G-code block may last (1: any), e.g. 2",
-    "block_rate": "the most blocks per second the controller hands its planner, or null",
-    "lookahead": "how many blocks its planner looks ahead, or null",
-    "accel": "the axis acceleration to plan blocks for, e.g. 1000mm/s^2, or null",
-    "path_mode": "the path mode each run needs, with {band} for its share of the band, "
-                 "e.g. 'G64 P{band} Q0', or null",
-    "path_share": "the share of the band the path mode's blending may use, 0..0.9",
-    "default_mode": "the path mode the controller is in where a program sets none, e.g. G64",
-    "checksums": "whether lines may end in a '*NN' checksum: true or false",
-    "program_end": "whether a program must end in M2, M30 or '%' (else a warning): true or "
-                   "false",
-}
+
+@dataclass(frozen=True)
+class Reading:
+    """How the controller reads a program: checksums : lines may end in a ``*NN`` checksum;
+    program_end : a program without M2, M30 or a closing '%' is warned about."""
+
+    checksums: bool = True
+    program_end: bool = False
+
+
+@dataclass(frozen=True)
+class Writing:
+    """What the output may hold.  None means 'no limit' (or 'choose', for decimals).
+
+    decimals : digits after the point of generated coordinates.  max_line_length : characters
+    per line after stripping (verbatim lines included).  max_digits : digits per number.
+    codes : accepted G/M codes ('G64', 'M3'; None = all); refuse : codes refused anyway.
+    path_mode : the line each run needs (``{band}`` stands for its share of the band, in
+    program units); default_mode : the path mode where a program sets none (restored after
+    each run).
+    """
+
+    decimals: int | None = None
+    max_line_length: int | None = None
+    max_digits: int | None = None
+    codes: frozenset[str] | None = None
+    refuse: frozenset[str] = frozenset()
+    path_mode: str | None = None
+    default_mode: str | None = None
+
+    def accepts(self, code: str) -> bool:
+        """Whether the controller takes ``code`` ('G64', 'g01', 'M3')."""
+        name = normal_code(code) or code
+        if name in self.refuse:
+            return False
+        return self.codes is None or name in self.codes
+
+
+@dataclass(frozen=True)
+class Profile:
+    """A controller: its name, where it came from (``source``, a file name), and the three
+    parts (see the module docstring)."""
+
+    name: str
+    description: str = ""
+    source: str = ""
+    reading: Reading = field(default_factory=Reading)
+    writing: Writing = field(default_factory=Writing)
+    controller: Controller = field(default_factory=Controller)
+
+
+_PARTS = {"reading": Reading, "writing": Writing, "controller": Controller}
 
 
 def check_line(profile: Profile, text: str, *, file: str, line: int,
                codes: tuple[str, ...] | None = None) -> None:
-    """Raise InputError if a verbatim line breaks the profile (length or a refused code).
+    """Raise InputError if a line of the output breaks the profile (its length or a code it
+    does not accept).
 
     codes : the line's G codes, then its M codes ('G0', 'M3'), where the reader knows them
     (:class:`~subtraj.core.toolpath.Verbatim`); None: the line is tokenized for them."""
+    writing = profile.writing
     stripped = text.strip()
-    if profile.max_line_length is not None and len(stripped) > profile.max_line_length:
+    if writing.max_line_length is not None and len(stripped) > writing.max_line_length:
         raise InputError(
             f"line is {len(stripped)} characters long; profile {profile.name!r} allows "
-            f"{profile.max_line_length}",
-            file=file, line=line, col=profile.max_line_length + 1,
+            f"{writing.max_line_length}",
+            file=file, line=line, col=writing.max_line_length + 1,
         )
-    if profile.codes is None and not profile.refuse:
+    if writing.codes is None and not writing.refuse:
         return
     if codes is None:
         block = tokenize(text, name=file, line=line)
         codes = tuple(code_name("G", tenths) for tenths in block.g) + tuple(
             code_name("M", tenths) for tenths in block.m)
     for name in codes:
-        if not profile.accepts(name):
+        if not writing.accepts(name):
             tenths = round(float(name[1:]) * 10)
             col, written = tokenize(text, name=file, line=line).where(f"{name[0]}{tenths}")
             raise InputError(f"{written!r}: profile {profile.name!r} does not accept {name}",
@@ -91,147 +138,150 @@ def builtin_profiles() -> list[str]:
     return sorted(p[:-5] for p in os.listdir(PROFILE_DIR) if p.endswith(".yaml"))
 
 
-def load_profile(spec: str) -> Profile:
-    """A shipped profile by name, or a YAML file by path."""
+def load_profile(spec: str | None = None) -> Profile:
+    """A shipped profile by name (None: :data:`DEFAULT_PROFILE`), or a YAML file by path."""
+    spec = DEFAULT_PROFILE if spec is None else spec
     if spec.endswith((".yaml", ".yml")) or os.sep in spec or "/" in spec:
-        try:
-            with open(spec, encoding="utf-8") as handle:
-                text = handle.read()
-        except OSError as err:
-            raise UsageError(f"cannot read profile {spec}: {err.strerror}") from None
-        return parse_profile(text, source=spec)
+        return parse_profile(read_profile_text(spec), source=spec)
+    return _builtin(spec)
+
+
+@lru_cache(maxsize=8)
+def _builtin(name: str) -> Profile:
     names = builtin_profiles()
-    if spec not in names:
+    if name not in names:
         raise UsageError(
-            f"unknown profile {spec!r}: use one of {', '.join(names)} or a FILE.yaml"
+            f"unknown profile {name!r}: use one of {', '.join(names)} or a FILE.yaml"
         )
-    with open(os.path.join(PROFILE_DIR, f"{spec}.yaml"), encoding="utf-8") as handle:
-        text = handle.read()
-    return parse_profile(text, source=f"{spec}.yaml")
+    return parse_profile(read_profile_text(os.path.join(PROFILE_DIR, f"{name}.yaml")),
+                         source=f"{name}.yaml")
 
 
-def _key_lines(text: str) -> dict[str, int]:
+def read_profile_text(path: str) -> str:
+    """The text of the profile file ``path``: at most :data:`MAX_PROFILE_BYTES`, in UTF-8,
+    or UTF-16/32 with a byte-order mark, else read as Latin-1 (every byte is a character)."""
     try:
-        node = yaml.compose(text)
-    except yaml.YAMLError:
-        return {}
-    if not isinstance(node, yaml.MappingNode):
-        return {}
-    return {str(k.value): k.start_mark.line + 1 for k, _ in node.value}
+        with open(path, "rb") as handle:
+            data = handle.read(MAX_PROFILE_BYTES + 1)
+    except OSError as err:
+        raise UsageError(f"cannot read profile {path}: {(err.strerror or str(err)).lower()}"
+                         ) from None
+    if len(data) > MAX_PROFILE_BYTES:
+        raise UsageError(f"the profile is larger than {MAX_PROFILE_BYTES // 1024} KiB: not a "
+                         "machine profile (a few lines of YAML)", file=path)
+    for mark, encoding in ((codecs.BOM_UTF32_LE, "utf-32"), (codecs.BOM_UTF32_BE, "utf-32"),
+                           (codecs.BOM_UTF8, "utf-8-sig"), (codecs.BOM_UTF16_LE, "utf-16"),
+                           (codecs.BOM_UTF16_BE, "utf-16")):
+        if data.startswith(mark):
+            try:
+                return data.decode(encoding)
+            except UnicodeDecodeError as err:
+                raise UsageError(f"not valid {encoding.upper()} text at byte {err.start}",
+                                 file=path) from None
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError:
+        return data.decode("latin-1")
 
 
 def parse_profile(text: str, *, source: str) -> Profile:
-    """Validate a profile's YAML text; errors say ``FILE:LINE: key 'k': what is wrong``."""
+    """Validate a profile's YAML text by the declaration of its keys; errors say
+    ``FILE:LINE: key 'k': what is wrong``."""
+    lines = _key_lines(text, source)
     try:
         data = yaml.safe_load(text)
+    except yaml.YAMLError as err:  # _key_lines composed it: not expected, but one line still
+        raise UsageError(f"not valid YAML: {_problem(err)}", file=source) from None
+    if not isinstance(data, dict):
+        raise UsageError("a profile must be a mapping of keys to values (key: value lines)",
+                         file=source)
+    values: dict[str, dict[str, Any]] = {part: {} for part in ("profile", *_PARTS)}
+    for name, value in data.items():
+        key = KEYS_BY_NAME.get(name) if isinstance(name, str) else None
+        where = lines.get(str(name))
+        if key is None:
+            raise UsageError(f"key {str(name)!r}: unknown key; known keys: "
+                             f"{', '.join(KEYS_BY_NAME)}", file=source, line=where)
+        try:
+            values[key.part][key.attribute] = key.kind.parse(value)
+        except BadValue as err:
+            raise UsageError(f"key {key.name!r}: {err}", file=source, line=where) from None
+    writing = Writing(**values["writing"])
+    controller = Controller(**values["controller"], blends=writing.path_mode is not None)
+    top = values["profile"]
+    return Profile(name=top.get("name") or _stem(source), description=top.get("description", ""),
+                   source=source, reading=Reading(**values["reading"]), writing=writing,
+                   controller=controller)
+
+
+def _stem(source: str) -> str:
+    stem = os.path.splitext(os.path.basename(source))[0]
+    return "".join(c if c.isprintable() else "?" for c in stem)[:64] or "profile"
+
+
+def _problem(err: yaml.YAMLError) -> str:
+    """A YAML error in one line: what is wrong, without the quoted context."""
+    problem = getattr(err, "problem", None) or str(err).splitlines()[0]
+    context = getattr(err, "context", None)
+    return f"{context}: {problem}" if context and context not in problem else str(problem)
+
+
+def _key_lines(text: str, source: str) -> dict[str, int]:
+    """The line of each top-level key; refuses YAML that does not parse (one line with its
+    place), nesting deeper than a profile has, and a key given twice."""
+    try:
+        node = yaml.compose(text)
     except yaml.YAMLError as err:
         mark = getattr(err, "problem_mark", None)
-        line = mark.line + 1 if mark is not None else None
-        raise UsageError(f"not valid YAML: {err}", file=source, line=line) from None
-    if not isinstance(data, dict):
-        raise UsageError("a profile must be a mapping of keys to values", file=source)
-    lines = _key_lines(text)
-
-    def fail(key: str, message: str) -> SubtrajError:
-        return UsageError(f"key {key!r}: {message}", file=source, line=lines.get(key))
-
-    for key in data:
-        if key not in PROFILE_KEYS:
-            raise fail(str(key), f"unknown key; known keys: {', '.join(PROFILE_KEYS)}")
-    name = data.get("name", os.path.splitext(os.path.basename(source))[0])
-    if not isinstance(name, str) or not name:
-        raise fail("name", "must be a non-empty string")
-    return Profile(
-        name=name,
-        period_s=_quantity(data, "period", parse_duration_s, fail),
-        max_feed_mm_min=_quantity(data, "max_feed", parse_speed_mm_min, fail),
-        decimals=_decimals(data.get("decimals", "auto"), fail),
-        max_line_length=_count(data, "max_line_length", 20, fail),
-        max_digits=_count(data, "max_digits", 4, fail),
-        codes=_codes(data.get("codes", "all"), "codes", fail, allow_all=True),
-        refuse=_codes(data.get("refuse", []), "refuse", fail, allow_all=False) or frozenset(),
-        block_periods=_count(data, "block_periods", 1, fail) or 1,
-        block_rate=_count(data, "block_rate", 1, fail),
-        lookahead=_count(data, "lookahead", 1, fail),
-        accel_mm_s2=_quantity(data, "accel", parse_accel_mm_s2, fail),
-        path_mode=_mode(data, "path_mode", fail, template=True),
-        path_share=_share(data.get("path_share", 0.0), fail),
-        default_mode=_mode(data, "default_mode", fail, template=False),
-        checksums=_flag(data, "checksums", True, fail),
-        program_end=_flag(data, "program_end", False, fail),
-        source=source,
-    )
+        raise UsageError(f"not valid YAML: {_problem(err)}", file=source,
+                         line=None if mark is None else mark.line + 1,
+                         col=None if mark is None else mark.column + 1) from None
+    except RecursionError:
+        raise UsageError("not a profile: its YAML is nested far deeper than a profile's "
+                         "lists", file=source) from None
+    if not isinstance(node, yaml.MappingNode):
+        return {}
+    lines: dict[str, int] = {}
+    for key, value in node.value:
+        name, line = str(key.value), key.start_mark.line + 1
+        if name in lines:
+            raise UsageError(f"key {name!r}: given twice (first on line {lines[name]})",
+                             file=source, line=line)
+        lines[name] = line
+        nested = isinstance(value, yaml.MappingNode) or (
+            isinstance(value, yaml.SequenceNode)
+            and any(not isinstance(item, yaml.ScalarNode) for item in value.value))
+        if nested and name in KEYS_BY_NAME:
+            raise UsageError(f"key {name!r}: must be {KEYS_BY_NAME[name].kind.wants}, got a "
+                             "nested structure", file=source, line=line)
+    return lines
 
 
-def _mode(data: dict[str, Any], key: str, fail: Any, *, template: bool) -> str | None:
-    """A path-mode line (G61, G61.1 or G64 with P/Q): checked by the tokenizer."""
-    value = data.get(key)
+def reference() -> str:
+    """The reference table of every profile key (Markdown): key, what it holds, what it
+    takes, its default.  docs/gcode.md carries it (a test keeps the two the same)."""
+    defaults = {
+        **{f.name: f.default for part in _PARTS.values() for f in dataclasses.fields(part)
+           if f.default is not dataclasses.MISSING},
+        "name": "the file's name", "description": "",
+    }
+    rows = ["| key | what it holds | takes | default |", "|---|---|---|---|"]
+    for key in KEYS:
+        rows.append(f"| `{key.name}` | {key.doc} | {key.kind.wants} | "
+                    f"{_yaml(key.name, defaults.get(key.attribute))} |")
+    return "\n".join(rows)
+
+
+def _yaml(name: str, value: Any) -> str:
+    """A default as a profile would write it."""
+    if name == "name":
+        return "the file's name"
     if value is None:
-        return None
-    if not isinstance(value, str):
-        raise fail(key, f"must be {PROFILE_KEYS[key]}, got {value!r}")
-    text = value.replace("{band}", "0.001") if template else value
-    try:
-        block = tokenize(text, name="profile")
-    except InputError as err:
-        raise fail(key, f"not a G-code line: {err.message}") from None
-    if block.m or block.words.keys() - {"P", "Q"} or block.g not in ([610], [611], [640]):
-        raise fail(key, f"must be G61, G61.1 or G64 [P..] [Q..], got {value!r}")
-    return value
-
-
-def _flag(data: dict[str, Any], key: str, default: bool, fail: Any) -> bool:
-    value = data.get(key, default)
-    if not isinstance(value, bool):
-        raise fail(key, f"must be true or false, got {value!r}")
-    return value
-
-
-def _share(value: Any, fail: Any) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not 0 <= value <= 0.9:
-        raise fail("path_share", f"must be a number from 0 to 0.9, got {value!r}")
-    return float(value)
-
-
-def _quantity(data: dict[str, Any], key: str, parse: Any, fail: Any) -> float | None:
-    value = data.get(key)
-    if value is None:
-        return None
-    if isinstance(value, bool) or not isinstance(value, (int, float, str)):
-        raise fail(key, f"must be {PROFILE_KEYS[key]}, got {value!r}")
-    try:
-        return float(parse(str(value)))
-    except UsageError as err:
-        raise fail(key, err.message) from None
-
-
-def _decimals(value: Any, fail: Any) -> int | None:
-    if value == "auto" or value is None:
-        return None
-    if isinstance(value, bool) or not isinstance(value, int) or not 0 <= value <= 12:
-        raise fail("decimals", f"must be auto or a whole number 0..12, got {value!r}")
-    return value
-
-
-def _count(data: dict[str, Any], key: str, least: int, fail: Any) -> int | None:
-    value = data.get(key)
-    if value is None:
-        return None
-    if isinstance(value, bool) or not isinstance(value, int) or value < least:
-        raise fail(key, f"must be a whole number of at least {least} or null, got {value!r}")
-    return value
-
-
-def _codes(value: Any, key: str, fail: Any, *, allow_all: bool) -> frozenset[str] | None:
-    if allow_all and value == "all":
-        return None
-    if not isinstance(value, list):
-        what = "all or a list of codes" if allow_all else "a list of codes"
-        raise fail(key, f"must be {what}, got {value!r}")
-    out = set()
-    for item in value:
-        code = normal_code(item)
-        if code is None:
-            raise fail(key, f"{item!r} is not a G or M code (like G64 or M3)")
-        out.add(code)
-    return frozenset(out)
+        return {"decimals": "`auto`", "codes": "`all`"}.get(name, "`null`")
+    if isinstance(value, bool):
+        return f"`{str(value).lower()}`"
+    if isinstance(value, frozenset):
+        return f"`[{', '.join(sorted(value))}]`"
+    if value == "":
+        return "empty"
+    return f"`{value}`"

@@ -15,20 +15,22 @@ that counting never costs much more than finding the first one did.
 from __future__ import annotations
 
 from collections.abc import Callable, Iterable, Iterator
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from subtraj.core.errors import InputError
+from subtraj.core.job import Job
 from subtraj.core.prepare.arcs import run_length_mm
 from subtraj.core.toolpath import Item, Run
 from subtraj.gcode.events import BatchedEvent, FeedLines
 from subtraj.gcode.interpreter import interpret_chunks
 from subtraj.gcode.machine import Machine
+from subtraj.gcode.profiles import Profile, check_line
 from subtraj.gcode.reader import runs_of
 from subtraj.gcode.source import ByteStream, lexed_chunks
 
-__all__ = ["Dialect", "Scan", "scan_gcode", "COUNT_LINES", "KEEP_REFUSALS", "ARC_POINTS"]
+__all__ = ["LineRules", "Scan", "scan_gcode", "COUNT_LINES", "KEEP_REFUSALS", "ARC_POINTS"]
 
 #: After the first refusal, at least this many more lines are scanned to count the others.
 COUNT_LINES = 2_000
@@ -39,9 +41,9 @@ ARC_POINTS = 16
 
 
 @dataclass(frozen=True)
-class Dialect:
-    """What the target controller reads of a program: the longest line (characters; None:
-    no limit of its own) and whether ``*NN`` checksums are allowed."""
+class LineRules:
+    """How the lines of a program are read for the target controller: the longest line
+    (characters; None: no limit of its own) and whether ``*NN`` checksums are allowed."""
 
     max_line: int | None = None
     checksums: bool = True
@@ -55,8 +57,9 @@ class Scan:
     refusals (file, line, col), in line order; refusals : how many lines were refused in the
     lines scanned; scanned_to : the last line scanned; complete : the whole input was
     scanned; feed_mm : length of the feed moves of its runs (mm); feed_periods : servo
-    periods those runs take at their programmed feeds (see ``periods``); points : the points
-    of its runs, an arc counted as :data:`ARC_POINTS` (the work of fitting them)."""
+    periods those runs take at the job's feeds; points : the points of its runs, an arc
+    counted as :data:`ARC_POINTS` (the work of fitting them); feeds : the distinct programmed
+    feeds of its runs (mm/min)."""
 
     lines: int = 0
     ended: bool = False
@@ -67,22 +70,27 @@ class Scan:
     feed_mm: float = 0.0
     feed_periods: float = 0.0
     points: int = 0
+    feeds: set[float] = field(default_factory=set)
 
     @property
     def first(self) -> InputError | None:
         return self.refused[0] if self.refused else None
 
 
-def scan_gcode(stream: ByteStream, *, name: str, size: int = 0, dialect: Dialect = Dialect(),
-               keep: Callable[[Item], None],
-               periods: Callable[[Run, float], float] | None = None) -> Scan:
+def scan_gcode(stream: ByteStream, *, name: str, size: int = 0,
+               rules: LineRules = LineRules(), keep: Callable[[Item], None],
+               job: Job | None = None, profile: Profile | None = None) -> Scan:
     """Read the program in ``stream`` to its end; ``keep`` gets its items in order until the
-    first refusal; ``periods(run, length_mm)`` (if given) tells the servo periods of a run,
-    summed in ``feed_periods``."""
+    first refusal.  job : the servo periods of its runs at the job's feeds are summed in
+    ``feed_periods``.  profile : every verbatim line is checked against it
+    (:func:`~subtraj.gcode.profiles.check_line`): a line it refuses is refused here."""
     found: list[InputError] = []
     machine = Machine(name)
-    chunks = lexed_chunks(stream, size=size, name=name, max_line=dialect.max_line,
-                          checksums=dialect.checksums)
+    chunks = lexed_chunks(stream, size=size, name=name, max_line=rules.max_line,
+                          checksums=rules.checksums)
+    writing = None if profile is None else profile.writing
+    check = profile is not None and writing is not None and (
+        writing.codes is not None or bool(writing.refuse) or writing.max_line_length is not None)
     events = interpret_chunks(chunks, name=name, refused=found, machine=machine)
     scan = Scan()
     try:
@@ -93,10 +101,15 @@ def scan_gcode(stream: ByteStream, *, name: str, size: int = 0, dialect: Dialect
                     0 if item.arcs is None else ARC_POINTS * int(np.count_nonzero(
                         item.arcs.direction)))
                 scan.feed_mm += length
-                if periods is not None:
-                    scan.feed_periods += periods(item, length)
+                if item.feed_mm_min is not None:
+                    scan.feeds.add(item.feed_mm_min)
+                if job is not None:
+                    scan.feed_periods += job.periods(item.feed_mm_min, length)
                 scan.lines = max(scan.lines, int(item.lines[-1]))
             else:
+                if check:
+                    assert profile is not None
+                    check_line(profile, item.text, file=name, line=item.line, codes=item.codes)
                 scan.lines = max(scan.lines, item.line)
             keep(item)
     except InputError as err:  # the run builder's, or a line the lexer would not end

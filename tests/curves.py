@@ -99,12 +99,12 @@ def stream_of(run, source: str = "points", **job: object):  # type: ignore[no-un
 
 def stream_and_job(run, source: str = "points", **options: object):  # type: ignore[no-untyped-def]
     """(stream, job): the one stream the pipeline walks for a run, and the job it used (the
-    servo stream of a CSV table unless ``kind`` says otherwise)."""
+    servo stream of a CSV table unless ``blocks`` says otherwise)."""
     from subtraj.core.job import make_job
     from subtraj.core.pipeline import Recorder, convert
 
     recorder = Recorder()
-    options.setdefault("kind", "csv")
+    options.setdefault("blocks", False)
     job = make_job(source, **options)  # type: ignore[arg-type]
     convert([run], job, recorder)
     assert len(recorder.streams) == 1

@@ -178,7 +178,7 @@ def test_two_point_run_is_straight_fixed_chord_steps() -> None:
     run = Run.from_points(pts, feed_mm_min=600.0)
     (block,) = pieces_of(run, tolerance_mm=1e-3)
     assert np.array_equal(block.points_mm, pts)
-    result = pieces_of(run, tolerance_mm=1e-3, kind="csv")
+    result = pieces_of(run, tolerance_mm=1e-3, blocks=False)
     assert len(result) == 1
     p = result[0].points_mm
     steps = np.linalg.norm(np.diff(p, axis=0), axis=1)

@@ -128,11 +128,11 @@ def test_f_words_stand_where_the_written_feed_changes() -> None:
     force (two feeds that write the same word are one), carried from piece to piece."""
     import io
 
-    from subtraj.core.job import make_job
     from subtraj.core.stream import Piece
     from subtraj.core.toolpath import Run
     from subtraj.gcode.gcode_writer import GcodeWriter
     from subtraj.gcode.numbers import feed_text
+    from subtraj.gcode.settings import make_settings
 
     rng = np.random.default_rng(2)
     run = Run.from_points(np.zeros((2, 3)))
@@ -142,7 +142,7 @@ def test_f_words_stand_where_the_written_feed_changes() -> None:
         feeds = rng.choice([600.0, 600.0000001, 450.5, 333.33, 1200.0], size=size)
         pieces.append(Piece(points, feeds, 0.0, 4, run, None))  # type: ignore[arg-type]
     out = io.StringIO()
-    writer = GcodeWriter(out, make_job("gcode"), source_name="f.nc")
+    writer = GcodeWriter(out, make_settings("gcode"), source_name="f.nc")
     expected, now = [], None
     for piece in pieces:
         writer.piece(piece)
@@ -169,10 +169,10 @@ def test_a_one_block_piece_is_written_as_the_arrays_write_it(seed: int, decimals
     import dataclasses
     import io
 
-    from subtraj.core.job import make_job
     from subtraj.core.stream import Piece
     from subtraj.core.toolpath import Run
     from subtraj.gcode.gcode_writer import GcodeWriter
+    from subtraj.gcode.settings import make_settings
 
     rng = np.random.default_rng(seed)
     run = dataclasses.replace(Run.from_points(np.zeros((2, 3))), unit_mm=unit_mm,
@@ -193,7 +193,7 @@ def test_a_one_block_piece_is_written_as_the_arrays_write_it(seed: int, decimals
     written = []
     for one_block in (True, False):
         out = io.StringIO()
-        writer = GcodeWriter(out, make_job("gcode"), source_name="f.nc")
+        writer = GcodeWriter(out, make_settings("gcode"), source_name="f.nc")
         for piece in pieces:
             if one_block:
                 writer.piece(piece)

@@ -190,17 +190,17 @@ def test_writer_puts_f_where_the_feed_changes_and_lands_on_the_end() -> None:
 
     import numpy as np
 
-    from subtraj.core.job import make_job
     from subtraj.core.stream import Piece
     from subtraj.core.toolpath import Run
     from subtraj.gcode.gcode_writer import GcodeWriter
+    from subtraj.gcode.settings import make_settings
 
     points = np.array([[0, 0, 0], [0.1, 0, 0], [0.2, 0, 0], [0.3, 0.0, 0], [0.35, 0.0, 0]])
     run = Run(points_mm=points, incremental=True)
     piece = Piece(points_mm=points, feed_mm_min=np.array([600.0, 600.0, 300.0, 300.0]),
                   bound_mm=0.0, decimals=3, run=run, stream=None)  # type: ignore[arg-type]
     out = io.StringIO()
-    writer = GcodeWriter(out, make_job("gcode"), source_name="p.ngc")
+    writer = GcodeWriter(out, make_settings("gcode"), source_name="p.ngc")
     writer.run_start(run)
     writer.piece(piece)
     writer.run_end(run)

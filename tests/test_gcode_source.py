@@ -9,11 +9,10 @@ from pathlib import Path
 import pytest
 
 from subtraj.core.errors import InputError
-from subtraj.core.job import Profile
 from subtraj.core.toolpath import Run, Verbatim
 from subtraj.gcode import source
 from subtraj.gcode.interpreter import interpret
-from subtraj.gcode.profiles import check_line
+from subtraj.gcode.profiles import Profile, Writing, check_line
 from subtraj.gcode.reader import read_gcode, runs_of
 
 SAMPLES = Path(__file__).resolve().parent.parent / "samples"
@@ -82,7 +81,7 @@ def test_verbatim_items_carry_their_codes() -> None:
 
 
 def test_the_profile_check_reads_the_codes_given() -> None:
-    profile = Profile(name="no-m3", refuse=frozenset({"M3"}))
+    profile = Profile(name="no-m3", writing=Writing(refuse=frozenset({"M3"})))
     check_line(profile, "M3 S1000", file="p.nc", line=4, codes=("M5",))  # trusts the codes
     with pytest.raises(InputError, match="does not accept M3") as error:
         check_line(profile, "S1000 M3", file="p.nc", line=4, codes=("M3",))

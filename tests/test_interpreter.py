@@ -21,7 +21,7 @@ from hypothesis import strategies as st
 from subtraj.core.errors import InputError
 from subtraj.gcode.events import Event, Feed, Modal, Verbatim
 from subtraj.gcode.interpreter import interpret, interpret_batched
-from subtraj.gcode.scan import Dialect, scan_gcode
+from subtraj.gcode.scan import LineRules, scan_gcode
 
 INCH = 25.4
 
@@ -465,7 +465,7 @@ def test_programs_linuxcnc_rejects_are_rejected(tmp_path: Path, program: str) ->
     numbered = [f"N{index} {line}" if line.strip() else line
                 for index, line in enumerate(lines, start=1)]
     scan = scan_gcode(io.BytesIO("\n".join(numbered).encode("latin-1")), name="p.ngc",
-                      dialect=Dialect(max_line=252, checksums=False), keep=lambda item: None)
+                      rules=LineRules(max_line=252, checksums=False), keep=lambda item: None)
     assert scan.first is not None and scan.first.line == int(where.group(1)), (error, scan)
 
 

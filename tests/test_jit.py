@@ -132,35 +132,33 @@ def test_a_big_point_list_runs_compiled(tmp_path: Path, form: str) -> None:
 
 def test_a_big_input_loads_its_kernels_first(monkeypatch: pytest.MonkeyPatch,
                                              at_run_time: None) -> None:
-    """The CLI's preload by the input's size: G-code starts with its lexer, a point list (no
-    lexer) with the walk; SUBTRAJ_JIT=0 loads nothing."""
-    from subtraj.cli import conversion
+    """The program API's preload by the input's size: G-code starts with its lexer, a point
+    list (no lexer) with the walk; SUBTRAJ_JIT=0 loads nothing."""
     from subtraj.core import geometry
     from subtraj.core.curves import banded_solve
-    from subtraj.gcode import formatting, lexer
+    from subtraj.gcode import formatting, lexer, program
 
     loaded: list[tuple[object, ...]] = []
-    monkeypatch.setattr(conversion, "preload", lambda *warm_ups: loaded.append(warm_ups))
+    monkeypatch.setattr(program, "preload", lambda *warm_ups: loaded.append(warm_ups))
     monkeypatch.delenv("SUBTRAJ_JIT", raising=False)
-    big = 100 * jit.JIT_MIN_STEPS * conversion.BYTES_PER_STEP
+    big = 100 * jit.JIT_MIN_STEPS
     for kind in ("gcode", "points"):
-        loader = conversion._preload(big, kind)
+        loader = program._load_kernels(big, kind)
         assert loader is not None
         loader.join()
     after = (jit.warm_up, geometry.warm_up, formatting.warm_up, banded_solve.warm_up)
     assert loaded == [(lexer.warm_up, *after), after]
     monkeypatch.setenv("SUBTRAJ_JIT", "0")
-    assert conversion._preload(big, "points") is None
+    assert program._load_kernels(big, "points") is None
 
 
 def test_built_kernels_need_no_loading(monkeypatch: pytest.MonkeyPatch) -> None:
-    from subtraj.cli import conversion
+    from subtraj.gcode import program
 
     if not jit.ahead_of_time():
         pytest.skip("the kernels were not built ahead of time (test_aot says why)")
     monkeypatch.delenv("SUBTRAJ_JIT", raising=False)
-    assert conversion._preload(100 * jit.JIT_MIN_STEPS * conversion.BYTES_PER_STEP,
-                               "gcode") is None
+    assert program._load_kernels(100 * jit.JIT_MIN_STEPS, "gcode") is None
 
 
 @settings(max_examples=60, deadline=None)

@@ -40,7 +40,7 @@ def flower(count: int) -> np.ndarray:
 
 def walk(items: list[Run] | Iterator[Run], **options: object) -> np.ndarray:
     """(K, D) every point the pipeline gives a servo table for ``items``, in order."""
-    options = {"feed_mm_min": 600.0, "period_s": 0.001, "kind": "csv", **options}
+    options = {"feed_mm_min": 600.0, "period_s": 0.001, "blocks": False, **options}
     sink = PieceCollector()
     convert(items, make_job("points", **options), sink)  # type: ignore[arg-type]
     return np.vstack([sink.pieces[0].points_mm] + [p.points_mm[1:] for p in sink.pieces[1:]])

@@ -18,7 +18,8 @@ from click.testing import CliRunner
 
 from subtraj.cli.main import cli
 from subtraj.core.errors import InputError
-from subtraj.gcode.scan import COUNT_LINES, Dialect, scan_gcode
+from subtraj.core.job import make_job
+from subtraj.gcode.scan import COUNT_LINES, LineRules, scan_gcode
 
 SUBTRAJ = shutil.which("subtraj") or os.path.join(os.path.dirname(sys.executable), "subtraj")
 RS274 = shutil.which("rs274")
@@ -56,12 +57,12 @@ HEAD = ["G21 G90 G17", "G0 X5 Y0 Z1", "G1 Z0 F600"]
 def test_a_refused_line_is_found_before_any_curve_is_fitted(tmp_path: Path,
                                                             monkeypatch: pytest.MonkeyPatch
                                                             ) -> None:
-    import subtraj.cli.conversion as conversion
+    import subtraj.gcode.program as program
 
     def no_work(*args: object, **kwargs: object) -> None:
         raise AssertionError("a curve was fitted before the refusal")
 
-    monkeypatch.setattr(conversion, "convert", no_work)
+    monkeypatch.setattr(program, "run_pipeline", no_work)
     text = "\n".join([*HEAD, *_circle(3000), "G41 X1", "M2"]) + "\n"
     status, output, out = _invoke(tmp_path, text)
     assert status == 2
@@ -269,8 +270,8 @@ def test_work_beyond_the_limit_is_refused_before_it_starts(tmp_path: Path) -> No
 
 def test_the_scan_sums_arc_lengths_and_periods() -> None:
     program = b"G21 G90\nG0 X0 Y0 Z0\nG1 X10 F600\nG3 X10 Y0 Z3 I0 J2 P2\nM2\n"
-    scan = scan_gcode(io.BytesIO(program), name="p.ngc", keep=lambda item: None,
-                      periods=lambda run, length: length / 0.01)
+    job = make_job("gcode", period_s=0.01, feed_mm_min=60.0)  # 1 mm/s: a period is 0.01 mm
+    scan = scan_gcode(io.BytesIO(program), name="p.ngc", keep=lambda item: None, job=job)
     helix = np.hypot(2 * 2 * np.pi * 2.0, 3.0)
     assert scan.feed_mm == pytest.approx(10.0 + helix, rel=1e-12)
     assert scan.feed_periods == pytest.approx((10.0 + helix) / 0.01, rel=1e-12)
@@ -279,7 +280,7 @@ def test_the_scan_sums_arc_lengths_and_periods() -> None:
 
 def test_a_dialect_marks_long_lines_over_any_other_error() -> None:
     scan = scan_gcode(io.BytesIO(b"G21\nG0 X1 " + b"Q" * 20 + b"\n"), name="p.ngc",
-                      dialect=Dialect(max_line=10), keep=lambda item: None)
+                      rules=LineRules(max_line=10), keep=lambda item: None)
     assert scan.first is not None
     assert (scan.first.line, scan.first.col) == (2, 11)
     assert isinstance(scan.first, InputError)

@@ -125,7 +125,7 @@ def _blocks_on_the_line(**options: object) -> tuple[np.ndarray, float]:
     """(lengths of the blocks along the pad's line, the full block f Tb)."""
     runs = [i for i in read_gcode(io.BytesIO(PAD.encode())) if isinstance(i, Run)]
     feed = 360.0 * 25.4
-    options = {"kind": "gcode", "tolerance_mm": 0.01, "profile": load_profile("linuxcnc"),
+    options = {"tolerance_mm": 0.01, "controller": load_profile("linuxcnc").controller,
                **options}
     job = make_job("gcode", **options)  # type: ignore[arg-type]
     pieces = pieces_of(runs[-1], **options)
@@ -139,8 +139,8 @@ def _blocks_on_the_line(**options: object) -> tuple[np.ndarray, float]:
 def test_long_line_between_small_bends_is_one_block() -> None:
     """At one feed the blocks are as long as the band allows: one block spans the line."""
     runs = [i for i in read_gcode(io.BytesIO(PAD.encode())) if isinstance(i, Run)]
-    pieces = pieces_of(runs[-1], kind="gcode", tolerance_mm=0.01,
-                       profile=load_profile("linuxcnc"))
+    pieces = pieces_of(runs[-1], tolerance_mm=0.01,
+                       controller=load_profile("linuxcnc").controller)
     points = np.vstack([p.points_mm for p in pieces])
     block = np.linalg.norm(np.diff(points, axis=0), axis=1)
     assert block.max() > (7.0 - 5.45) * 25.4 - 0.5

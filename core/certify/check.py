@@ -111,11 +111,11 @@ def certify(window: Window, stream: Stream, budget: Budget) -> Verdict:
         if stream.profile is None:  # one feed: the longest blocks that follow the curve
             blocks_mm = (budget.band_mm - polyline) * BLOCK_SAFETY
         else:  # a feed profile: blocks of the profile's period at the feed wanted there
-            profile = budget.profile
+            controller = budget.controller
             chords = block_chords(curve, stream.chord_mm, stream.feed_mm_min_v,
                                   delta_mm=budget.band_mm - polyline,
-                                  accel_mm_s2=profile.accel_mm_s2,
-                                  block_rate=profile.block_rate)
+                                  accel_mm_s2=controller.accel_mm_s2,
+                                  block_rate=controller.block_rate)
             stream = replace(stream, chord_mm=chords)
 
     def output() -> Iterator[_Output]:
@@ -138,7 +138,7 @@ def _pieces(chunks: Iterable[_Output], stream: Stream, budget: Budget, bound: fl
     (its worst case, or what rounding really moves a piece that comes in one chunk: a corner
     the program gives in the output's digits is not moved at all)."""
     blend = None
-    if budget.profile.path_mode is not None and budget.merge_short:
+    if budget.blends:
         blend = budget.total_mm - reference_error_mm - budget.rounding_mm - bound
     source = iter(chunks)
     first = next(source, None)

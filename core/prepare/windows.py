@@ -124,7 +124,7 @@ class Preparer:
     def __init__(self, job: Job) -> None:
         self.corner_angle_deg = job.curve.corner_angle_deg
         self.arc_error_mm = job.curve.tolerance_mm * ARC_SHARE
-        self.graded = job.source == "gcode"
+        self.graded = job.source.programmed
         self._tail: _Tail | None = None
         self._started = False  # a window of the current run has been given out
 
