@@ -34,7 +34,7 @@ from subtraj.core.curves import SubdividedCurve, build_curve
 from subtraj.core.curves.nonuniform import fit, refine
 from subtraj.core.curves.spline import breakpoints, evaluate
 from subtraj.core.geometry import drop_repeats
-from subtraj.core.job import make_job
+from subtraj.core.job import CurveOptions, make_job
 from subtraj.core.pipeline import Recorder, convert
 from subtraj.core.toolpath import Run
 from subtraj.core.walk.sampler import StepSampler, sample_fixed_chord
@@ -42,6 +42,12 @@ from subtraj.core.walk.sampler import StepSampler, sample_fixed_chord
 ROOT = Path(__file__).resolve().parents[1]
 Curve = Callable[[np.ndarray], np.ndarray]
 
+
+
+def _curve(**changes: object) -> CurveOptions:
+    """The curve options of a measured curve: one level for all intervals of the non-uniform
+    curve unless ``changes`` say otherwise."""
+    return make_job("points", **{"adaptive": False, **changes}).curve  # type: ignore[arg-type]
 
 def _samples_module() -> Any:
     path = ROOT / "samples" / "generate.py"
@@ -122,8 +128,8 @@ def deviations(q: np.ndarray, closed: bool, true: TrueCurve) -> dict[str, float]
     """Max distance (µm) of each scheme's curve from the true curve, 64 points per interval."""
     out: dict[str, float] = {}
     for scheme in ("uniform", "nonuniform"):
-        curve = build_curve(q, closed, min_chord_mm=1.0, tolerance_mm=1.0, level=6,
-                            scheme=scheme)
+        curve = build_curve(q, closed, _curve(level=6, scheme=scheme),
+                            min_chord_mm=1.0, tolerance_mm=1.0)
         out[scheme] = float(true.distance(curve.vertices_mm).max()) * 1e3
     p = q[drop_repeats(q, closed)]
     spline = fit(p, closed, alpha=0.5)
@@ -212,11 +218,12 @@ def main() -> None:
     for name in ("gears", "flower", "figure8", "spiral", "slot"):
         q, closed = load_sample(name)
         for chord, tol in ((0.01, 1e-3), (0.05, 1e-4), (0.1, 1e-5), (0.2, 1e-6)):
-            uni = build_curve(q, closed, min_chord_mm=chord, tolerance_mm=tol, scheme="uniform")
-            fixed = build_curve(q, closed, min_chord_mm=chord, tolerance_mm=tol,
-                                scheme="nonuniform")
-            adapt = build_curve(q, closed, min_chord_mm=chord, tolerance_mm=tol,
-                                scheme="nonuniform", adaptive=True)
+            uni = build_curve(q, closed, _curve(scheme="uniform"),
+                              min_chord_mm=chord, tolerance_mm=tol)
+            fixed = build_curve(q, closed, _curve(scheme="nonuniform"),
+                                min_chord_mm=chord, tolerance_mm=tol)
+            adapt = build_curve(q, closed, _curve(scheme="nonuniform", adaptive=True),
+                                min_chord_mm=chord, tolerance_mm=tol)
             tu = time_per_step(uni, chord, repeats)
             tf = time_per_step(fixed, chord, repeats)
             ta = time_per_step(adapt, chord, repeats)

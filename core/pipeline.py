@@ -251,8 +251,8 @@ def _certified(window: Window, job: Job, summary: Summary) -> Iterator[Piece]:
             budget = _points_budget(piece_window, job, feed)
         if budget.merge_short and _plain_blocks(job) and straight(piece_window):
             # a straight stretch is written as its one segment: no curve to fit
-            stream = _stream(piece_window, polyline_curve(piece_window.points_mm), job, feed,
-                             run)
+            stream = _stream(polyline_curve(piece_window.points_mm), piece_window.points_mm,
+                             False, job, feed, piece_window.lines, run)
         else:
             stream = curve_of(piece_window.points_mm, piece_window.closed, job,
                               feed_mm_min=feed, fit_mm=budget.fit_mm, lines=piece_window.lines,
@@ -312,38 +312,27 @@ def curve_of(
     lines: IntArray,
     run: Run,
 ) -> Stream:
-    """Fit, subdivide and limit the feed of one curve through ``points_mm`` (M, D): the
-    stream that walks it (lazily, in chunks)."""
+    """Fit, subdivide and limit the feed of one curve through ``points_mm`` (M, D) as
+    ``job.curve`` and ``job.feed`` say: the stream that walks it (lazily, in chunks).
+    fit_mm : the polyline's tolerance (the budget's); lines : (M,) their input lines."""
     step_s = job.step_s(feed_mm_min)
     chord = feed_mm_min / 60.0 * step_s
-    curve_options, limit = job.curve, job.feed
-    interp = curve_options.interp
-    if limit.chord_error_mm is not None:
-        curve, profile = limited_curve(
-            points_mm, closed, feed_mm_min, period_s=step_s,
-            chord_error_mm=limit.chord_error_mm, tolerance_mm=fit_mm, level=curve_options.level,
-            tool_radius_mm=limit.tool_radius_mm, tool_side=limit.tool_side,
-            max_accel_mm_s2=limit.max_accel_mm_s2, scheme=curve_options.scheme,
-            adaptive=curve_options.adaptive, paper_rule=curve_options.paper_rule,
-        )
+    options = job.curve
+    if job.feed.chord_error_mm is not None:
+        curve, profile = limited_curve(points_mm, closed, feed_mm_min, period_s=step_s,
+                                       tolerance_mm=fit_mm, options=options, limit=job.feed)
         return Stream(data_mm=points_mm, closed=closed, curve=curve, chord_mm=profile.chord_mm,
-                      feed_mm_min_v=profile.feed_mm_min, step_s=step_s, interp=interp,
+                      feed_mm_min_v=profile.feed_mm_min, step_s=step_s, interp=options.interp,
                       lines=lines, run=run, profile=profile)
-    curve = build_curve(points_mm, closed, min_chord_mm=chord, tolerance_mm=fit_mm,
-                        scheme=curve_options.scheme, adaptive=curve_options.adaptive,
-                        level=curve_options.level, paper_rule=curve_options.paper_rule)
-    chords = frozen(np.full(len(curve.vertices_mm), chord))
-    feeds = frozen(np.full(len(curve.vertices_mm), feed_mm_min))
-    nurbs = samples = None
-    if curve_options.nurbs:
-        from subtraj.core.baseline.nurbs_fit import fit_nurbs
-        from subtraj.core.baseline.nurbs_sampler import sample_nurbs
+    curve = build_curve(points_mm, closed, options, min_chord_mm=chord, tolerance_mm=fit_mm)
+    if not options.nurbs:
+        return _stream(curve, points_mm, closed, job, feed_mm_min, lines, run)
+    from subtraj.core.baseline.nurbs_fit import fit_nurbs
+    from subtraj.core.baseline.nurbs_sampler import sample_nurbs
 
-        nurbs = fit_nurbs(points_mm, closed)
-        samples = sample_nurbs(nurbs, chord, curve_options.method)
-    return Stream(data_mm=points_mm, closed=closed, curve=curve, chord_mm=chords,
-                  feed_mm_min_v=feeds, step_s=step_s, interp=interp, lines=lines, run=run,
-                  nurbs=nurbs, nurbs_samples=samples)
+    nurbs = fit_nurbs(points_mm, closed)
+    return replace(_stream(curve, points_mm, closed, job, feed_mm_min, lines, run),
+                   nurbs=nurbs, nurbs_samples=sample_nurbs(nurbs, chord, options.method))
 
 
 def _plain_blocks(job: Job) -> bool:
@@ -357,15 +346,15 @@ def writes_blocks(job: Job) -> bool:
     return job.output.blocks and _plain_blocks(job)
 
 
-def _stream(window: Window, curve: SubdividedCurve, job: Job, feed_mm_min: float,
-            run: Run) -> Stream:
-    """The stream of ``curve`` at one feed (the blocks of a straight window)."""
+def _stream(curve: SubdividedCurve, points_mm: FloatArray, closed: bool, job: Job,
+            feed_mm_min: float, lines: IntArray, run: Run) -> Stream:
+    """The stream of ``curve`` through ``points_mm`` at one feed (chords ``f T``)."""
     step_s = job.step_s(feed_mm_min)
     count = len(curve.vertices_mm)
-    return Stream(data_mm=window.points_mm, closed=False, curve=curve,
+    return Stream(data_mm=points_mm, closed=closed, curve=curve,
                   chord_mm=frozen(np.full(count, feed_mm_min / 60.0 * step_s)),
                   feed_mm_min_v=frozen(np.full(count, feed_mm_min)), step_s=step_s,
-                  interp=job.curve.interp, lines=window.lines, run=run)
+                  interp=job.curve.interp, lines=lines, run=run)
 
 
 def _gouges(stream: Stream, job: Job, summary: Summary) -> None:

@@ -92,6 +92,18 @@ def pipeline_stream(points: np.ndarray, *, closed: bool = False, feed_mm_min: fl
     return stream_of(Run.from_points(points, closed=closed), feed_mm_min=feed_mm_min, **job)
 
 
+def curve_options(paper_rule: bool = True, **changes: object):  # type: ignore[no-untyped-def]
+    """Curve options for :func:`~subtraj.core.curves.build_curve` in a test: one level for all
+    intervals of the non-uniform curve unless ``changes`` say otherwise, and the paper's level
+    rule (every segment shorter than the chord) unless ``paper_rule`` is False; the tolerance
+    and the chord are the call's."""
+    from subtraj.core.job import CurveOptions
+
+    changes.setdefault("adaptive", False)
+    changes.setdefault("interp", "paper" if paper_rule else "exact")
+    return CurveOptions(tolerance_mm=1.0, corner_angle_deg=180.0, **changes)  # type: ignore[arg-type]
+
+
 def stream_of(run, source: str = "points", **job: object):  # type: ignore[no-untyped-def]
     """The one stream the pipeline walks for a run that fits in one window."""
     return stream_and_job(run, source, **job)[0]

@@ -19,7 +19,7 @@ from subtraj.core.errors import UsageError
 from subtraj.core.job import make_job
 from subtraj.core.walk.sampler import StepSampler, sample_fixed_chord
 
-from curves import ellipse, smooth_points, uneven_samples
+from curves import curve_options, ellipse, smooth_points, uneven_samples
 
 
 def spiral(t: np.ndarray) -> np.ndarray:
@@ -51,8 +51,8 @@ def test_every_interval_meets_both_rules_and_vertices_lie_on_the_spline(
     # knot insertion leaves the curve alone: the vertices are the fit's curve at the knots
     assert np.abs(limit_points(result.spline) - evaluate(spline0, at)).max() < 1e-12
     assert np.array_equal(u[result.is_data], breakpoints(spline0))
-    curve = build_curve(q, closed, min_chord_mm=chord, tolerance_mm=tol, scheme="nonuniform",
-                        adaptive=True)
+    curve = build_curve(q, closed, curve_options(scheme="nonuniform", adaptive=True),
+                        min_chord_mm=chord, tolerance_mm=tol)
     choice = curve.choice
     assert choice.adaptive and choice.min_level == result.level.min()
     assert choice.max_level == choice.level == result.level.max()
@@ -67,9 +67,10 @@ def test_every_interval_meets_both_rules_and_vertices_lie_on_the_spline(
 
 def test_adaptive_needs_fewer_vertices_at_the_same_tolerance() -> None:
     q = spiral_points()
-    fixed = build_curve(q, False, min_chord_mm=0.1, tolerance_mm=1e-5, scheme="nonuniform")
-    adaptive = build_curve(q, False, min_chord_mm=0.1, tolerance_mm=1e-5, scheme="nonuniform",
-                           adaptive=True)
+    fixed = build_curve(q, False, curve_options(scheme="nonuniform"),
+                        min_chord_mm=0.1, tolerance_mm=1e-5)
+    adaptive = build_curve(q, False, curve_options(scheme="nonuniform", adaptive=True),
+                           min_chord_mm=0.1, tolerance_mm=1e-5)
     assert adaptive.choice.bound_mm <= 1e-5 and fixed.choice.bound_mm <= 1e-5
     assert len(fixed.vertices_mm) >= 2 * len(adaptive.vertices_mm)
 
@@ -77,9 +78,10 @@ def test_adaptive_needs_fewer_vertices_at_the_same_tolerance() -> None:
 def test_short_chord_decides_everywhere() -> None:
     """Where the paper's rule dominates (10 µm chord, 1 µm tolerance) no span can stay coarse."""
     q = ellipse_points()
-    fixed = build_curve(q, True, min_chord_mm=0.01, tolerance_mm=1e-3, scheme="nonuniform")
-    adaptive = build_curve(q, True, min_chord_mm=0.01, tolerance_mm=1e-3, scheme="nonuniform",
-                           adaptive=True)
+    fixed = build_curve(q, True, curve_options(scheme="nonuniform"),
+                        min_chord_mm=0.01, tolerance_mm=1e-3)
+    adaptive = build_curve(q, True, curve_options(scheme="nonuniform", adaptive=True),
+                           min_chord_mm=0.01, tolerance_mm=1e-3)
     assert adaptive.choice.paper_level == fixed.choice.paper_level
     assert len(adaptive.vertices_mm) >= 0.9 * len(fixed.vertices_mm)
 
@@ -95,8 +97,8 @@ def test_mixed_level_walk_is_seamless(data: tuple[np.ndarray, bool], chord: floa
     q, closed = data
     spline0 = fit(q, closed)
     result = refine_adaptive(spline0, min_chord_mm=chord, tolerance_mm=tolerance)
-    curve = build_curve(q, closed, min_chord_mm=chord, tolerance_mm=tolerance,
-                        scheme="nonuniform", adaptive=True)
+    curve = build_curve(q, closed, curve_options(scheme="nonuniform", adaptive=True),
+                        min_chord_mm=chord, tolerance_mm=tolerance)
     samples = sample_fixed_chord(curve, chord)
     steps = np.linalg.norm(np.diff(samples.points_mm, axis=0), axis=1)
     assert np.abs(steps[:-1] / chord - 1.0).max(initial=0.0) < 1e-9
@@ -115,8 +117,8 @@ def test_mixed_level_walk_is_seamless(data: tuple[np.ndarray, bool], chord: floa
 
 def test_step_sampler_walks_the_adaptive_curve_like_the_whole_run_walk() -> None:
     q = spiral_points()
-    curve = build_curve(q, False, min_chord_mm=0.05, tolerance_mm=1e-5, scheme="nonuniform",
-                        adaptive=True)
+    curve = build_curve(q, False, curve_options(scheme="nonuniform", adaptive=True),
+                        min_chord_mm=0.05, tolerance_mm=1e-5)
     whole = sample_fixed_chord(curve, 0.05)
     sampler = StepSampler(curve, 0.05)
     points = [sampler.target_mm]
@@ -130,10 +132,9 @@ def test_checks_and_cli(tmp_path: Path) -> None:
     with pytest.raises(UsageError):
         make_job("points", scheme="uniform", adaptive=True)
     with pytest.raises(UsageError):
-        build_curve(q, False, min_chord_mm=0.05, tolerance_mm=1e-3, scheme="uniform",
-                    adaptive=True)
-    forced = build_curve(q, False, min_chord_mm=0.05, tolerance_mm=1e-3, scheme="nonuniform",
-                         adaptive=True, level=2)
+        make_job("points", scheme="uniform", adaptive=True)
+    forced = build_curve(q, False, curve_options(scheme="nonuniform", adaptive=True, level=2),
+                         min_chord_mm=0.05, tolerance_mm=1e-3)
     assert not forced.choice.adaptive and forced.level == 2
     source = tmp_path / "spiral.csv"
     source.write_text("".join(f"{x:.9f} {y:.9f}\n" for x, y in q))

@@ -21,7 +21,7 @@ from subtraj.core.geometry import drop_repeats
 from subtraj.core.paper.tensor import subdivision_matrix
 from subtraj.core.paper.tensor import uniform_tensor as tensor
 
-from curves import uniform_bspline
+from curves import curve_options, uniform_bspline
 
 RNG = np.random.default_rng(7)
 
@@ -43,7 +43,8 @@ def test_open_interpolation_pins_the_end_points() -> None:
 
 def test_two_points_give_the_straight_segment() -> None:
     q = np.array([[0.0, 0.0], [1.0, 2.0]])
-    curve = build_curve(q, False, min_chord_mm=0.1, tolerance_mm=1e-3, scheme="uniform")
+    curve = build_curve(q, False, curve_options(scheme="uniform"),
+                        min_chord_mm=0.1, tolerance_mm=1e-3)
     direction = curve.vertices_mm - q[0]
     cross = direction[:, 0] * 2.0 - direction[:, 1] * 1.0
     assert np.abs(cross).max() < 1e-12
@@ -55,16 +56,19 @@ def test_consecutive_duplicates_are_dropped() -> None:
     assert drop_repeats(q, closed=False).tolist() == [0, 1, 3, 6]
     closing = np.vstack([q[:4], q[:1]])
     assert drop_repeats(closing, closed=True).tolist() == [0, 1, 3]
-    curve = build_curve(q, False, min_chord_mm=0.05, tolerance_mm=1e-3, scheme="uniform")
+    curve = build_curve(q, False, curve_options(scheme="uniform"),
+                        min_chord_mm=0.05, tolerance_mm=1e-3)
     assert np.isfinite(curve.vertices_mm).all()
     assert (np.diff(curve.arc_mm) > 0).all()
 
 
 def test_too_few_points_is_an_error() -> None:
     with pytest.raises(GeometryError, match="at least 2 distinct"):
-        build_curve(np.array([[1.0, 1.0], [1.0, 1.0]]), False, min_chord_mm=1, tolerance_mm=1)
+        build_curve(np.array([[1.0, 1.0], [1.0, 1.0]]), False, curve_options(),
+                    min_chord_mm=1, tolerance_mm=1)
     with pytest.raises(GeometryError, match="at least 3 distinct"):
-        build_curve(np.array([[0.0, 0], [1, 0]]), True, min_chord_mm=1, tolerance_mm=1)
+        build_curve(np.array([[0.0, 0], [1, 0]]), True, curve_options(),
+                    min_chord_mm=1, tolerance_mm=1)
 
 
 @pytest.mark.parametrize("closed", [False, True])
@@ -142,20 +146,22 @@ def test_level_choice_meets_both_rules() -> None:
     t = np.linspace(0, 2 * np.pi, 120, endpoint=False)
     q = np.column_stack([2 * np.cos(t), 2 * np.sin(t)])
     for chord, tol in [(0.01, 1e-3), (0.2, 1e-7), (0.002, 1e-2)]:
-        curve = build_curve(q, True, min_chord_mm=chord, tolerance_mm=tol, scheme="uniform")
+        curve = build_curve(q, True, curve_options(scheme="uniform"),
+                            min_chord_mm=chord, tolerance_mm=tol)
         choice = curve.choice
         assert choice.level == max(choice.paper_level, choice.tolerance_level)
         assert choice.max_segment_mm < chord
         assert choice.bound_mm <= tol
         if choice.level > 0:
-            coarser = build_curve(q, True, min_chord_mm=chord, tolerance_mm=tol,
-                                  level=choice.level - 1, scheme="uniform")
+            coarser = build_curve(q, True, curve_options(level=choice.level - 1, scheme="uniform"),
+                                  min_chord_mm=chord, tolerance_mm=tol)
             assert coarser.choice.max_segment_mm >= chord or coarser.choice.bound_mm > tol
 
 
 def test_closed_polyline_repeats_its_start() -> None:
     t = np.linspace(0, 2 * np.pi, 30, endpoint=False)
     q = np.column_stack([np.cos(t), np.sin(t)])
-    curve = build_curve(q, True, min_chord_mm=0.05, tolerance_mm=1e-3, scheme="uniform")
+    curve = build_curve(q, True, curve_options(scheme="uniform"),
+                        min_chord_mm=0.05, tolerance_mm=1e-3)
     assert np.array_equal(curve.vertices_mm[0], curve.vertices_mm[-1])
     assert np.abs(curve.vertices_mm[curve.data_index] - q).max() < 1e-12

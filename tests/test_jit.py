@@ -19,6 +19,8 @@ from subtraj.core.curves import build_curve
 from subtraj.core.walk import jit, kernel
 from subtraj.core.walk.sampler import sample_fixed_chord
 
+from curves import curve_options
+
 needs_numba = pytest.mark.skipif(jit.compiled(kernel.walk) is None, reason="numba is missing")
 
 
@@ -61,7 +63,7 @@ def test_preload_in_a_thread_then_the_same_points(monkeypatch: pytest.MonkeyPatc
     loader = threading.Thread(target=jit.preload)
     loader.start()
     t = np.linspace(0.0, 6.0, 200)
-    curve = build_curve(np.column_stack([np.cos(t), np.sin(t), 0.1 * t]), False,
+    curve = build_curve(np.column_stack([np.cos(t), np.sin(t), 0.1 * t]), False, curve_options(),
                         min_chord_mm=0.01, tolerance_mm=1e-4)
     loader.join()
     compiled = sample_fixed_chord(curve, 0.01)

@@ -17,7 +17,7 @@ from subtraj.core.paper.metrics import rms, run_metrics, summary
 from subtraj.core.toolpath import Run
 from subtraj.gcode.points import read_point_run
 
-from curves import stream_and_job
+from curves import curve_options, stream_and_job
 
 
 def circle_run(radius: float, count: int = 300) -> Run:
@@ -61,8 +61,8 @@ def test_unit_ball_is_uniform(dim: int) -> None:
 
 
 def test_simulation_is_seeded_and_compensated() -> None:
-    curve = build_curve(circle_run(3.0).points_mm[:, :2], True, min_chord_mm=0.01,
-                        tolerance_mm=1e-4)
+    curve = build_curve(circle_run(3.0).points_mm[:, :2], True, curve_options(),
+                        min_chord_mm=0.01, tolerance_mm=1e-4)
     a = simulate(curve, 0.01, bubble=0.1, seed=5)
     b = simulate(curve, 0.01, bubble=0.1, seed=5)
     c = simulate(curve, 0.01, bubble=0.1, seed=6)

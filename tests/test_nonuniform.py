@@ -30,7 +30,15 @@ from subtraj.core.paper.tensor import limit_matrix, refinement_matrix
 from subtraj.core.paper.tensor import nonuniform_tensor as tensor
 from subtraj.core.walk.sampler import sample_fixed_chord
 
-from curves import dense, distance_to, ellipse, open_wave, smooth_points, uneven_samples
+from curves import (
+    curve_options,
+    dense,
+    distance_to,
+    ellipse,
+    open_wave,
+    smooth_points,
+    uneven_samples,
+)
 
 
 def jittered_ellipse(count: int, seed: int) -> np.ndarray:
@@ -148,7 +156,8 @@ def test_small_runs_and_repeats() -> None:
 
 @pytest.mark.parametrize(("q", "closed"), CASES)
 def test_build_curve_nonuniform(q: np.ndarray, closed: bool) -> None:
-    curve = build_curve(q, closed, min_chord_mm=0.01, tolerance_mm=1e-4, scheme="nonuniform")
+    curve = build_curve(q, closed, curve_options(scheme="nonuniform"),
+                        min_chord_mm=0.01, tolerance_mm=1e-4)
     choice = curve.choice
     assert choice.scheme == "nonuniform" and choice.min_level == choice.max_level == curve.level
     assert choice.bound_mm <= 1e-4 and choice.max_segment_mm < 0.01
@@ -162,8 +171,8 @@ def test_build_curve_nonuniform(q: np.ndarray, closed: bool) -> None:
     samples = sample_fixed_chord(curve, 0.01)
     assert np.array_equal(samples.points_mm[0], curve.vertices_mm[0])
     assert np.array_equal(samples.points_mm[-1], curve.vertices_mm[-1])
-    forced = build_curve(q, closed, min_chord_mm=0.01, tolerance_mm=1e-4, scheme="nonuniform",
-                         level=2)
+    forced = build_curve(q, closed, curve_options(scheme="nonuniform", level=2),
+                         min_chord_mm=0.01, tolerance_mm=1e-4)
     assert forced.level == 2
     assert len(forced.vertices_mm) == (len(q) * 4 + 1 if closed else (len(q) - 1) * 4 + 1)
 
@@ -171,13 +180,13 @@ def test_build_curve_nonuniform(q: np.ndarray, closed: bool) -> None:
 def test_scheme_checks() -> None:
     q = wave()
     with pytest.raises(UsageError):
-        build_curve(q, False, min_chord_mm=0.01, tolerance_mm=1e-3, scheme="bogus")
-    with pytest.raises(UsageError):
         make_job("points", scheme="bogus")  # type: ignore[arg-type]
     assert make_job("points").curve.scheme == "nonuniform"  # the one default
-    assert build_curve(q, False, min_chord_mm=0.01, tolerance_mm=1e-3).choice.scheme == (
+    assert build_curve(q, False, curve_options(),
+                       min_chord_mm=0.01, tolerance_mm=1e-3).choice.scheme == (
         "nonuniform")
-    uniform = build_curve(q, False, min_chord_mm=0.01, tolerance_mm=1e-3, scheme="uniform")
+    uniform = build_curve(q, False, curve_options(scheme="uniform"),
+                          min_chord_mm=0.01, tolerance_mm=1e-3)
     assert uniform.choice.scheme == "uniform"
 
 
@@ -197,7 +206,7 @@ def refined(q: np.ndarray, closed: bool, level: int) -> NonUniformSpline:
 def test_walk_properties(data: tuple[np.ndarray, bool], chord: float, tolerance: float) -> None:
     """The default scheme's walk: chords of L, forward, within the bound of the spline."""
     q, closed = data
-    curve = build_curve(q, closed, min_chord_mm=chord, tolerance_mm=tolerance)
+    curve = build_curve(q, closed, curve_options(), min_chord_mm=chord, tolerance_mm=tolerance)
     samples = sample_fixed_chord(curve, chord)
     steps = np.linalg.norm(np.diff(samples.points_mm, axis=0), axis=1)
     assert np.abs(steps[:-1] / chord - 1.0).max(initial=0.0) < 1e-9

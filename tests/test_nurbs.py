@@ -16,7 +16,7 @@ from subtraj.core.job import make_job
 from subtraj.core.toolpath import Run
 from subtraj.core.walk.sampler import sample_fixed_chord
 
-from curves import stream_of
+from curves import curve_options, stream_of
 
 
 def _basis(t: np.ndarray, i: int, p: int, u: float) -> float:
@@ -173,7 +173,7 @@ def test_subdivision_and_nurbs_samplers_agree_on_the_same_data(closed: bool) -> 
     top = 2.0 * np.pi if closed else np.pi
     th = np.linspace(0.0, top, count + (1 if closed else 0))
     pts = np.column_stack([radius * np.cos(th), radius * np.sin(th)])
-    sub = build_curve(pts, closed, min_chord_mm=chord, tolerance_mm=1e-7)
+    sub = build_curve(pts, closed, curve_options(), min_chord_mm=chord, tolerance_mm=1e-7)
     nurbs = fit_nurbs(pts, closed)
     a = sample_fixed_chord(sub, chord)
     b = sample_nurbs(nurbs, chord, "newton")

@@ -17,7 +17,7 @@ from subtraj.core.walk.jit import compiled
 from subtraj.core.walk.kernel import empty_offsets, walk
 from subtraj.core.walk.sampler import StepSampler, sample_fixed_chord
 
-from curves import hairpin, trefoil_like, uniform_bspline
+from curves import curve_options, hairpin, trefoil_like, uniform_bspline
 
 
 def circle(radius: float, count: int) -> np.ndarray:
@@ -31,7 +31,8 @@ def chords(points: np.ndarray) -> np.ndarray:
 
 def test_circle_with_known_chord() -> None:
     radius, chord = 5.0, 0.01
-    curve = build_curve(circle(radius, 400), True, min_chord_mm=chord, tolerance_mm=1e-6)
+    curve = build_curve(circle(radius, 400), True, curve_options(),
+                        min_chord_mm=chord, tolerance_mm=1e-6)
     samples = sample_fixed_chord(curve, chord)
     lengths = chords(samples.points_mm)
     assert np.abs(lengths[:-1] / chord - 1).max() < 1e-12
@@ -45,7 +46,8 @@ def test_circle_with_known_chord() -> None:
 
 
 def test_closed_run_ends_at_its_start() -> None:
-    curve = build_curve(circle(1.0, 50), True, min_chord_mm=0.03, tolerance_mm=1e-4)
+    curve = build_curve(circle(1.0, 50), True, curve_options(),
+                        min_chord_mm=0.03, tolerance_mm=1e-4)
     samples = sample_fixed_chord(curve, 0.03)
     assert np.array_equal(samples.points_mm[0], samples.points_mm[-1])
     assert 0 < chords(samples.points_mm)[-1] <= 0.03
@@ -53,7 +55,7 @@ def test_closed_run_ends_at_its_start() -> None:
 
 def test_open_run_ends_exactly_on_its_end_point() -> None:
     q = np.column_stack([np.linspace(0, 3, 31), np.sin(np.linspace(0, 3, 31))])
-    curve = build_curve(q, False, min_chord_mm=0.007, tolerance_mm=1e-4)
+    curve = build_curve(q, False, curve_options(), min_chord_mm=0.007, tolerance_mm=1e-4)
     samples = sample_fixed_chord(curve, 0.007)
     assert np.array_equal(samples.points_mm[-1], q[-1])
     assert np.array_equal(samples.points_mm[0], q[0])
@@ -61,7 +63,7 @@ def test_open_run_ends_exactly_on_its_end_point() -> None:
 
 def test_paper_interpolation_is_short() -> None:
     q = circle(0.5, 40)
-    curve = build_curve(q, True, min_chord_mm=0.02, tolerance_mm=1e-5)
+    curve = build_curve(q, True, curve_options(), min_chord_mm=0.02, tolerance_mm=1e-5)
     exact = chords(sample_fixed_chord(curve, 0.02, interp="exact").points_mm)[:-1]
     paper = chords(sample_fixed_chord(curve, 0.02, interp="paper").points_mm)[:-1]
     assert np.abs(exact - 0.02).max() < 1e-14
@@ -70,7 +72,7 @@ def test_paper_interpolation_is_short() -> None:
 
 def test_variable_chord_per_vertex() -> None:
     q = circle(2.0, 100)
-    curve = build_curve(q, True, min_chord_mm=0.01, tolerance_mm=1e-4)
+    curve = build_curve(q, True, curve_options(), min_chord_mm=0.01, tolerance_mm=1e-4)
     chord_v = np.where(curve.vertices_mm[:, 0] > 0, 0.02, 0.01)
     samples = sample_fixed_chord(curve, chord_v)
     lengths = chords(samples.points_mm)[:-1]
@@ -84,7 +86,7 @@ def test_hairpin_with_legs_closer_than_the_chord() -> None:
     t = np.linspace(0, 1, 401)
     q = hairpin(t)
     chord = 0.05  # legs are 0.02 apart
-    curve = build_curve(q, False, min_chord_mm=chord, tolerance_mm=1e-5)
+    curve = build_curve(q, False, curve_options(), min_chord_mm=chord, tolerance_mm=1e-5)
     samples = sample_fixed_chord(curve, chord)
     assert (np.diff(samples.arc_mm) > 0).all()
     # a jump to the other leg would cover far more arc than chord in one step
@@ -96,7 +98,7 @@ def test_self_crossing_curve_is_followed_through_the_crossings() -> None:
     t = np.linspace(0, 2 * np.pi, 300, endpoint=False)
     q = trefoil_like(t)
     chord = 0.04
-    curve = build_curve(q, True, min_chord_mm=chord, tolerance_mm=1e-5)
+    curve = build_curve(q, True, curve_options(), min_chord_mm=chord, tolerance_mm=1e-5)
     samples = sample_fixed_chord(curve, chord)
     arc_steps = np.diff(samples.arc_mm)
     assert (arc_steps > 0).all() and arc_steps.max() < 1.2 * chord
@@ -106,7 +108,7 @@ def test_self_crossing_curve_is_followed_through_the_crossings() -> None:
 @pytest.mark.skipif(compiled(walk) is None, reason="numba is not installed")
 def test_compiled_and_python_kernels_agree() -> None:
     q = trefoil_like(np.linspace(0, 2 * np.pi, 120, endpoint=False))
-    curve = build_curve(q, True, min_chord_mm=0.02, tolerance_mm=1e-4)
+    curve = build_curve(q, True, curve_options(), min_chord_mm=0.02, tolerance_mm=1e-4)
     x, s = curve.vertices_mm, curve.arc_mm
     chord_v = np.full(len(x), 0.02)
     results = []
@@ -121,7 +123,8 @@ def test_compiled_and_python_kernels_agree() -> None:
 
 
 def test_step_sampler_matches_the_walk_without_errors() -> None:
-    curve = build_curve(circle(1.0, 60), True, min_chord_mm=0.05, tolerance_mm=1e-4)
+    curve = build_curve(circle(1.0, 60), True, curve_options(),
+                        min_chord_mm=0.05, tolerance_mm=1e-4)
     whole = sample_fixed_chord(curve, 0.05).points_mm
     stepper = StepSampler(curve, 0.05)
     targets = [stepper.target_mm]
@@ -135,7 +138,8 @@ def test_step_sampler_matches_the_walk_without_errors() -> None:
 
 
 def test_step_sampler_compensates_from_the_measured_position() -> None:
-    curve = build_curve(circle(1.0, 60), True, min_chord_mm=0.05, tolerance_mm=1e-4)
+    curve = build_curve(circle(1.0, 60), True, curve_options(),
+                        min_chord_mm=0.05, tolerance_mm=1e-4)
     rng = np.random.default_rng(3)
     stepper = StepSampler(curve, 0.05)
     measured = stepper.target_mm
@@ -196,7 +200,8 @@ def test_walk_properties(run: tuple[np.ndarray, bool, float], scheme: str) -> No
     point farther from the spline than the guaranteed bound."""
     q, closed, chord = run
     tolerance = 1e-4
-    curve = build_curve(q, closed, min_chord_mm=chord, tolerance_mm=tolerance, scheme=scheme)
+    curve = build_curve(q, closed, curve_options(scheme=scheme),
+                        min_chord_mm=chord, tolerance_mm=tolerance)
     samples = sample_fixed_chord(curve, chord)
     pts = samples.points_mm
     lengths = chords(pts)

@@ -30,6 +30,7 @@ from subtraj.core.curves import SubdividedCurve, build_curve
 from subtraj.core.errors import UsageError
 from subtraj.core.geometry import nearest_on_polyline, unit_ball
 from subtraj.core.jit import compiled
+from subtraj.core.job import CurveOptions
 from subtraj.core.toolpath import FloatArray
 from subtraj.core.walk import kernel
 
@@ -131,6 +132,12 @@ class BenchRow:
         }
 
 
+def _uniform(level: int | None) -> CurveOptions:
+    """The paper's uniform curve at ``level`` (None: the paper's level rule chooses)."""
+    return CurveOptions(tolerance_mm=LOOSE_TOLERANCE_MM, corner_angle_deg=180.0,
+                        scheme="uniform", adaptive=False, level=level)
+
+
 class _Reference:
     """A dense polyline of a curve with a k-d tree over its vertices."""
 
@@ -204,19 +211,15 @@ class CurveBench:
     def _subdiv_reference(self, level: int) -> _Reference:
         ref_level = max(REFERENCE_LEVEL, level + 3)
         if ref_level not in self._subdiv_refs:
-            dense = build_curve(
-                self.points_mm, self.closed, min_chord_mm=1.0, tolerance_mm=LOOSE_TOLERANCE_MM,
-                scheme="uniform", level=ref_level,
-            )
+            dense = build_curve(self.points_mm, self.closed, _uniform(ref_level),
+                                min_chord_mm=1.0, tolerance_mm=LOOSE_TOLERANCE_MM)
             self._subdiv_refs[ref_level] = _Reference(dense.vertices_mm)
         return self._subdiv_refs[ref_level]
 
     def subdivided(self, chord_mm: float) -> SubdividedCurve:
         """The subdivided curve at the paper's level for chord L."""
-        return build_curve(
-            self.points_mm, self.closed, min_chord_mm=chord_mm, tolerance_mm=LOOSE_TOLERANCE_MM,
-            scheme="uniform",
-        )
+        return build_curve(self.points_mm, self.closed, _uniform(None), min_chord_mm=chord_mm,
+                           tolerance_mm=LOOSE_TOLERANCE_MM)
 
     def row(
         self, sweep: Sweep, period_s: float, feed_mm_s: float, repeats: int,

@@ -24,7 +24,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from subtraj.core.curves.adaptive_kernel import adaptive_loop, capacity
-from subtraj.core.curves.levels import MAX_VERTICES, LevelChoice
+from subtraj.core.curves.levels import MAX_VERTICES, LevelChoice, LevelRules
 from subtraj.core.curves.nonuniform import fit, refine
 from subtraj.core.curves.polyline import SubdividedCurve, polyline_from_vertices
 from subtraj.core.curves.spline import NonUniformSpline, breakpoints, interval_bounds, limit_points
@@ -138,25 +138,19 @@ def _refine_compiled(
     )
 
 
-def build_adaptive_curve(
-    q: FloatArray,
-    kept: IntArray,
-    closed: bool,
-    *,
-    min_chord_mm: float,
-    tolerance_mm: float,
-    alpha: float = 1.0,
-) -> SubdividedCurve:
-    """Fit and refine a run interval by interval until every interval meets both rules.
+def build_adaptive_curve(q: FloatArray, kept: IntArray, closed: bool,
+                         rules: LevelRules) -> SubdividedCurve:
+    """Fit and refine a run interval by interval until every interval meets both rules (a
+    forced level is not for this scheme).
 
     q : (N, D) distinct consecutive data points, kept : their indices in the run.
     ``choice.min_level / max_level`` give the range of levels over the intervals (level =
     number of halvings of the data interval it lies in); ``choice.bound_mm`` the largest
-    interval bound (<= tolerance_mm unless the size cap was hit); paper_level /
+    interval bound (within the tolerance unless the size cap was hit); paper_level /
     tolerance_level the deepest level each rule asked for.
     """
     result = refine_adaptive(
-        fit(q, closed, alpha), min_chord_mm=min_chord_mm, tolerance_mm=tolerance_mm
+        fit(q, closed), min_chord_mm=rules.min_chord_mm, tolerance_mm=rules.tolerance_mm
     )
     walked, arc = result.walked_mm, result.arc_mm
     level = result.level

@@ -26,6 +26,7 @@ from subtraj.core.job import MAX_LEVEL
 from subtraj.core.toolpath import FloatArray
 
 __all__ = [
+    "LevelRules",
     "LevelChoice",
     "Refined",
     "refine_to_level",
@@ -38,6 +39,17 @@ S = TypeVar("S")
 
 #: Largest polyline a single curve may grow to (vertices); a level is capped to stay below it.
 MAX_VERTICES = 50_000_000
+
+
+@dataclass(frozen=True)
+class LevelRules:
+    """What a curve's level must meet: min_chord_mm, the smallest chord the walk will take
+    (the paper's rule; inf: none), and tolerance_mm, the walked polyline's distance from the
+    curve; or the forced ``level`` (None: the rules choose)."""
+
+    min_chord_mm: float
+    tolerance_mm: float
+    level: int | None = None
 
 
 @dataclass(frozen=True)

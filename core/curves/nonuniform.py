@@ -15,7 +15,13 @@ import numpy as np
 
 from subtraj.core.curves.banded_solve import solve_banded
 from subtraj.core.curves.fit_kernel import FIT_SINGULAR, FIT_WIDE, fit_open
-from subtraj.core.curves.levels import LevelChoice, predicted_level, refine_to_level, size_cap
+from subtraj.core.curves.levels import (
+    LevelChoice,
+    LevelRules,
+    predicted_level,
+    refine_to_level,
+    size_cap,
+)
 from subtraj.core.curves.polyline import SubdividedCurve
 from subtraj.core.curves.spline import (
     DEGREE,
@@ -221,30 +227,22 @@ def _solve(
     return np.asarray(y - w @ correction)
 
 
-def build_nonuniform_curve(
-    q: FloatArray,
-    kept: IntArray,
-    closed: bool,
-    *,
-    min_chord_mm: float,
-    tolerance_mm: float,
-    level: int | None = None,
-    alpha: float = 1.0,
-) -> SubdividedCurve:
+def build_nonuniform_curve(q: FloatArray, kept: IntArray, closed: bool,
+                           rules: LevelRules) -> SubdividedCurve:
     """Fit (chord-length knots) and subdivide a run to one level for all intervals.
 
     q : (N, D) distinct consecutive data points, kept : their indices in the run.  The level
-    is the smallest meeting both the paper's rule (every segment shorter than min_chord_mm)
-    and the tolerance rule (:func:`~subtraj.core.curves.spline.interval_bounds` <=
-    tolerance_mm), or ``level`` if given.  ``choice.bound_mm`` is the exact bound at the level
+    is the smallest meeting both the paper's rule (every segment shorter than the smallest
+    chord) and the tolerance rule (:func:`~subtraj.core.curves.spline.interval_bounds` within
+    the tolerance), or the forced one.  ``choice.bound_mm`` is the exact bound at the level
     used.
     """
-    spline = fit(q, closed, alpha)
+    spline = fit(q, closed)
     intervals = len(breakpoints(spline)) - 1
-    tol_level = predicted_level(float(interval_bounds(spline).max()), tolerance_mm)
+    tol_level = predicted_level(float(interval_bounds(spline).max()), rules.tolerance_mm)
     refined = refine_to_level(
         spline, limit_points, refine, closed,
-        min_chord_mm=min_chord_mm, tolerance_level=tol_level, level=level,
+        min_chord_mm=rules.min_chord_mm, tolerance_level=tol_level, level=rules.level,
         cap=size_cap(intervals),
     )
     choice = LevelChoice(

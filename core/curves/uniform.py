@@ -20,7 +20,13 @@ from __future__ import annotations
 import numpy as np
 
 from subtraj.core.curves.banded_solve import solve_banded
-from subtraj.core.curves.levels import LevelChoice, predicted_level, refine_to_level, size_cap
+from subtraj.core.curves.levels import (
+    LevelChoice,
+    LevelRules,
+    predicted_level,
+    refine_to_level,
+    size_cap,
+)
 from subtraj.core.curves.polyline import SubdividedCurve
 from subtraj.core.errors import GeometryError
 from subtraj.core.toolpath import FloatArray, IntArray
@@ -139,30 +145,23 @@ def polyline_bound(c: FloatArray, closed: bool) -> float:
     return second_difference_max(c, closed) / 8.0
 
 
-def build_uniform_curve(
-    q: FloatArray,
-    kept: IntArray,
-    closed: bool,
-    *,
-    min_chord_mm: float,
-    tolerance_mm: float,
-    level: int | None = None,
-) -> SubdividedCurve:
+def build_uniform_curve(q: FloatArray, kept: IntArray, closed: bool,
+                        rules: LevelRules) -> SubdividedCurve:
     """Fit and subdivide a run on the paper's uniform curve.
 
     q : (N, D) distinct consecutive data points, kept : their indices in the run.  The level
-    meets both level rules (see :mod:`~subtraj.core.curves.levels`) or is ``level``.
+    meets both level rules (see :mod:`~subtraj.core.curves.levels`) or is the forced one.
     """
     c = control_points(q, closed)
-    tol_level = predicted_level(polyline_bound(c, closed), tolerance_mm)
+    tol_level = predicted_level(polyline_bound(c, closed), rules.tolerance_mm)
     refined = refine_to_level(
         c,
         lambda ck: limit_points(ck, closed),
         lambda ck: subdivide_once(ck, closed),
         closed,
-        min_chord_mm=min_chord_mm,
+        min_chord_mm=rules.min_chord_mm,
         tolerance_level=tol_level,
-        level=level,
+        level=rules.level,
         cap=size_cap(len(c) if closed else len(c) - 1),
     )
     choice = LevelChoice(

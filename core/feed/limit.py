@@ -27,7 +27,7 @@ from subtraj.core.curves import SubdividedCurve, build_curve
 from subtraj.core.curves.polyline import with_ramp_vertices
 from subtraj.core.errors import UsageError
 from subtraj.core.feed.curvature import orientation, vertex_curvature, window_max
-from subtraj.core.job import ToolSide
+from subtraj.core.job import CurveOptions, FeedLimit, ToolSide
 from subtraj.core.toolpath import FloatArray, IntArray
 
 __all__ = [
@@ -201,26 +201,25 @@ def limit_feed(
     feed_mm_min: float,
     *,
     period_s: float,
-    chord_error_mm: float,
-    tool_radius_mm: float = 0.0,
-    tool_side: ToolSide = "centre",
-    max_accel_mm_s2: float | None = None,
+    budget_mm: float,
+    limit: FeedLimit,
 ) -> FeedProfile:
     """The feed profile of a run on ``curve``: Eq. (1), never above ``feed_mm_min``, and
-    accelerations within ``max_accel_mm_s2`` (None: no limit).
+    accelerations within the limit's ``max_accel_mm_s2`` (None: no limit), for its tool
+    radius and side.
 
-    chord_error_mm : the budget for the curvature sagitta (delta_max less the polyline's
-    distance from the curve, see :func:`limited_curve`).
+    budget_mm : the budget for the curvature sagitta (the limit's delta_max less the
+    polyline's distance from the curve, see :func:`limited_curve`).
     """
-    if not chord_error_mm > 0.0:
-        raise UsageError(f"chord error must be greater than zero, got {chord_error_mm} mm")
-    radius, gouge = _tool_radius_of_curvature(curve, tool_radius_mm, tool_side)
+    if not budget_mm > 0.0:
+        raise UsageError(f"chord error must be greater than zero, got {budget_mm} mm")
+    radius, gouge = _tool_radius_of_curvature(curve, limit.tool_radius_mm, limit.tool_side)
     programmed_chord = feed_mm_min / 60.0 * period_s
     chord, window_radius = _chords_within(curve, radius, programmed_chord,
-                                          chord_error_mm * DELTA_SAFETY)
+                                          budget_mm * DELTA_SAFETY)
     speed = chord / period_s  # mm/s
-    if max_accel_mm_s2 is not None:
-        speed = accel_passes(speed, curve.arc_mm, max_accel_mm_s2, curve.closed)
+    if limit.max_accel_mm_s2 is not None:
+        speed = accel_passes(speed, curve.arc_mm, limit.max_accel_mm_s2, curve.closed)
     floor = programmed_chord * 1e-6
     chord = np.maximum(speed * period_s, floor)
     feed = chord / period_s * 60.0
@@ -234,7 +233,7 @@ def limit_feed(
         limited=limited,
         gouge_vertices=gouge,
         programmed_mm_min=feed_mm_min,
-        delta_mm=chord_error_mm,
+        delta_mm=budget_mm,
     )
 
 
@@ -244,60 +243,41 @@ def limited_curve(
     feed_mm_min: float,
     *,
     period_s: float,
-    chord_error_mm: float,
     tolerance_mm: float,
-    level: int | None = None,
-    tool_radius_mm: float = 0.0,
-    tool_side: ToolSide = "centre",
-    max_accel_mm_s2: float | None = None,
-    scheme: str = "nonuniform",
-    adaptive: bool = False,
-    paper_rule: bool = True,
+    options: CurveOptions,
+    limit: FeedLimit,
 ) -> tuple[SubdividedCurve, FeedProfile]:
-    """Build a run's curve and its feed profile together.
+    """Build a run's curve (``options``, as :func:`~subtraj.core.curves.build_curve`) and its
+    feed profile (``limit``, whose ``chord_error_mm`` must be set) together.
 
     The polyline must lie well inside delta_max of the curve (its tolerance is at most
     delta_max / 8), and the profile gets what is left of the budget.  The paper's level rule
     wants every segment shorter than the *smallest* chord, so the curve is rebuilt while the
-    profile's smallest chord is shorter than the longest segment (a forced ``level`` is kept).
-    scheme, adaptive, paper_rule : passed to :func:`~subtraj.core.curves.build_curve`; the
-    profile needs only the polyline, so any scheme works.
+    profile's smallest chord is shorter than the longest segment (a forced level is kept).
+    The profile needs only the polyline, so any scheme works.
     """
-    tol = min(tolerance_mm, chord_error_mm / 8.0)
+    chord_error = limit.chord_error_mm
+    assert chord_error is not None, "the feed limit needs a chord error"
+    tol = min(tolerance_mm, chord_error / 8.0)
     min_chord = feed_mm_min / 60.0 * period_s
     for _ in range(MAX_REBUILDS + 1):
-        curve = build_curve(
-            points_mm,
-            closed,
-            min_chord_mm=min_chord,
-            tolerance_mm=tol,
-            level=level,
-            scheme=scheme,
-            adaptive=adaptive,
-            paper_rule=paper_rule,
-        )
+        curve = build_curve(points_mm, closed, options, min_chord_mm=min_chord,
+                            tolerance_mm=tol)
         curve = with_ramp_vertices(curve, feed_mm_min / 60.0 * period_s)
-        budget = chord_error_mm - curve.choice.bound_mm
+        budget = chord_error - curve.choice.bound_mm
         if budget <= 0.0:  # only with a forced, too coarse level
             raise UsageError(
                 f"level {curve.level} leaves the polyline {curve.choice.bound_mm:.6f} mm from "
-                f"the curve, more than the chord error {chord_error_mm:.6f} mm; "
+                f"the curve, more than the chord error {chord_error:.6f} mm; "
                 "choose a higher --level or none"
             )
-        profile = limit_feed(
-            curve,
-            feed_mm_min,
-            period_s=period_s,
-            chord_error_mm=budget,
-            tool_radius_mm=tool_radius_mm,
-            tool_side=tool_side,
-            max_accel_mm_s2=max_accel_mm_s2,
-        )
+        profile = limit_feed(curve, feed_mm_min, period_s=period_s, budget_mm=budget,
+                             limit=limit)
         # never more than about MAX_LEVEL_VERTICES vertices for the level rule: near a cusp of
         # the tool-centre path the chord goes to zero, and the exact walk does not need it
         smallest = max(float(profile.chord_mm.min()), curve.length_mm / MAX_LEVEL_VERTICES)
-        if (not paper_rule or level is not None or curve.choice.max_segment_mm < smallest
-                or smallest >= min_chord):
+        if (not options.paper_rule or options.level is not None
+                or curve.choice.max_segment_mm < smallest or smallest >= min_chord):
             break
         min_chord = smallest
     return curve, profile

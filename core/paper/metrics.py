@@ -31,7 +31,7 @@ import numpy as np
 from subtraj.core.curves import SubdividedCurve, build_curve
 from subtraj.core.feed.gouge import gouges, nearest_data_point
 from subtraj.core.geometry import nearest_on_polyline, point_segment_distance
-from subtraj.core.job import MAX_LEVEL, Job
+from subtraj.core.job import MAX_LEVEL, CurveOptions, Job, Scheme
 from subtraj.core.paper.machine import Simulation
 from subtraj.core.stream import Stream
 from subtraj.core.toolpath import FloatArray, IntArray
@@ -131,7 +131,7 @@ def reference_curve(
     level: int,
     vertices: int,
     *,
-    scheme: str = "nonuniform",
+    scheme: Scheme = "nonuniform",
     extra_levels: int = REFERENCE_EXTRA_LEVELS,
 ) -> SubdividedCurve:
     """The run's limit curve, ``extra_levels`` finer than a walked polyline of ``vertices``
@@ -140,14 +140,9 @@ def reference_curve(
     extra = 0
     while extra < extra_levels and vertices * 2 ** (extra + 1) <= REFERENCE_MAX_VERTICES:
         extra += 1
-    return build_curve(
-        points_mm,
-        closed,
-        min_chord_mm=1.0,
-        tolerance_mm=1.0,
-        level=min(MAX_LEVEL, level + extra),
-        scheme=scheme,
-    )
+    options = CurveOptions(tolerance_mm=1.0, corner_angle_deg=180.0, scheme=scheme,
+                           adaptive=False, level=min(MAX_LEVEL, level + extra))
+    return build_curve(points_mm, closed, options, min_chord_mm=1.0, tolerance_mm=1.0)
 
 
 def project(
