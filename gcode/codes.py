@@ -1,15 +1,16 @@
 """The G and M codes subtraj knows, as rs274ngc (LinuxCNC 2.9) groups and checks them.
 
 Tables: the modal group of every code (tenths: ``G59.1`` is 591), the codes refused on
-purpose with the reason, and which words each code uses; :func:`g_groups`, :func:`m_groups`
-and :func:`check_words` apply rs274ngc's checks to a tokenized line, raising an
-:class:`~subtraj.core.errors.InputError` at the offending word.
+purpose with the reason, and which words each code uses; :func:`modal_groups` and
+:func:`check_words` apply rs274ngc's checks to a tokenized line, raising an
+:class:`~subtraj.core.errors.InputError` at the offending word.  The tables make up the
+rs274ngc dialect (:data:`subtraj.gcode.dialect.RS274NGC`).
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 
 from subtraj.gcode.events import Plane
 from subtraj.gcode.lexer import Block
@@ -17,8 +18,8 @@ from subtraj.gcode.lexer import Block
 __all__ = [
     "CYCLES", "G_GROUP", "REFUSED_G", "M_GROUP", "REFUSED_M", "AXIS_USERS_0", "ALL_AXES",
     "FREE_WORDS", "WORD_USERS", "AXES", "FEED_LINE_WORDS", "FEED_ARC_WORDS", "PLANE_AXES",
-    "PLANE_OFFSETS", "PLANES", "PLANE_NAMES", "UNKNOWN_MOTION", "g_groups",
-    "m_groups", "check_words", "code_name", "normal_code",
+    "PLANE_OFFSETS", "PLANES", "PLANE_NAMES", "UNKNOWN_MOTION", "modal_groups",
+    "check_words", "code_name", "normal_code",
 ]
 
 
@@ -175,37 +176,27 @@ PLANE_NAMES = {"G17": "XY", "G18": "XZ", "G19": "YZ"}
 UNKNOWN_MOTION = -1  # after a '/' line that changed the motion mode
 
 # ------------------------------------------------------------ validation
-def g_groups(block: Block) -> dict[int, int]:
+def modal_groups(block: Block, letter: str, groups_of: Mapping[int, int],
+                 refused: Mapping[int, str]) -> dict[int, int]:
+    """Modal group -> code of the line's ``letter`` codes ('G' or 'M'), as rs274ngc groups
+    them (``groups_of``; a code in ``refused`` is refused with its reason, any other unknown
+    one as unknown); two codes of one group are an error, but G80 beside a motion code
+    (which wins)."""
     groups: dict[int, int] = {}
-    for code in block.g:
-        group = G_GROUP.get(code)
-        key = f"G{code}"
+    for code in block.g if letter == "G" else block.m:
+        group = groups_of.get(code)
+        key = f"{letter}{code}"
         if group is None:
-            reason = REFUSED_G.get(code, "unknown G code")
-            raise block.error(key, reason)
+            raise block.error(key, refused.get(code, f"unknown {letter} code"))
         if group in groups:
-            if group == G_GROUP[800] and 800 in (code, groups[group]):
+            if letter == "G" and group == groups_of[800] and 800 in (code, groups[group]):
                 # rs274ngc lets G80 share a line with a motion code, which wins
                 # (Vectric posts start with `G00 G21 G17 G90 G40 G49 G80`)
                 groups[group] = groups[group] if code == 800 else code
                 continue
-            raise block.error(key, f"two G codes from the same modal group "
-                                   f"({code_name('G', groups[group])} and {code_name('G', code)})")
-        groups[group] = code
-    return groups
-
-
-def m_groups(block: Block) -> dict[int, int]:
-    groups: dict[int, int] = {}
-    for code in block.m:
-        group = M_GROUP.get(code)
-        key = f"M{code}"
-        if group is None:
-            raise block.error(key, REFUSED_M.get(code, "unknown M code"))
-        if group in groups:
-            raise block.error(key, f"two M codes from the same modal group "
-                                   f"({code_name('M', groups[group])} and "
-                                   f"{code_name('M', code)})")
+            raise block.error(key, f"two {letter} codes from the same modal group "
+                                   f"({code_name(letter, groups[group])} and "
+                                   f"{code_name(letter, code)})")
         groups[group] = code
     return groups
 

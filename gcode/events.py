@@ -2,11 +2,11 @@
 
 The interpreter (``subtraj.gcode.interpreter``) reads a program line by line and yields, for
 every line, exactly one event: a :class:`Feed` for a line whose only effect is one feed move
-(G1/G2/G3) that may be smoothed, or a :class:`Verbatim` for every other line (rapids, M/S/T words,
-offsets, comments, blank lines, lines mixing motion with other words...), which is written back
-unchanged.  Both carry the tool position after the line in program coordinates (mm, absolute,
-in the current coordinate system), NaN for axes the interpreter cannot know (after G28/G30,
-a coordinate-system change, ...).
+(G1/G2/G3) that may be smoothed, or a :class:`Passthrough` for every other line (rapids, M/S/T
+words, offsets, comments, blank lines, lines mixing motion with other words...), which is
+written back unchanged.  Both carry the tool position after the line in program coordinates
+(mm, absolute, in the current coordinate system), NaN for axes the interpreter cannot know
+(after G28/G30, a coordinate-system change, ...).
 """
 
 from __future__ import annotations
@@ -38,7 +38,7 @@ class Modal:
     distance : 'G90' or 'G91'.  plane : arc plane.  feed_mm_min : modal F in mm/min (None
     before any F).  path_mode : the program's path control mode as a line ('G61', 'G61.1',
     'G64 P0.01'; None before the program sets one), restored after each run.  Extra state
-    (tool, offsets) is not here: lines that change it are Verbatim.
+    (tool, offsets) is not here: lines that change it are passed through.
     """
 
     units: Literal["G20", "G21"] = "G21"
@@ -79,12 +79,12 @@ UNKNOWN_START = "the start is not known (program start, tool change, G28, G92, .
 
 
 @dataclass(frozen=True)
-class Verbatim:
-    """A line written back exactly as it came.
+class Passthrough:
+    """A line passed through: written back exactly as it came (the reader makes it a
+    :class:`~subtraj.core.toolpath.Verbatim` item, which ends a run).
 
     position_mm : (3,) tool position after the line (NaN where unknown).
     motion : the line moves the tool (rapid, or a feed move mixed with other words).
-    breaks_run : always True today: any verbatim line ends a run.
     codes : the line's G codes, then its M codes, as names ('G1', 'G59.1', 'M3'), for the
     profile check; None where the line was not read (after the program end).
     reason : why a feed move is left alone ('': not a feed move, or a rapid).
@@ -95,7 +95,6 @@ class Verbatim:
     position_mm: Vec3
     modal: Modal
     motion: bool = False
-    breaks_run: bool = True
     codes: tuple[str, ...] | None = None
     reason: str = ""
 
@@ -125,5 +124,5 @@ class FeedLines:
             start = end
 
 
-Event = Feed | Verbatim
-BatchedEvent = Feed | Verbatim | FeedLines
+Event = Feed | Passthrough
+BatchedEvent = Feed | Passthrough | FeedLines

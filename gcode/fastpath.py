@@ -22,7 +22,16 @@ import numpy as np
 
 from subtraj.gcode import lex_kernel as k
 from subtraj.gcode.arc_centres import ArcProblem
-from subtraj.gcode.events import UNKNOWN_START, Event, Feed, FeedLines, Modal, Vec3, Verbatim, vec
+from subtraj.gcode.events import (
+    UNKNOWN_START,
+    Event,
+    Feed,
+    FeedLines,
+    Modal,
+    Passthrough,
+    Vec3,
+    vec,
+)
 from subtraj.gcode.lexer import Chunk
 
 if TYPE_CHECKING:
@@ -132,7 +141,6 @@ def fast_move(machine: Machine, row: list[float], line: int, text: str) -> Event
         return None  # blank and comment-only lines too
     if speed == speed and (motion not in (0, 10) or math.copysign(1.0, speed) < 0):
         return None  # an arc with S, a negative S: the general path
-    machine.seen_text = True  # a '%' from now on closes the program, never opens it
     if motion == 0 or motion == 10:
         if i == i or j == j or r == r:
             return None
@@ -145,8 +153,7 @@ def fast_move(machine: Machine, row: list[float], line: int, text: str) -> Event
     if feed == feed and feed * scale != machine.feed_mm_min:
         if math.copysign(1.0, feed) < 0:
             return None
-        machine.feed_mm_min = feed * scale
-        machine._refresh_modal()
+        machine.set_feed(feed * scale)
     if not machine.feed_mm_min and motion != 0:
         return None
     sx, sy, sz = machine.x, machine.y, machine.z
@@ -160,23 +167,21 @@ def fast_move(machine: Machine, row: list[float], line: int, text: str) -> Event
         ez = sz if z != z else z * scale
     known = sx - sx == 0.0 and sy - sy == 0.0 and sz - sz == 0.0  # start not NaN
     if motion == 0:  # a rapid, written back as it is
-        machine.motion = 0
-        machine.x, machine.y, machine.z = ex, ey, ez
-        end = machine._position = vec(ex, ey, ez)
-        return Verbatim(line, text, end, machine.modal, True, codes=("G0",) if g == g else ())
+        end = machine.arrive(0, ex, ey, ez)
+        return Passthrough(line, text, end, machine.modal, True,
+                           codes=("G0",) if g == g else ())
     if motion == 10:
-        start = machine._position if machine._position is not None else machine.position()
-        machine.motion = 10
-        machine.x, machine.y, machine.z = ex, ey, ez
-        end = machine._position = vec(ex, ey, ez)
+        start = machine.position()
+        end = machine.arrive(10, ex, ey, ez)
         if speed == speed:  # moves and sets the spindle speed: left as it is
-            return Verbatim(line, text, end, machine.modal, True,
-                            codes=("G1",) if g == g else (), reason=_WITH_S)
+            return Passthrough(line, text, end, machine.modal, True,
+                               codes=("G1",) if g == g else (), reason=_WITH_S)
         # an unknown axis that the line does not name stays unknown and is not touched
         if known or ((x != x or sx == sx) and (y != y or sy == sy) and (z != z or sz == sz)):
             return _line_feed(line, text, start, end, machine.modal)
         codes = ("G1",) if g == g else ()
-        return Verbatim(line, text, end, machine.modal, True, codes=codes, reason=UNKNOWN_START)
+        return Passthrough(line, text, end, machine.modal, True, codes=codes,
+                           reason=UNKNOWN_START)
     if not known:
         return None
     try:
@@ -187,12 +192,9 @@ def fast_move(machine: Machine, row: list[float], line: int, text: str) -> Event
                                      (j if j == j else 0.0) * scale)
     except ArcProblem:
         return None
-    start = machine._position if machine._position is not None else machine.position()
-    centre = vec(cx, cy, sz)
-    machine.motion = motion
-    machine.x, machine.y, machine.z = ex, ey, ez
-    end = machine._position = vec(ex, ey, ez)
-    return _arc_feed(line, text, start, end, machine.modal, centre, motion == 20)
+    start = machine.position()
+    end = machine.arrive(motion, ex, ey, ez)
+    return _arc_feed(line, text, start, end, machine.modal, vec(cx, cy, sz), motion == 20)
 
 
 def batchable(machine: Machine) -> bool:
@@ -231,8 +233,7 @@ def plain_lines(machine: Machine, table: MoveTable, texts: list[str], pos: int,
         ends[:, axis] = _column(table.cells[pos:end, axis], now, scale)
     ends.setflags(write=False)
     start = machine.position()
-    machine.seen_text = True
-    machine._set(*ends[-1].tolist())
+    machine.arrive(10, *ends[-1].tolist())
     return FeedLines(number, tuple(texts[pos:end]), start, ends, machine.modal)
 
 

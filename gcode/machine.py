@@ -16,7 +16,7 @@ then G28/G30/G10/G92, then motion, then program stops.  Codes are dispatched by 
 from __future__ import annotations
 
 import re
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from typing import Literal
 
 from subtraj.core.errors import InputError, quote
@@ -25,7 +25,6 @@ from subtraj.gcode.codes import (
     ALL_AXES,
     AXES,
     AXIS_USERS_0,
-    CYCLES,
     PLANE_AXES,
     PLANE_NAMES,
     PLANE_OFFSETS,
@@ -33,11 +32,11 @@ from subtraj.gcode.codes import (
     UNKNOWN_MOTION,
     check_words,
     code_name,
-    g_groups,
-    m_groups,
+    modal_groups,
 )
 from subtraj.gcode.cycles import canned_cycle
-from subtraj.gcode.events import Event, Feed, Modal, Plane, Vec3, Verbatim, vec
+from subtraj.gcode.dialect import RS274NGC, Dialect
+from subtraj.gcode.events import Event, Feed, Modal, Passthrough, Plane, Vec3, vec
 from subtraj.gcode.extra_axes import ExtraAxes
 from subtraj.gcode.left_alone import left_alone
 from subtraj.gcode.lexer import Block, tokenize
@@ -63,7 +62,7 @@ def _path_mode(code: int, words: dict[str, float]) -> str:
 class Machine:
     """The interpreter state (program coordinates, mm) and one handler per code."""
 
-    def __init__(self, name: str) -> None:
+    def __init__(self, name: str, dialect: Dialect = RS274NGC) -> None:
         self.name = name
         self.x, self.y, self.z = _UNKNOWN
         self._position: Vec3 | None = None
@@ -86,21 +85,17 @@ class Machine:
         self.ended = False
         self.tape = False
         self.seen_text = False
-        self._motion_handlers: dict[int, Callable[[Block, int], None]] = {
-            0: self.cmd_G0, 10: self.cmd_G1, 20: self.cmd_G2, 30: self.cmd_G3,
-            382: self.cmd_G38, 383: self.cmd_G38, 384: self.cmd_G38, 385: self.cmd_G38,
-            800: self.cmd_G80, **{code: self.cmd_cycle for code in CYCLES},
-        }
-        self._nonmodal_handlers: dict[int, Callable[[Block, int], None]] = {
-            40: self.cmd_G4, 100: self.cmd_G10, 280: self.cmd_G28, 300: self.cmd_G28,
-            281: self.cmd_nothing, 301: self.cmd_nothing, 520: self.cmd_G52,
-            530: self.cmd_nothing, 920: self.cmd_G92, 921: self.cmd_forget,
-            922: self.cmd_forget, 923: self.cmd_forget,
-        }
+        self.dialect = dialect
+        self._motion_handlers = self._handlers(dialect.motion)
+        self._nonmodal_handlers = self._handlers(dialect.nonmodal)
         # per-line scratch, set by step()
         self._moved = False
         self._arc: tuple[Vec3, bool, int] | None = None
         self._extra_moved = False
+
+    def _handlers(self, registry: Mapping[int, str]) -> dict[int, Callable[[Block, int], None]]:
+        """The dialect's registry (code -> method name) bound to this machine's methods."""
+        return {code: getattr(self, name) for code, name in registry.items()}
 
     # ----------------------------------------------------------------- events
     def position(self) -> Vec3:
@@ -113,6 +108,22 @@ class Machine:
         self.x, self.y, self.z = x, y, z
         self._position = None
 
+    # ------------------------------------------ what the fast paths change
+    def set_feed(self, feed_mm_min: float) -> None:
+        """The modal feed becomes ``feed_mm_min`` (an F word that a fast path read)."""
+        self.feed_mm_min = feed_mm_min
+        self._refresh_modal()
+
+    def arrive(self, motion: int, x: float, y: float, z: float) -> Vec3:
+        """A move that a fast path read (:mod:`subtraj.gcode.fastpath`): the motion mode
+        becomes ``motion`` (tenths), the tool is at (x, y, z) mm, and a '%' from now on
+        closes the program.  Returns the position, a read-only (3,) array."""
+        self.seen_text = True
+        self.motion = motion
+        self.x, self.y, self.z = x, y, z
+        position = self._position = vec(x, y, z)
+        return position
+
     def _refresh_modal(self) -> None:
         modal = self.modal
         if (modal.units != self.units or modal.distance != self.distance
@@ -122,19 +133,19 @@ class Machine:
                                arc_distance=self.arc_distance, plane=self.plane,
                                feed_mm_min=self.feed_mm_min, path_mode=self.path_mode)
 
-    def _verbatim(self, block: Block, motion: bool, reason: str = "") -> Verbatim:
+    def _verbatim(self, block: Block, motion: bool, reason: str = "") -> Passthrough:
         codes = tuple(code_name("G", code) for code in block.g) + tuple(
             code_name("M", code) for code in block.m)
-        return Verbatim(block.line, block.text, self.position(), self.modal, motion,
+        return Passthrough(block.line, block.text, self.position(), self.modal, motion,
                         codes=codes, reason=reason)
 
-    def after_end(self, text: str, line: int) -> Verbatim:
+    def after_end(self, text: str, line: int) -> Passthrough:
         """Lines after M2/M30 or the closing '%': not executed, written back as they are."""
         bad = _CONTROL.search(text)
         if bad is not None:
             raise InputError(f"control character {ord(bad.group()):#04x} (binary data?)",
                              file=self.name, line=line, col=bad.start() + 1)
-        return Verbatim(line, text, self.position(), self.modal, False)
+        return Passthrough(line, text, self.position(), self.modal, False)
 
     # ------------------------------------------------------------------ a line
     def line(self, raw: str, number: int) -> Event:
@@ -163,8 +174,9 @@ class Machine:
         return self._general(block)
 
     def _general(self, block: Block) -> Event:
-        groups = g_groups(block)
-        mgroups = m_groups(block)
+        dialect = self.dialect
+        groups = modal_groups(block, "G", dialect.g_groups, dialect.refused_g)
+        mgroups = modal_groups(block, "M", dialect.m_groups, dialect.refused_m)
         words = block.words
         motion_code = groups.get(1)
         nonmodal = groups.get(0)

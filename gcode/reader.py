@@ -3,7 +3,7 @@
 The interpreter (:mod:`subtraj.gcode.interpreter`) gives one event per line.  A *chain*
 collects consecutive :class:`~subtraj.gcode.events.Feed` events that share one
 :class:`~subtraj.gcode.events.Modal` state (feed, plane, units, distance modes) and start
-where the chain ends; any :class:`~subtraj.gcode.events.Verbatim` line, a modal change or a
+where the chain ends; any :class:`~subtraj.gcode.events.Passthrough` line, a modal change or a
 move from elsewhere closes it.  A chain becomes a :class:`~subtraj.core.toolpath.Run` with its
 arcs as exact geometry (the pipeline samples them); a chain longer than :data:`PART_MOVES`
 moves is given out in parts (``Run.continues``), so memory stays flat however long it is.
@@ -19,8 +19,7 @@ import numpy as np
 
 from subtraj.core.errors import InputError, quote
 from subtraj.core.toolpath import Arcs, Item, Run, Verbatim, frozen
-from subtraj.gcode.events import BatchedEvent, Feed, FeedLines, Modal
-from subtraj.gcode.events import Verbatim as VerbatimEvent
+from subtraj.gcode.events import BatchedEvent, Feed, FeedLines, Modal, Passthrough
 from subtraj.gcode.interpreter import interpret_chunks
 from subtraj.gcode.source import ByteStream, lexed_chunks
 
@@ -204,7 +203,7 @@ def runs_of(events: Iterable[BatchedEvent], *, name: str = "<input>") -> Iterato
             done = reader.feed_lines(event)
             if done:
                 yield from done
-        elif isinstance(event, VerbatimEvent):
+        elif isinstance(event, Passthrough):
             yield from reader.flush()
             yield Verbatim(text=event.text, line=event.line, moves=event.motion,
                            codes=event.codes, reason=event.reason)

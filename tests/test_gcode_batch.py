@@ -15,7 +15,7 @@ from hypothesis import strategies as st
 from subtraj.core.errors import SubtrajError
 from subtraj.core.toolpath import Run
 from subtraj.gcode import fastpath, reader
-from subtraj.gcode.events import Feed, FeedLines, Verbatim
+from subtraj.gcode.events import Feed, FeedLines, Passthrough
 from subtraj.gcode.interpreter import interpret, interpret_batched
 
 SAMPLES = Path(__file__).resolve().parent.parent / "samples"
@@ -23,8 +23,8 @@ PROGRAMS = sorted(p for p in SAMPLES.iterdir() if p.suffix in (".nc", ".ngc", ".
 CASES = settings(max_examples=120, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 
 
-def _expanded(lines: list[str]) -> list[Feed | Verbatim]:
-    out: list[Feed | Verbatim] = []
+def _expanded(lines: list[str]) -> list[Feed | Passthrough]:
+    out: list[Feed | Passthrough] = []
     for event in interpret_batched(lines, name="b.nc"):
         out.extend(event.events() if isinstance(event, FeedLines) else [event])
     return out

@@ -17,7 +17,7 @@ from subtraj.core.prepare import windows as windows_module
 from subtraj.core.prepare.corners import corner_mask
 from subtraj.core.toolpath import Verbatim as Block
 from subtraj.gcode import reader
-from subtraj.gcode.events import BatchedEvent, Feed, Modal, Verbatim
+from subtraj.gcode.events import BatchedEvent, Feed, Modal, Passthrough
 from subtraj.gcode.interpreter import interpret
 
 from curves import PieceCollector
@@ -48,7 +48,7 @@ def feed(line: int, a: tuple, b: tuple, modal: Modal = MM) -> Feed:
 
 def test_hand_made_events_corner_is_pinned() -> None:
     events = [
-        Verbatim(line=1, text="G0 X0 Y0 Z0", position_mm=np.zeros(3), modal=MM, motion=True),
+        Passthrough(line=1, text="G0 X0 Y0 Z0", position_mm=np.zeros(3), modal=MM, motion=True),
         feed(2, (0, 0, 0), (10, 0, 0)),
         feed(3, (10, 0, 0), (10, 10, 0)),
     ]

@@ -19,18 +19,18 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from subtraj.core.errors import InputError
-from subtraj.gcode.events import Event, Feed, Modal, Verbatim
+from subtraj.gcode.events import Event, Feed, Modal, Passthrough
 from subtraj.gcode.interpreter import interpret, interpret_batched
 from subtraj.gcode.scan import LineRules, scan_gcode
 
 INCH = 25.4
 
 
-def run(text: str) -> list[Feed | Verbatim]:
+def run(text: str) -> list[Feed | Passthrough]:
     return list(interpret(text.strip("\n").splitlines(), name="t.ngc"))
 
 
-def pos(event: Feed | Verbatim) -> list[float]:
+def pos(event: Feed | Passthrough) -> list[float]:
     return [round(float(v), 9) for v in event.position_mm]
 
 
@@ -39,9 +39,7 @@ def test_one_event_per_line_verbatim_text() -> None:
     events = run(text)
     assert [e.line for e in events] == list(range(1, 9))
     assert [e.text for e in events] == text.strip("\n").splitlines()
-    assert [type(e).__name__ for e in events] == [
-        "Verbatim", "Verbatim", "Verbatim", "Verbatim", "Verbatim", "Feed", "Verbatim",
-        "Verbatim"]
+    assert [type(e).__name__[0] for e in events] == list("PPPPPFPP")
 
 
 def test_position_unknown_until_programmed() -> None:
@@ -54,15 +52,15 @@ def test_position_unknown_until_programmed() -> None:
 
 def test_feed_move_from_unknown_start_is_verbatim_motion() -> None:
     events = run("G1 X1 Y2 F100\nG1 X2\nG1 Z-1\nG1 X3\nG91 G1 X1\nG0 Z5\nG1 Z1\nG28\nG90\nG1 X1")
-    assert isinstance(events[0], Verbatim) and events[0].motion
+    assert isinstance(events[0], Passthrough) and events[0].motion
     assert pos(events[0])[:2] == [1.0, 2.0] and math.isnan(events[0].position_mm[2])
     # Z unknown but not named: a feed move that leaves Z unknown (and untouched)
     assert isinstance(events[1], Feed) and np.isnan(events[1].start_mm[2])
     assert np.isnan(events[1].end_mm[2]) and pos(events[1])[:2] == [2.0, 2.0]
-    assert isinstance(events[2], Verbatim) and pos(events[2]) == [2, 2, -1]  # names unknown Z
+    assert isinstance(events[2], Passthrough) and pos(events[2]) == [2, 2, -1]  # names unknown Z
     assert isinstance(events[3], Feed)
     assert isinstance(events[6], Feed)  # incremental, Z known again after G0 Z5
-    assert isinstance(events[9], Verbatim)  # after G28 X and Y are unknown: it names X
+    assert isinstance(events[9], Passthrough)  # after G28 X and Y are unknown: it names X
 
 
 def test_modal_motion_feed_and_incremental_moves() -> None:
@@ -71,7 +69,7 @@ def test_modal_motion_feed_and_incremental_moves() -> None:
         [1, 0, 0], [1, 1, 0], [2, 0.5, 0], [2.25, 0.5, 0], [0, 0.5, 0]]
     assert all(e.modal.feed_mm_min == 200 for e in events[1:])
     assert events[4].modal.distance == "G91" and isinstance(events[4], Feed)
-    assert isinstance(events[3], Verbatim) and events[3].motion  # G91 on the line
+    assert isinstance(events[3], Passthrough) and events[3].motion  # G91 on the line
     assert isinstance(events[2], Feed) and np.array_equal(events[2].start_mm, [1, 0, 0])
 
 
@@ -121,7 +119,7 @@ def test_arc_planes_absolute_ijk_and_inch() -> None:
     assert yz.centre_mm is not None and list(yz.centre_mm) == pytest.approx([INCH, 0, 2 * INCH])
     assert xy.modal.arc_distance == "G90.1" and xy.centre_mm is not None
     assert list(xy.centre_mm) == pytest.approx([2 * INCH, INCH, 2 * INCH])
-    assert isinstance(events[6], Verbatim) and not events[6].motion
+    assert isinstance(events[6], Passthrough) and not events[6].motion
     events = run("G0 X1 Y1 Z0\nG1 F5\nG90.1\nG2 X3 Y1 I2 J1")
     assert events[3].modal.arc_distance == "G90.1"
     assert list(events[3].centre_mm) == [2, 1, 0]
@@ -178,7 +176,7 @@ def test_canned_cycles_end_at_the_retract_level() -> None:
     assert pos(events[1]) == [1, 2, 10]
     assert pos(events[2]) == [5, 2, 10]  # sticky R and Z
     assert pos(events[3]) == [6, 7, 1]
-    assert all(isinstance(e, Verbatim) and e.motion for e in events[1:4])
+    assert all(isinstance(e, Passthrough) and e.motion for e in events[1:4])
     assert pos(events[6]) == [9, 13, 10]  # incremental, three repeats
     assert pos(events[9]) == [0, 0, 2]  # old Z below R: retract to R
     # G91 cycles measure R from the initial level, latched by the first cycle block
@@ -196,9 +194,9 @@ def test_mixed_lines_are_verbatim_motion_and_feed_lines_are_feed() -> None:
         "G0 X0 Y0 Z0\nG1 X1 F100\nG1 X2 M8\nG4 P1 X3\nG1 X4 S2000\nG1 G17 X5\n"
         "N10 G1 X6 (plain comment)\nG1 X7 (MSG, hi)\nG1 X8 A10\nG1 F50\nG1 X9 F60\n")
     kinds = [(type(e).__name__, getattr(e, "motion", None)) for e in events[1:]]
-    assert kinds == [("Feed", None), ("Verbatim", True), ("Verbatim", True),
-                     ("Verbatim", True), ("Verbatim", True), ("Feed", None),
-                     ("Verbatim", True), ("Verbatim", True), ("Verbatim", False),
+    assert kinds == [("Feed", None), ("Passthrough", True), ("Passthrough", True),
+                     ("Passthrough", True), ("Passthrough", True), ("Feed", None),
+                     ("Passthrough", True), ("Passthrough", True), ("Passthrough", False),
                      ("Feed", None)]
     assert pos(events[-1]) == [9, 0, 0] and events[-1].modal.feed_mm_min == 60
     assert events[-2].modal.feed_mm_min == 50
@@ -227,7 +225,7 @@ def test_program_end_and_tape_markers() -> None:
 def test_block_delete_lines() -> None:
     events = run("G0 X0 Y0 Z0\nG1 F10\n/G1 X5\nG1 Y1\n")
     assert math.isnan(events[2].position_mm[0]) and pos(events[2])[1:] == [0, 0]
-    assert isinstance(events[2], Verbatim) and events[2].motion
+    assert isinstance(events[2], Passthrough) and events[2].motion
     assert isinstance(events[3], Feed)  # X unknown but not named: it stays untouched
     assert np.isnan(events[3].start_mm[0]) and pos(events[3])[1:] == [1, 0]
     with pytest.raises(InputError, match="motion mode is unknown") as err:
@@ -536,7 +534,7 @@ def _programs(draw: st.DrawFn) -> list[str]:
 @given(_programs())
 def test_random_programs_agree_with_rs274(tmp_path: Path, lines: list[str]) -> None:
     moves, error = rs274(tmp_path, lines)
-    ours: list[Feed | Verbatim] | None
+    ours: list[Feed | Passthrough] | None
     try:
         ours = list(interpret(lines, name="r.ngc"))
     except InputError as refusal:
@@ -554,3 +552,27 @@ def test_feed_has_no_post_init_for_the_fast_factory_to_skip() -> None:
     from subtraj.gcode.events import Feed
 
     assert not hasattr(Feed, "__post_init__")
+
+
+def test_a_dialect_extended_with_a_code_dispatches_it_to_its_handler() -> None:
+    """A dialect owns its code tables and handler registry: a code added to an extended one
+    runs the Machine method it names, and the plain dialect still refuses it."""
+    from subtraj.core.errors import InputError
+    from subtraj.gcode.dialect import RS274NGC
+    from subtraj.gcode.lexer import tokenize
+    from subtraj.gcode.machine import Machine
+
+    class Stopping(Machine):
+        """A machine whose G5.2 (a NURBS block here) leaves the position unknown."""
+
+        def cmd_G5_2(self, block: object, code: int) -> None:
+            self._set(float("nan"), float("nan"), float("nan"))
+
+    dialect = RS274NGC.extended("nurbs", g_groups={52: 0}, nonmodal={52: "cmd_G5_2"})
+    assert 52 not in dialect.refused_g and 52 in RS274NGC.refused_g
+    machine = Stopping("p.ngc", dialect)
+    machine.step(tokenize("G21 G90 G0 X1 Y2 Z3", name="p.ngc", line=1))
+    event = machine.step(tokenize("G5.2", name="p.ngc", line=2))
+    assert np.isnan(event.position_mm).all()
+    with pytest.raises(InputError, match="G5.2 NURBS blocks are not supported"):
+        Machine("p.ngc").step(tokenize("G5.2", name="p.ngc", line=1))

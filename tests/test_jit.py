@@ -60,7 +60,7 @@ def test_built_ahead_of_time_every_job_runs_compiled(monkeypatch: pytest.MonkeyP
 def test_preload_in_a_thread_then_the_same_points(monkeypatch: pytest.MonkeyPatch,
                                                    at_run_time: None) -> None:
     monkeypatch.delenv("SUBTRAJ_JIT", raising=False)
-    loader = threading.Thread(target=jit.preload)
+    loader = threading.Thread(target=core_jit.preload, args=(jit.warm_up,))
     loader.start()
     t = np.linspace(0.0, 6.0, 200)
     curve = build_curve(np.column_stack([np.cos(t), np.sin(t), 0.1 * t]), False, curve_options(),

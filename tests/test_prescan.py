@@ -225,7 +225,7 @@ def test_rotary_positions_are_forgotten_where_the_controller_decides_them() -> N
              "G0 X0 Y0 Z0", "G1 X1 A0"]
     kinds = [type(event).__name__[0] for event in interpret(lines, name="p.ngc")]
     # M6 and G55 make A unknown: its next word moves it; G92 A0 too, and only A
-    assert "".join(kinds) == "VVFVVVFVVVFVVV"
+    assert "".join(kinds) == "PPFPPPFPPPFPPP"
 
 
 # ------------------------------------------------------------------ size and the limit

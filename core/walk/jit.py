@@ -1,7 +1,8 @@
 """The walk's kernel, compiled or plain Python by the one rule of :mod:`subtraj.core.jit`.
 
 :func:`walk_function` picks the kernel of a walk; :func:`warm_up` loads the compiled walk's
-machine code (:func:`preload` does only that; the CLI preloads it with the G-code kernels).
+machine code (the program API preloads it with the G-code kernels, in a thread:
+:func:`subtraj.core.jit.preload`).
 """
 
 from __future__ import annotations
@@ -15,8 +16,8 @@ from subtraj.core import jit
 from subtraj.core.jit import JIT_MIN_STEPS, ahead_of_time, compiled, loaded, use_compiled
 from subtraj.core.walk import kernel
 
-__all__ = ["use_compiled", "compiled", "walk_function", "preload", "warm_up", "loaded",
-           "ahead_of_time", "JIT_MIN_STEPS"]
+__all__ = ["use_compiled", "compiled", "walk_function", "warm_up", "loaded", "ahead_of_time",
+           "JIT_MIN_STEPS"]
 
 
 def walk_function(steps: int) -> Callable[..., Any]:
@@ -36,8 +37,3 @@ def warm_up() -> None:
         fast(x, np.array([0.0, 1.0]), np.full(2, 0.5), True, 0, 0.0, x[0].copy(),
              kernel.empty_offsets(dim), False, 4, np.empty((4, dim)),
              np.empty(4, dtype=np.int64), np.empty(4))
-
-
-def preload() -> None:
-    """Import numba and load the compiled walk now (see :func:`subtraj.core.jit.preload`)."""
-    jit.preload(warm_up)

@@ -1,0 +1,3 @@
+# the options of subtraj.gcode.settings.make_settings for this case
+period_s: 0.01
+tolerance_mm: 0.01

@@ -1,0 +1,6 @@
+# the options of subtraj.gcode.settings.make_settings for this case
+feed_mm_min: 600.0
+period_s: 0.005
+interp: paper
+to: csv
+scheme: uniform
