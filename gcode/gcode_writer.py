@@ -124,7 +124,7 @@ def feed_word(feed: float, max_digits: int | None, profile_name: str) -> str:
         raise UsageError(f"the feed F{text} has {len(whole)} digits; profile {profile_name!r} "
                          f"reads at most {max_digits} (max_digits)")
     if not float(text) > 0.0:
-        raise UsageError(f"the feed {feed:.3e} a minute is written F{text}, which the "
+        raise UsageError(f"the feed F{feed:.3e} is written F{text}, which the "
                          "controller reads as zero: give a higher feed")
     return text
 

@@ -84,40 +84,40 @@ class Flag(Kind):
 
 
 @dataclass(frozen=True)
-class Count(Kind):
-    """A whole number from ``least`` to ``most``."""
+class Number(Kind):
+    """A number from ``least`` to ``most``; with ``whole``, a whole number (an int)."""
 
-    least: int = 1
-    most: int = 10**6
+    least: float = 0
+    most: float = 10**6
+    whole: bool = True
     nullable: bool = True
 
     @property
     def wants(self) -> str:  # type: ignore[override]
-        return f"a whole number from {self.least} to {self.most}" + (
+        what = "a whole number" if self.whole else "a number"
+        return f"{what} from {_short(self.least)} to {_short(self.most)}" + (
             " or null" if self.nullable else "")
 
     def check(self, value: Any) -> Any:
-        if isinstance(value, bool) or not isinstance(value, int) or not (
+        kinds = (int,) if self.whole else (int, float)
+        if isinstance(value, bool) or not isinstance(value, kinds) or not (
                 self.least <= value <= self.most):
             raise BadValue(f"must be {self.wants}, got {value!r}")
-        return value
+        return value if self.whole else float(value)
 
 
 @dataclass(frozen=True)
-class Share(Kind):
-    """A number from 0 to ``most``."""
+class Count(Number):
+    """A whole number from ``least`` to ``most``, or null."""
+
+
+@dataclass(frozen=True)
+class Share(Number):
+    """A share: a number from 0 to ``most``."""
 
     most: float = 0.9
-
-    @property
-    def wants(self) -> str:  # type: ignore[override]
-        return f"a number from 0 to {self.most}"
-
-    def check(self, value: Any) -> Any:
-        if isinstance(value, bool) or not isinstance(value, (int, float)) or not (
-                0 <= value <= self.most):
-            raise BadValue(f"must be {self.wants}, got {value!r}")
-        return float(value)
+    whole: bool = False
+    nullable: bool = False
 
 
 @dataclass(frozen=True)
@@ -278,7 +278,7 @@ KEYS: tuple[Key, ...] = (
         "how many blocks its planner looks ahead"),
     Key("accel", "controller", "accel_mm_s2", _ACCEL,
         "the axis acceleration its planner plans blocks for"),
-    Key("path_share", "controller", "blend_share", Share(0.9),
+    Key("path_share", "controller", "blend_share", Share(most=0.9),
         "the share of the band the path mode's blending may use"),
 )
 

@@ -14,7 +14,7 @@ from subtraj.core.certify.frechet import band_bound
 from subtraj.core.errors import GeometryError, UsageError
 from subtraj.core.geometry import point_segment_distance
 from subtraj.core.prepare import WINDOW_POINTS
-from subtraj.core.prepare.arcs import arc_sweep, sample_arc
+from subtraj.core.prepare.arcs import ArcMove, arc_sweep, sample_arc
 from subtraj.core.prepare.spacing import GROWTH, graded_points
 from subtraj.core.toolpath import Run
 
@@ -40,11 +40,11 @@ XY = (0, 1, 2)
 
 def test_full_circle_sweep_and_turns() -> None:
     s, c = np.array([10.0, 0, 0]), np.array([5.0, 0, 0])
-    assert arc_sweep(s, s, c, XY, clockwise=False) == pytest.approx(2 * math.pi)
-    assert arc_sweep(s, s, c, XY, clockwise=True) == pytest.approx(-2 * math.pi)
-    assert arc_sweep(s, s, c, XY, clockwise=True, turns=3) == pytest.approx(-6 * math.pi)
+    assert arc_sweep(ArcMove(s, s, c, XY, clockwise=False)) == pytest.approx(2 * math.pi)
+    assert arc_sweep(ArcMove(s, s, c, XY, clockwise=True)) == pytest.approx(-2 * math.pi)
+    assert arc_sweep(ArcMove(s, s, c, XY, True, turns=3)) == pytest.approx(-6 * math.pi)
     half = np.array([0.0, 0, 0])
-    assert arc_sweep(s, half, c, XY, clockwise=False) == pytest.approx(math.pi)
+    assert arc_sweep(ArcMove(s, half, c, XY, clockwise=False)) == pytest.approx(math.pi)
 
 
 @pytest.mark.parametrize("clockwise", [False, True])
@@ -54,12 +54,12 @@ def test_sampled_arc_is_within_its_bound(clockwise: bool, axes: tuple[int, int, 
     start, centre, end = np.zeros(3), np.zeros(3), np.zeros(3)
     start[u], centre[u] = 3.0, 1.0
     end[u], end[v], end[w] = 1.0, 2.0, -1.5  # a quarter (or three quarters) and a helix
-    pts, err = sample_arc(start, end, centre, axes, clockwise, max_error_mm=0.001)
+    pts, err = sample_arc(ArcMove(start, end, centre, axes, clockwise), max_error_mm=0.001)
     assert err <= 0.001
     assert np.array_equal(pts[-1], end)
     poly = np.vstack([start, pts])
     # exact helix, densely: the polyline is within err of it (and it of the polyline)
-    sweep = arc_sweep(start, end, centre, axes, clockwise)
+    sweep = arc_sweep(ArcMove(start, end, centre, axes, clockwise))
     t = np.linspace(0, 1, 20001)
     exact = np.zeros((len(t), 3))
     exact[:, u] = centre[u] + 2.0 * np.cos(sweep * t)
@@ -71,7 +71,7 @@ def test_sampled_arc_is_within_its_bound(clockwise: bool, axes: tuple[int, int, 
 
 def test_arc_rejects_zero_radius() -> None:
     with pytest.raises(GeometryError):
-        sample_arc(np.zeros(3), np.ones(3), np.zeros(3), XY, False, max_error_mm=0.001)
+        sample_arc(ArcMove(np.zeros(3), np.ones(3), np.zeros(3), XY, False), max_error_mm=0.001)
 
 
 def test_point_segment_distance() -> None:

@@ -191,7 +191,7 @@ def program_path(program: str | Path, start_mm: tuple[float, float, float] = (0.
     An arc on a line with other words (a plane or M word, ...: not a feed event for the
     interpreter) gets its centre from the line's words, from the resolved start.
     """
-    from subtraj.core.prepare.arcs import sample_arc
+    from subtraj.core.prepare.arcs import ArcMove, sample_arc
     from subtraj.gcode.codes import PLANE_AXES
     from subtraj.gcode.events import Feed
     from subtraj.gcode.lexer import tokenize
@@ -209,7 +209,7 @@ def program_path(program: str | Path, start_mm: tuple[float, float, float] = (0.
     def add_arc(start: np.ndarray, end: np.ndarray, centre: np.ndarray, plane: Plane,
                 clockwise: bool, turns: int, number: int) -> None:
         nonlocal arc_error
-        pts, err = sample_arc(start, end, centre, PLANE_AXES[plane], clockwise, turns,
+        pts, err = sample_arc(ArcMove(start, end, centre, PLANE_AXES[plane], clockwise, turns),
                               max_error_mm=ARC_SAMPLING_MM)
         arc_error = max(arc_error, err)
         chain = np.vstack([start[None, :], pts])

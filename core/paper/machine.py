@@ -42,7 +42,8 @@ class Simulation:
 
     @property
     def steps(self) -> int:
-        return len(self.targets_mm) - 1
+        """Steps walked (one chord each)."""
+        return len(self.chord_mm)
 
 
 def simulate(

@@ -9,71 +9,70 @@ radius differs slightly from its start radius) and the w coordinate changes line
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 
 from subtraj.core.errors import GeometryError
 from subtraj.core.toolpath import Arcs, FloatArray
 
-__all__ = ["arc_sweep", "sample_arc", "run_length_mm", "MAX_STEP_RAD"]
+__all__ = ["ArcMove", "arc_sweep", "sample_arc", "run_length_mm", "MAX_STEP_RAD"]
 
 #: No sampled piece of an arc turns by more than this (keeps tiny arcs several points long).
 MAX_STEP_RAD = math.radians(10.0)
 
 
-def arc_sweep(
-    start_mm: FloatArray,
-    end_mm: FloatArray,
-    centre_mm: FloatArray,
-    axes: tuple[int, int, int],
-    clockwise: bool,
-    turns: int = 1,
-) -> float:
+class ArcMove(NamedTuple):
+    """One circular or helical move.  start_mm, end_mm, centre_mm : (3,) float64 (the
+    centre's coordinate along the normal is any); axes : (u, v, normal) indices of the arc
+    plane; clockwise : G2; turns : full turns (the P word, 1 = an ordinary arc)."""
+
+    start_mm: FloatArray
+    end_mm: FloatArray
+    centre_mm: FloatArray
+    axes: tuple[int, int, int]
+    clockwise: bool
+    turns: int = 1
+
+
+def arc_sweep(arc: ArcMove) -> float:
     """Signed swept angle (rad, > 0 counter-clockwise) of an arc, full turns included.
 
     An arc whose end coincides with its start in the plane is a full circle (LinuxCNC's rule);
     ``turns`` > 1 adds ``turns - 1`` full circles.
     """
-    u, v, _ = axes
-    a0 = math.atan2(start_mm[v] - centre_mm[v], start_mm[u] - centre_mm[u])
-    a1 = math.atan2(end_mm[v] - centre_mm[v], end_mm[u] - centre_mm[u])
+    start, end, centre = arc.start_mm, arc.end_mm, arc.centre_mm
+    u, v, _ = arc.axes
+    a0 = math.atan2(start[v] - centre[v], start[u] - centre[u])
+    a1 = math.atan2(end[v] - centre[v], end[u] - centre[u])
     two_pi = 2.0 * math.pi
-    sweep = (a0 - a1) % two_pi if clockwise else (a1 - a0) % two_pi
+    sweep = (a0 - a1) % two_pi if arc.clockwise else (a1 - a0) % two_pi
     if sweep < 1e-12:
         sweep = two_pi
-    sweep += two_pi * (max(turns, 1) - 1)
-    return -sweep if clockwise else sweep
+    sweep += two_pi * (max(arc.turns, 1) - 1)
+    return -sweep if arc.clockwise else sweep
 
 
-def sample_arc(
-    start_mm: FloatArray,
-    end_mm: FloatArray,
-    centre_mm: FloatArray,
-    axes: tuple[int, int, int],
-    clockwise: bool,
-    turns: int = 1,
-    *,
-    max_error_mm: float,
-) -> tuple[FloatArray, float]:
+def sample_arc(arc: ArcMove, *, max_error_mm: float) -> tuple[FloatArray, float]:
     """Points along an arc and the distance bound of their polyline to it.
 
-    start_mm, end_mm, centre_mm : (3,) float64.  Returns ``(points, error_mm)``: points (K, 3)
-    float64 after the start, the last one exactly ``end_mm``; every chord of the polyline
+    Returns ``(points, error_mm)``: points (K, 3) float64 after the start, the last one
+    exactly ``arc.end_mm``; every chord of the polyline
     start, points... stays within ``error_mm <= max_error_mm`` of the arc and the arc within it
     of the chord.  The bound: a chord over an angle step h misses a C2 curve by at most
     ``max|p''| h^2 / 8`` with ``|p''| <= r_max + 2 |dr/dθ|`` (the w motion is linear in θ).
     """
     if not max_error_mm > 0:
         raise GeometryError(f"arc error must be greater than zero, got {max_error_mm}")
-    start = np.asarray(start_mm, dtype=np.float64)
-    end = np.asarray(end_mm, dtype=np.float64)
-    centre = np.asarray(centre_mm, dtype=np.float64)
-    u, v, w = axes
+    start = np.asarray(arc.start_mm, dtype=np.float64)
+    end = np.asarray(arc.end_mm, dtype=np.float64)
+    centre = np.asarray(arc.centre_mm, dtype=np.float64)
+    u, v, w = arc.axes
     r0 = math.hypot(start[u] - centre[u], start[v] - centre[v])
     r1 = math.hypot(end[u] - centre[u], end[v] - centre[v])
     if not (math.isfinite(r0) and math.isfinite(r1)) or r0 <= 0.0 or r1 <= 0.0:
         raise GeometryError("an arc needs a radius greater than zero")
-    sweep = arc_sweep(start, end, centre, axes, clockwise, turns)
+    sweep = arc_sweep(arc)
     drdt = abs(r1 - r0) / abs(sweep)
     curvature = max(r0, r1) + 2.0 * drdt
     step = min(MAX_STEP_RAD, math.sqrt(8.0 * max_error_mm / curvature))
@@ -106,8 +105,8 @@ def run_length_mm(points_mm: FloatArray, arcs: Arcs | None) -> float:
     total = float(chords[arcs.direction == 0].sum())
     for i in np.flatnonzero(arcs.direction).tolist():
         start, end, centre = points_mm[i], points_mm[i + 1], arcs.centre_mm[i]
-        sweep = abs(arc_sweep(start, end, centre, arcs.plane, arcs.direction[i] < 0,
-                              int(arcs.turns[i])))
+        sweep = abs(arc_sweep(ArcMove(start, end, centre, arcs.plane,
+                                      bool(arcs.direction[i] < 0), int(arcs.turns[i]))))
         radius = 0.5 * (math.hypot(start[u] - centre[u], start[v] - centre[v])
                         + math.hypot(end[u] - centre[u], end[v] - centre[v]))
         total += math.hypot(radius * sweep, end[w] - start[w])

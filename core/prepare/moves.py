@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 from subtraj.core.errors import GeometryError
-from subtraj.core.prepare.arcs import sample_arc
+from subtraj.core.prepare.arcs import ArcMove, sample_arc
 from subtraj.core.toolpath import FloatArray, IntArray, Run
 
 __all__ = ["polyline_of"]
@@ -44,8 +44,8 @@ def polyline_of(run: Run, arc_error_mm: float) -> tuple[FloatArray, IntArray, In
         parts_j.append(joins[done + 1 : move + 1])
         try:
             sampled, err = sample_arc(
-                points[move], points[move + 1], arcs.centre_mm[move], arcs.plane,
-                bool(arcs.direction[move] < 0), int(arcs.turns[move]),
+                ArcMove(points[move], points[move + 1], arcs.centre_mm[move], arcs.plane,
+                        bool(arcs.direction[move] < 0), int(arcs.turns[move])),
                 max_error_mm=arc_error_mm,
             )
         except GeometryError as exc:
