@@ -18,6 +18,7 @@ from subtraj.cli.output import check_output
 from subtraj.cli.version import package_version
 from subtraj.core.errors import UsageError
 from subtraj.core.pipeline import Recorder
+from subtraj.core.trace import Trace
 from subtraj.gcode.formats import DEFAULT_FORMAT
 
 __all__ = ["metrics", "PLOT_SUFFIXES"]
@@ -46,10 +47,14 @@ def _check_plot(path: str | None, input_path: str) -> None:
               help="Draw the figures (needs matplotlib: pip install 'subtraj[plot]').")
 def metrics(input_path: str, json_stdout: bool, plot_path: str | None, **values: Any) -> None:
     """Report eps1..eps5, the chord error and gouge warnings for INPUT (the options of convert;
-    the program itself is not written)."""
+    the program itself is not written).  --plot draws a G-code program whole (the output
+    coloured by its distance to the programmed path), a point list as the paper's figures."""
     _check_plot(plot_path, input_path)
     line = CommandLine.take(values)
     recorder = Recorder()
+    trace = Trace() if plot_path is not None else None  # the whole program, for its figure
+    if trace is not None:
+        recorder.tee(trace)
     outcome = convert_input(input_path, None, line, fmt=DEFAULT_FORMAT,
                             version=package_version(), recorder=recorder)
     warn(outcome)
@@ -57,4 +62,4 @@ def metrics(input_path: str, json_stdout: bool, plot_path: str | None, **values:
 
     deliver(recorder.streams, outcome.settings.job, outcome.name,
             left_alone=outcome.summary.left_alone, json_stdout=json_stdout,
-            table=not json_stdout, plot_path=plot_path)
+            table=not json_stdout, plot_path=plot_path, trace=trace)

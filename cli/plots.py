@@ -1,9 +1,14 @@
 """The metrics figures (matplotlib, the optional extra ``subtraj[plot]``, imported lazily).
 
-One figure, six panels, for the first run: (a) the path coloured by the commanded feed;
-(b) arc - chord per step (the paper's Fig. 11); (c) eps1 and (d) eps5 against feed for
-several bubble sizes (Figs. 7, 8); (e) eps1, eps2, eps3 against feed for the chosen bubble
-(Fig. 9); (f) eps4 and the chord error against the subdivision level (Fig. 10).
+A G-code program (:func:`plot_program`): the whole program in plan, the programmed path and
+the output coloured by its distance from it, the moves written back verbatim marked, and
+that distance along the output against the band.
+
+A point list, the paper's figures (:func:`plot_report`): six panels for the first run:
+(a) the path coloured by the commanded feed; (b) arc - chord per step (the paper's Fig. 11);
+(c) eps1 and (d) eps5 against feed for several bubble sizes (Figs. 7, 8); (e) eps1, eps2,
+eps3 against feed for the chosen bubble (Fig. 9); (f) eps4 and the chord error against the
+subdivision level (Fig. 10).
 """
 
 from __future__ import annotations
@@ -20,8 +25,10 @@ from subtraj.core.job import Job
 from subtraj.core.paper.metrics import RunMetrics
 from subtraj.core.paper.sweeps import feed_sweep, level_sweep
 from subtraj.core.stream import Stream
+from subtraj.core.trace import Trace
 
-__all__ = ["require_matplotlib", "plot_report", "SWEEP_BUBBLES", "SWEEP_FEED_SHARES"]
+__all__ = ["require_matplotlib", "plot_report", "plot_program", "SWEEP_BUBBLES",
+           "SWEEP_FEED_SHARES"]
 
 #: Bubble sizes of panels (c) and (d), as fractions of the step.
 SWEEP_BUBBLES = (0.02, 0.05, 0.10, 0.20)
@@ -73,6 +80,68 @@ def _arc_chord_panel(ax: Any, metrics: RunMetrics) -> None:
     ax.set_xlabel("step")
     ax.set_ylabel("arc - chord [nm]")
     ax.set_title(f"(b) arc - chord per step, level {metrics.level} (Fig. 11)")
+
+
+def plot_program(path: str, trace: Trace, job: Job, name: str) -> None:
+    """The whole program (see the module docstring), saved to ``path`` (.png, .svg, .pdf)."""
+    plt = require_matplotlib()
+    from matplotlib.collections import LineCollection
+
+    if not trace.output:
+        raise UsageError("nothing to plot: no feed move of the program was smoothed")
+    distances = trace.distances_mm()
+    worst_um = max(float(d.max()) for d in distances) * 1000.0
+    band_um = job.curve.tolerance_mm * 1000.0
+    fig, (plan, along) = plt.subplots(1, 2, figsize=(17, 7.5),
+                                      gridspec_kw={"width_ratios": [1.25, 1.0]})
+    for part in trace.programmed:
+        plan.plot(part[:, 0], part[:, 1], color="0.6", lw=0.6, zorder=1)
+    plan.plot([], [], color="0.6", lw=0.6, label="programmed feed moves")
+    if trace.verbatim_moves:
+        moves = LineCollection([m[:, :2] for m in trace.verbatim_moves], colors="tab:orange",
+                               linestyles="dashed", linewidths=0.8, zorder=2,
+                               label="written back verbatim (rapids, moves left alone)")
+        plan.add_collection(moves)
+    segments = [np.stack([p[:-1, :2], p[1:, :2]], axis=1) for p in trace.output if len(p) > 1]
+    colour = [np.maximum(d[:-1], d[1:]) * 1000.0 for d, p in zip(distances, trace.output,
+                                                                    strict=True) if len(p) > 1]
+    output = LineCollection(list(np.concatenate(segments)), cmap="viridis", linewidths=1.6,
+                            zorder=3)
+    output.set_array(np.concatenate(colour))
+    output.set_clim(0.0, max(worst_um, 1e-3))
+    plan.add_collection(output)
+    plan.autoscale()
+    plan.set_aspect("equal")
+    plan.set_xlabel("x [mm]")
+    plan.set_ylabel("y [mm]")
+    plan.legend(loc="upper right", fontsize="small")
+    fig.colorbar(output, ax=plan, label="output's distance to the programmed path [um]")
+    plan.set_title(f"(a) {trace.runs} runs smoothed; the output stays within {worst_um:.2f} um "
+                   f"of the programmed path")
+    start = 0.0
+    for part, dist in zip(trace.output, distances, strict=True):
+        s_mm = start + np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(part, axis=0),
+                                                                       axis=1))])
+        along.plot(s_mm, dist * 1000.0, lw=0.7, color="tab:blue")
+        start = float(s_mm[-1])
+    along.axhline(band_um, color="tab:red", ls="--", label=f"band {band_um:.3g} um")
+    along.set_xlabel("length along the output's runs [mm]")
+    along.set_ylabel("distance to the programmed path [um]")
+    along.set_ylim(0.0, 1.1 * max(band_um, worst_um))
+    along.legend(loc="upper right")
+    along.set_title("(b) the distance along the output, against the band")
+    fig.suptitle(f"subtraj metrics: {os.path.basename(name)}")
+    fig.tight_layout()
+    _save(fig, path, plt)
+
+
+def _save(fig: Any, path: str, plt: Any) -> None:
+    """``fig`` written atomically to ``path`` in its suffix's format, then closed."""
+    try:
+        with atomic_bytes_output(path) as out:
+            fig.savefig(out, format=os.path.splitext(path)[1][1:].lower(), dpi=110)
+    finally:
+        plt.close(fig)
 
 
 def plot_report(
@@ -145,8 +214,4 @@ def plot_report(
     ax.legend()
     fig.suptitle(f"subtraj metrics: {stream.run.label or 'run 1'}")
     fig.tight_layout()
-    try:
-        with atomic_bytes_output(path) as out:
-            fig.savefig(out, format=os.path.splitext(path)[1][1:].lower(), dpi=110)
-    finally:
-        plt.close(fig)
+    _save(fig, path, plt)

@@ -19,6 +19,7 @@ from subtraj.core.job import Job
 from subtraj.core.paper.machine import simulate
 from subtraj.core.paper.metrics import RunMetrics, run_metrics, summary
 from subtraj.core.stream import Stream
+from subtraj.core.trace import Trace
 
 if TYPE_CHECKING:  # rich is imported when a table is drawn
     from rich.console import Console
@@ -186,8 +187,10 @@ def deliver(
     table: bool = False,
     plot_path: str | None = None,
     left_alone: dict[str, tuple[int, int]] | None = None,
+    trace: Trace | None = None,
 ) -> None:
-    """Compute the report and send it where it was asked for (file, stdout, table, plot)."""
+    """Compute the report and send it where it was asked for (file, stdout, table, plot: of
+    the whole program from ``trace`` for G-code, the paper's figures for a point list)."""
     report, runs = build_report(streams, job, source_name, left_alone)
     text = json.dumps(report, indent=2, allow_nan=False, default=_jsonable) + "\n"
     if metrics_path is not None:
@@ -200,9 +203,12 @@ def deliver(
 
         render_table(report, Console(stderr=True))
     if plot_path is not None:
-        from subtraj.cli.plots import plot_report
+        from subtraj.cli.plots import plot_program, plot_report
 
-        plot_report(plot_path, streams, runs, job)
+        if trace is not None and job.source.programmed:
+            plot_program(plot_path, trace, job, source_name)
+        else:
+            plot_report(plot_path, streams, runs, job)
 
 
 def _jsonable(value: Any) -> Any:

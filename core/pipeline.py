@@ -35,8 +35,9 @@ from subtraj.core.prepare import Preparer, RunEnd, Window
 from subtraj.core.stream import Piece, Stream
 from subtraj.core.toolpath import FloatArray, IntArray, Item, Run, Verbatim, frozen
 
-__all__ = ["Sink", "Recorder", "Summary", "Certified", "WindowMap", "convert", "certify_window",
-           "light_window", "light_run", "with_run", "writes_blocks", "curve_of"]
+__all__ = ["Sink", "Recorder", "tee", "Summary", "Certified", "WindowMap", "convert",
+           "certify_window", "light_window", "light_run", "with_run", "writes_blocks",
+           "curve_of"]
 
 
 class Sink(Protocol):
@@ -55,6 +56,17 @@ class Sink(Protocol):
         """After the last piece of a run."""
 
 
+def tee(first: Sink | None, then: Sink) -> Sink:
+    """``then`` after ``first`` in a chain of sinks: ``first`` if it passes everything on to
+    the end of its chain (``tee``), else ``then`` alone (``first`` is None)."""
+    if first is None:
+        return then
+    chain = getattr(first, "tee", None)
+    if chain is None:
+        raise TypeError(f"{type(first).__name__} passes nothing on")
+    return chain(then)  # type: ignore[no-any-return]
+
+
 class Recorder:
     """A sink that keeps the stream of every piece (for the metrics report), passing the
     pieces on to ``inner`` (a writer) if given.  Pieces cut from one stream record it once."""
@@ -65,8 +77,9 @@ class Recorder:
         self._seen: set[int] = set()
 
     def tee(self, inner: Sink) -> Recorder:
-        """This recorder, passing everything on to ``inner``."""
-        self.inner = inner
+        """This recorder, passing everything on to ``inner`` (after the sink it already
+        passes to, if that one tees too: a chain)."""
+        self.inner = tee(self.inner, inner)
         return self
 
     def verbatim(self, block: Verbatim) -> None:

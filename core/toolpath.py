@@ -38,7 +38,9 @@ class Verbatim:
     codes : its G codes, then its M codes, as names ('G0', 'G59.1', 'M3'), for the profile
     check; None where the reader did not read them (the check then reads the text).
     reason : why a feed move was left alone (a rotary axis moves, M codes on the line, ...);
-    '' for every other block (rapids included).
+    '' for every other block (rapids included).  position_mm : where the tool is after the
+    block (program coordinates, mm; NaN for an axis the reader does not know; None where
+    it did not read the block).
     """
 
     text: str
@@ -46,6 +48,7 @@ class Verbatim:
     moves: bool = False
     codes: tuple[str, ...] | None = None
     reason: str = ""
+    position_mm: tuple[float, float, float] | None = None
 
 
 @dataclass(frozen=True)

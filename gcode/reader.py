@@ -75,7 +75,8 @@ class _Reader:
                     or any(unknown[axis] for axis in plane)):
                 # the move starts or ends where the controller decides (after G28, ...):
                 # nothing to smooth, keep the line
-                return [*self.flush(), Verbatim(text=event.text, line=event.line, moves=True)]
+                return [*self.flush(), Verbatim(text=event.text, line=event.line, moves=True,
+                                                position_mm=(end[0], end[1], end[2]))]
             # axes unknown at both ends are not moved by the line: 0 here, never written
             start = [0.0 if gone else value for gone, value in zip(unknown, start, strict=True)]
             end = [0.0 if gone else value for gone, value in zip(unknown, end, strict=True)]
@@ -205,8 +206,9 @@ def runs_of(events: Iterable[BatchedEvent], *, name: str = "<input>") -> Iterato
                 yield from done
         elif isinstance(event, Passthrough):
             yield from reader.flush()
+            x, y, z = event.position_mm.tolist()
             yield Verbatim(text=event.text, line=event.line, moves=event.motion,
-                           codes=event.codes, reason=event.reason)
+                           codes=event.codes, reason=event.reason, position_mm=(x, y, z))
     yield from reader.flush()
 
 
