@@ -64,7 +64,7 @@ def tee(first: Sink | None, then: Sink) -> Sink:
     chain = getattr(first, "tee", None)
     if chain is None:
         raise TypeError(f"{type(first).__name__} passes nothing on")
-    return chain(then)  # type: ignore[no-any-return]
+    return chain(then)
 
 
 class Recorder:
