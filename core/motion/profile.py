@@ -1,0 +1,110 @@
+"""The time parameterisation of a path under per-axis limits: the speed at every grid point,
+and the time it is reached.
+
+:func:`time_parameterise` runs the passes of :mod:`.topp_kernel` (compiled, or the plain
+Python they are written in, by the rule of :mod:`subtraj.core.jit`) under the speed cap of
+the grid (programmed feed, chord error, stops), each axis's velocity limit along the
+segments' directions, and each axis's acceleration limit with its centripetal part.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from subtraj.core import jit
+from subtraj.core.errors import GeometryError
+from subtraj.core.motion.limits import AxisLimits
+from subtraj.core.motion.path import PathGrid
+from subtraj.core.motion.topp_kernel import topp_passes
+from subtraj.core.toolpath import FloatArray, frozen
+
+__all__ = ["SpeedProfile", "time_parameterise", "speed_caps", "kink_allowance", "KINK_CAP"]
+
+#: The kink allowance takes at most this share of an axis's acceleration limit.
+KINK_CAP = 0.5
+
+
+@dataclass(frozen=True)
+class SpeedProfile:
+    """The speed along a path's grid: constant s'' in each cell.
+
+    grid : the :class:`~subtraj.core.motion.path.PathGrid` planned on.  speed_mm_s : (G,)
+    float64 s' at each grid point.  time_s : (G,) when each point is reached (time_s[0] = 0).
+    accel_mm_s2 : (G - 1,) s'' in each cell.  lowered_start : the start speed asked for was
+    more than the path allows at its first point (it was lowered).
+    """
+
+    grid: PathGrid
+    speed_mm_s: FloatArray
+    time_s: FloatArray
+    accel_mm_s2: FloatArray
+    lowered_start: bool
+
+    @property
+    def duration_s(self) -> float:
+        return float(self.time_s[-1])
+
+
+def speed_caps(grid: PathGrid, limits: AxisLimits) -> FloatArray:
+    """(G,) the speed cap at each grid point: the grid's own, and each axis's velocity limit
+    along the directions it moves in there."""
+    with np.errstate(divide="ignore"):
+        axis = (limits.velocity_mm_s[None, :] / grid.direction).min(axis=1)
+    return np.minimum(grid.cap_mm_s, axis)
+
+
+def kink_allowance(grid: PathGrid, limits: AxisLimits, period_s: float) -> FloatArray:
+    """(G, D) what the polyline's kinks can add to each axis's acceleration, as finite
+    differences of rows one period apart see it (mm/s^2).
+
+    Rows on a polyline see its curvature only at the vertices: the second difference of three
+    rows a chord L apart sums the turns of the vertices between them, weighted by a triangle
+    of half-width L.  On a polyline of segments h sampled from a curve of curvature k that
+    sum is ``k L^2 (1 + e)`` with ``|e| <= (h / L)^2 / 4`` (exact when L is a multiple of h,
+    12.5 % at L = 4 h / 3), so the centripetal part ``k v^2`` may be off by
+    ``k h^2 / (4 Ts^2)`` whatever the speed.  At most KINK_CAP of each limit.
+    """
+    kink = np.abs(grid.second) * (grid.segment_mm**2 / (4.0 * period_s**2))[:, None]
+    return np.minimum(kink, KINK_CAP * limits.accel_mm_s2[None, :])
+
+
+def time_parameterise(grid: PathGrid, limits: AxisLimits, *, start_mm_s: float = 0.0,
+                      end_mm_s: float = 0.0, period_s: float | None = None) -> SpeedProfile:
+    """The fastest speed profile along ``grid`` within ``limits`` (velocity and acceleration;
+    a jerk limit is not planned for), from ``start_mm_s`` to ``end_mm_s`` (0: from rest, to
+    rest).  period_s : the rows' period: the acceleration limits are lowered by what the
+    polyline's kinks can add to the rows' finite differences (:func:`kink_allowance`); None
+    plans for the smooth path.
+
+    An end speed above what the path allows there is lowered to it; so is a start speed
+    (``lowered_start`` says so): a piece joined on where the previous one left off must
+    check it.
+    """
+    if grid.tangent.shape[1] != limits.axes:
+        raise GeometryError(f"the path has {grid.tangent.shape[1]} axes, the limits "
+                            f"{limits.axes}")
+    for name, value in (("start", start_mm_s), ("end", end_mm_s)):
+        if not (np.isfinite(value) and value >= 0.0):
+            raise GeometryError(f"the {name} speed must be finite and >= 0, got {value} mm/s")
+    cap = speed_caps(grid, limits)
+    u = np.empty(len(grid.arc_mm))
+    accel = np.broadcast_to(limits.accel_mm_s2, grid.tangent.shape)
+    if period_s is not None:
+        accel = accel - kink_allowance(grid, limits, period_s)
+    passes = jit.kernel_for(topp_passes, len(u))
+    status = passes(grid.arc_mm, grid.tangent, grid.second, cap * cap,
+                    np.ascontiguousarray(accel), float(start_mm_s) ** 2, float(end_mm_s) ** 2,
+                    u)
+    speed = np.sqrt(u)
+    ds = np.diff(grid.arc_mm)
+    both = speed[:-1] + speed[1:]
+    if (both <= 0.0).any():  # two zero speeds side by side: the path cannot be passed
+        cell = int(np.flatnonzero(both <= 0.0)[0])
+        raise GeometryError(f"the path cannot move between arc lengths "
+                            f"{grid.arc_mm[cell]:.6f} and {grid.arc_mm[cell + 1]:.6f} mm "
+                            "within the limits")
+    time = np.concatenate([[0.0], np.cumsum(2.0 * ds / both)])
+    return SpeedProfile(grid=grid, speed_mm_s=frozen(speed), time_s=frozen(time),
+                        accel_mm_s2=frozen(np.diff(u) / (2.0 * ds)), lowered_start=status == 1)
