@@ -27,6 +27,7 @@ import numpy as np
 from subtraj.core.curves.polyline import polyline_curve
 from subtraj.core.feed.limit import limited_curve
 from subtraj.core.motion import ServoStream, axis_limits, limit_ratios, servo_stream
+from subtraj.core.motion.profile import polyline_tolerance_mm
 from subtraj.core.prepare.corners import corner_mask
 from subtraj.core.stream import Piece
 from subtraj.core.toolpath import FloatArray, IntArray, Run
@@ -111,11 +112,15 @@ def servo_table(source: Path, *, feed_mm_min: float = 6000.0, period_s: float = 
                 max_velocity_mm_s: float = 100.0, max_accel_mm_s2: float = 1000.0,
                 corner_angle_deg: float = 180.0,
                 decimals: int | None = None) -> tuple[ServoStream, str]:
-    """The servo stream of a point-list file and its CSV table."""
+    """The servo stream of a point-list file and its CSV table.  The curve is subdivided
+    until its polyline's kinks cost at most 1 % of the acceleration limit
+    (:func:`~subtraj.core.motion.profile.polyline_tolerance_mm`)."""
     run = read_point_run(source.read_text().splitlines(), name=str(source))
+    fine = polyline_tolerance_mm(axis_limits(max_velocity_mm_s, max_accel_mm_s2, axes=1),
+                                 period_s)
     path = servo_path(run.points_mm[:, :run.dims], run.closed, feed_mm_min=feed_mm_min,
                       period_s=period_s, chord_error_mm=chord_error_mm,
-                      tolerance_mm=tolerance_mm, corner_angle_deg=corner_angle_deg)
+                      tolerance_mm=min(tolerance_mm, fine), corner_angle_deg=corner_angle_deg)
     stream = stream_path(path, period_s=period_s, max_velocity_mm_s=max_velocity_mm_s,
                          max_accel_mm_s2=max_accel_mm_s2, decimals=decimals)
     return stream, table_text(stream, run)

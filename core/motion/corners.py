@@ -30,15 +30,18 @@ def fillet_radius_mm(turn_rad: float, band_mm: float) -> float:
 
 
 def fillet_corners(vertices_mm: FloatArray, corners: IntArray, band_mm: float, *,
-                   step_rad: float = math.radians(2.0)) -> tuple[FloatArray, FloatArray]:
+                   sagitta_mm: float) -> tuple[FloatArray, FloatArray]:
     """The polyline (P, D) with each corner vertex (K,) replaced by an arc tangent to its
-    two segments, within ``band_mm`` of them, sampled every ``step_rad`` of turn.
+    two segments, within ``band_mm`` of them, sampled so that its chords stray at most
+    ``sagitta_mm`` from it (a servo stream wants
+    :func:`~subtraj.core.motion.profile.polyline_tolerance_mm`).
 
     Returns (vertices (Q, D), arc lengths (Q,)).  The arc's tangent points lie at most half
     way along each segment (the radius is lowered to fit)."""
     x = np.asarray(vertices_mm, dtype=np.float64)
-    if not band_mm > 0.0:
-        raise GeometryError(f"the band must be greater than zero, got {band_mm} mm")
+    if not (band_mm > 0.0 and sagitta_mm > 0.0):
+        raise GeometryError(f"the band and the sagitta must be greater than zero, got "
+                            f"{band_mm} and {sagitta_mm} mm")
     keep = np.ones(len(x), dtype=bool)
     pieces: dict[int, FloatArray] = {}
     for k in np.asarray(corners, dtype=np.int64):
@@ -58,7 +61,8 @@ def fillet_corners(vertices_mm: FloatArray, corners: IntArray, band_mm: float, *
         inner = d1 - d0
         inner /= np.linalg.norm(inner)
         centre = x[k] + inner * (radius / math.cos(0.5 * turn))
-        count = max(2, math.ceil(turn / step_rad))
+        step = 2.0 * math.acos(max(0.0, 1.0 - sagitta_mm / radius))
+        count = max(2, math.ceil(turn / step))
         u0, u1 = start - centre, end - centre
         # slerp between the two radius vectors (they are ``turn`` apart)
         t = np.linspace(0.0, 1.0, count + 1)[:, None]

@@ -33,7 +33,9 @@ class PathGrid:
     one; ``vertex`` (P,) int64 says which).  tangent : (G, D) unit x'(s).  second : (G, D)
     x''(s) (1/mm, normal to the tangent).  direction : (G, D) the largest |component| of the
     unit directions of the segments at each point (what the rows move along: the per-axis
-    velocity limit uses it).  cap_mm_s : (G,) the speed cap (0 at stops).  segment_mm : (G,)
+    velocity limit uses it).  cap_mm_s : (G,) the speed cap (0 at stops).  kink : (G, D)
+    how much each axis's component of the polyline's direction jumps at each point
+    (``|d_1 - d_0|``; 0 inside a segment, at an open end and at a stop).  segment_mm : (G,)
     the longest polyline segment at each point.
     """
 
@@ -42,6 +44,7 @@ class PathGrid:
     second: FloatArray
     direction: FloatArray
     cap_mm_s: FloatArray
+    kink: FloatArray
     segment_mm: FloatArray
     vertex: IntArray
 
@@ -62,9 +65,10 @@ def sharp_vertices(vertices_mm: FloatArray, angle_deg: float) -> IntArray:
     return (np.flatnonzero(cos < np.cos(np.radians(angle_deg))) + 1).astype(np.int64)
 
 
-def _vertex_derivatives(x: FloatArray, s: FloatArray, closed: bool,
-                        stop: np.ndarray) -> tuple[FloatArray, FloatArray, FloatArray]:
-    """(P, D) tangent, second derivative and per-axis segment direction at each vertex."""
+def _vertex_derivatives(x: FloatArray, s: FloatArray, closed: bool, stop: np.ndarray
+                        ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+    """(P, D) tangent, second derivative, per-axis segment direction and kink at each
+    vertex."""
     h = np.diff(s)
     d = np.diff(x, axis=0) / h[:, None]  # (P-1, D) unit directions
     if closed:  # the segment before vertex 0 is the last one (vertex P-1 is vertex 0)
@@ -85,14 +89,18 @@ def _vertex_derivatives(x: FloatArray, s: FloatArray, closed: bool,
     tangent /= np.linalg.norm(tangent, axis=1)[:, None]
     second = 2.0 * (d1 - d0) / total
     second -= (second * tangent).sum(axis=1)[:, None] * tangent
-    if not closed and len(x) > 2:  # an open end has no curvature of its own: its neighbour's
-        second[0], second[-1] = second[1], second[-2]
     direction = np.maximum(np.abs(d0), np.abs(d1))
+    kink = np.abs(d1 - d0)
+    kink[stop] = 0.0
+    if not closed:
+        kink[0] = kink[-1] = 0.0
     # a stop leaves along the segment after it (the last vertex arrives along the one before)
     leave = np.vstack([d, d[-1:]]) if not closed else d1
     tangent[stop] = leave[stop]
     second[stop] = 0.0
-    return tangent, second, direction
+    if not closed and len(x) > 2:  # an open end has no curvature of its own: its neighbour's
+        second[0], second[-1] = second[1], second[-2]
+    return tangent, second, direction, kink
 
 
 def path_grid(vertices_mm: FloatArray, arc_mm: FloatArray, cap_mm_s: float | FloatArray, *,
@@ -128,7 +136,7 @@ def path_grid(vertices_mm: FloatArray, arc_mm: FloatArray, cap_mm_s: float | Flo
             raise GeometryError(f"a stop must be a vertex (0 to {count - 1}), got "
                                 f"{int(index.min() if index.min() < 0 else index.max())}")
         stop[index] = True
-    tangent, second, direction = _vertex_derivatives(x, s, closed, stop)
+    tangent, second, direction, kink = _vertex_derivatives(x, s, closed, stop)
     feed = cap.copy()  # the points inside a segment take the caps of its ends, never a stop's 0
     cap[stop] = 0.0
     # points inside long segments (at least one between two stops: a cell needs speed)
@@ -159,7 +167,8 @@ def path_grid(vertices_mm: FloatArray, arc_mm: FloatArray, cap_mm_s: float | Flo
     grid_cap = spread(cap, (1.0 - frac) * feed[owner] + frac * feed[owner + 1])
     longest = np.maximum(np.concatenate([h[:1], h]), np.concatenate([h, h[-1:]]))
     grid_segment = spread(longest, h[owner])
+    grid_kink = spread(kink, np.zeros((len(owner), x.shape[1])))
     return PathGrid(arc_mm=frozen(arc), tangent=frozen(np.ascontiguousarray(grid_tangent)),
                     second=frozen(np.ascontiguousarray(grid_second)),
                     direction=frozen(grid_direction), cap_mm_s=frozen(grid_cap),
-                    segment_mm=frozen(grid_segment), vertex=frozen(vertex.astype(np.int64)))
+                    kink=frozen(grid_kink), segment_mm=frozen(grid_segment), vertex=frozen(vertex.astype(np.int64)))

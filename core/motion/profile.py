@@ -20,10 +20,14 @@ from subtraj.core.motion.path import PathGrid
 from subtraj.core.motion.topp_kernel import topp_passes
 from subtraj.core.toolpath import FloatArray, frozen
 
-__all__ = ["SpeedProfile", "time_parameterise", "speed_caps", "kink_allowance", "KINK_CAP"]
+__all__ = ["SpeedProfile", "time_parameterise", "speed_caps", "kink_allowance",
+           "polyline_tolerance_mm", "KINK_CAP", "KINK_SHARE"]
 
-#: The kink allowance takes at most this share of an axis's acceleration limit.
+#: The kink allowance takes at most this share of an axis's acceleration limit (beyond it,
+#: the rows' check and the repairs of :mod:`.servo` slow the stream down).
 KINK_CAP = 0.5
+#: The share of the acceleration limit a polyline of :func:`polyline_tolerance_mm` costs.
+KINK_SHARE = 0.01
 
 
 @dataclass(frozen=True)
@@ -55,19 +59,33 @@ def speed_caps(grid: PathGrid, limits: AxisLimits) -> FloatArray:
     return np.minimum(grid.cap_mm_s, axis)
 
 
-def kink_allowance(grid: PathGrid, limits: AxisLimits, period_s: float) -> FloatArray:
+def kink_allowance(grid: PathGrid, limits: AxisLimits, period_s: float,
+                   speed_mm_s: FloatArray) -> FloatArray:
     """(G, D) what the polyline's kinks can add to each axis's acceleration, as finite
-    differences of rows one period apart see it (mm/s^2).
+    differences of rows one period apart see it, at speeds up to ``speed_mm_s`` (G,), mm/s^2.
 
     Rows on a polyline see its curvature only at the vertices: the second difference of three
-    rows a chord L apart sums the turns of the vertices between them, weighted by a triangle
-    of half-width L.  On a polyline of segments h sampled from a curve of curvature k that
-    sum is ``k L^2 (1 + e)`` with ``|e| <= (h / L)^2 / 4`` (exact when L is a multiple of h,
-    12.5 % at L = 4 h / 3), so the centripetal part ``k v^2`` may be off by
-    ``k h^2 / (4 Ts^2)`` whatever the speed.  At most KINK_CAP of each limit.
+    rows a chord L = v Ts apart sums the direction jumps of the vertices between them,
+    weighted by a triangle of half-width L.  Where a curve of curvature k is sampled every h
+    (jumps ``k h``) that sum differs from the smooth ``k L^2`` by at most
+    ``k L^2 (h / L)^2 / 4`` while L >= h (exact when L is a multiple of h, 12.5 % off at
+    L = 4 h / 3), and by at most ``k h L`` below: so by ``jump * min(h / (4 Ts^2), v / Ts)``
+    per axis, h the longer segment at the vertex.  At most KINK_CAP of each limit.
     """
-    kink = np.abs(grid.second) * (grid.segment_mm**2 / (4.0 * period_s**2))[:, None]
-    return np.minimum(kink, KINK_CAP * limits.accel_mm_s2[None, :])
+    reach = np.minimum(grid.segment_mm / (4.0 * period_s**2), speed_mm_s / period_s)
+    return np.minimum(grid.kink * reach[:, None], KINK_CAP * limits.accel_mm_s2[None, :])
+
+
+def polyline_tolerance_mm(limits: AxisLimits, period_s: float, *,
+                          share: float = KINK_SHARE) -> float:
+    """How close to its curve a polyline must be for its kinks to cost at most ``share`` of
+    the acceleration limit of every axis (:func:`kink_allowance`).
+
+    A polyline of segments h on a curve of curvature k strays ``delta = k h^2 / 8`` from it,
+    and its kinks can add ``k h^2 / (4 Ts^2) = 2 delta / Ts^2`` to the rows' accelerations: so
+    ``delta <= share * A * Ts^2 / 2`` (5 nm at 1000 mm/s^2, 1 ms and 1 %).  Pass it as the
+    tolerance of the curve a servo stream walks."""
+    return share * float(limits.accel_mm_s2.min()) * period_s**2 / 2.0
 
 
 def time_parameterise(grid: PathGrid, limits: AxisLimits, *, start_mm_s: float = 0.0,
@@ -75,8 +93,9 @@ def time_parameterise(grid: PathGrid, limits: AxisLimits, *, start_mm_s: float =
     """The fastest speed profile along ``grid`` within ``limits`` (velocity and acceleration;
     a jerk limit is not planned for), from ``start_mm_s`` to ``end_mm_s`` (0: from rest, to
     rest).  period_s : the rows' period: the acceleration limits are lowered by what the
-    polyline's kinks can add to the rows' finite differences (:func:`kink_allowance`); None
-    plans for the smooth path.
+    polyline's kinks can add to the rows' finite differences (:func:`kink_allowance`, at
+    the speeds of a first pass without it: the second pass is slower, so the allowance it
+    got is enough); None plans for the smooth path.
 
     An end speed above what the path allows there is lowered to it; so is a start speed
     (``lowered_start`` says so): a piece joined on where the previous one left off must
@@ -90,13 +109,17 @@ def time_parameterise(grid: PathGrid, limits: AxisLimits, *, start_mm_s: float =
             raise GeometryError(f"the {name} speed must be finite and >= 0, got {value} mm/s")
     cap = speed_caps(grid, limits)
     u = np.empty(len(grid.arc_mm))
-    accel = np.broadcast_to(limits.accel_mm_s2, grid.tangent.shape)
-    if period_s is not None:
-        accel = accel - kink_allowance(grid, limits, period_s)
     passes = jit.kernel_for(topp_passes, len(u))
-    status = passes(grid.arc_mm, grid.tangent, grid.second, cap * cap,
-                    np.ascontiguousarray(accel), float(start_mm_s) ** 2, float(end_mm_s) ** 2,
-                    u)
+    accel = np.broadcast_to(limits.accel_mm_s2, grid.tangent.shape)
+
+    def plan(accel_mm_s2: FloatArray) -> int:
+        return int(passes(grid.arc_mm, grid.tangent, grid.second, cap * cap,
+                          np.ascontiguousarray(accel_mm_s2), float(start_mm_s) ** 2,
+                          float(end_mm_s) ** 2, u))
+
+    status = plan(accel)
+    if period_s is not None:
+        status = plan(accel - kink_allowance(grid, limits, period_s, np.sqrt(u)))
     speed = np.sqrt(u)
     ds = np.diff(grid.arc_mm)
     both = speed[:-1] + speed[1:]

@@ -205,7 +205,8 @@ def servo_stream(vertices_mm: FloatArray, arc_mm: FloatArray, limits: AxisLimits
                                 f"{repairs} repairs a row is still at {worst:.4f} of a limit")
         offset = 1 if at_rest[0] else 0
         rows = np.concatenate([bad_v - offset, bad_a - offset])
-        factors = np.concatenate([0.995 / velocity[bad_v], 0.98 / np.sqrt(accel[bad_a])])
+        # linear in the ratio: a kink's share of the acceleration is linear in the speed
+        factors = np.concatenate([0.995 / velocity[bad_v], 0.98 / accel[bad_a]])
         grid = _lower_caps(grid, profile, arc, rows, factors)
         repairs += 1
     steps = np.linalg.norm(np.diff(points, axis=0), axis=1)
