@@ -48,10 +48,6 @@ class PathGrid:
     segment_mm: FloatArray
     vertex: IntArray
 
-    @property
-    def length_mm(self) -> float:
-        return float(self.arc_mm[-1])
-
 
 def sharp_vertices(vertices_mm: FloatArray, angle_deg: float) -> IntArray:
     """(K,) int64 interior vertices of a polyline (P, D) where its direction turns by more
@@ -171,4 +167,5 @@ def path_grid(vertices_mm: FloatArray, arc_mm: FloatArray, cap_mm_s: float | Flo
     return PathGrid(arc_mm=frozen(arc), tangent=frozen(np.ascontiguousarray(grid_tangent)),
                     second=frozen(np.ascontiguousarray(grid_second)),
                     direction=frozen(grid_direction), cap_mm_s=frozen(grid_cap),
-                    kink=frozen(grid_kink), segment_mm=frozen(grid_segment), vertex=frozen(vertex.astype(np.int64)))
+                    kink=frozen(grid_kink), segment_mm=frozen(grid_segment),
+                    vertex=frozen(vertex.astype(np.int64)))

@@ -54,7 +54,7 @@ class SpeedProfile:
 def speed_caps(grid: PathGrid, limits: AxisLimits) -> FloatArray:
     """(G,) the speed cap at each grid point: the grid's own, and each axis's velocity limit
     along the directions it moves in there."""
-    with np.errstate(divide="ignore"):
+    with np.errstate(divide="ignore", over="ignore"):
         axis = (limits.velocity_mm_s[None, :] / grid.direction).min(axis=1)
     return np.minimum(grid.cap_mm_s, axis)
 

@@ -26,11 +26,15 @@ from subtraj.core.motion.profile import SpeedProfile, time_parameterise
 from subtraj.core.motion.stream_kernel import stream_walk, time_in_cell
 from subtraj.core.toolpath import FloatArray, IntArray, frozen
 
-__all__ = ["ServoStream", "servo_stream", "walk_profile", "ACCEL_SHARE", "MAX_REPAIRS"]
+__all__ = ["ServoStream", "servo_stream", "walk_profile", "ACCEL_SHARE", "VELOCITY_SHARE",
+           "MAX_REPAIRS"]
 
 #: The share of the acceleration limit (less the rounding allowance) the planner uses: the
 #: rest covers the difference between its smooth model and the rows on the polyline.
 ACCEL_SHARE = 0.99
+#: The share of the velocity limit (less the rounding allowance) the planner uses: a step at
+#: the limit must not come out a rounding error above it.
+VELOCITY_SHARE = 1.0 - 1e-6
 #: How often the caps around offending rows may be lowered before the stream is refused.
 MAX_REPAIRS = 12
 #: Rows per chunk of the walk.
@@ -45,7 +49,8 @@ class ServoStream:
     unrounded: written with ``decimals`` digits, any rounding keeps the limits).
     arc_mm : (N + 1,) arc length of each row on the polyline; segment : (N + 1,) int64 its
     segment.  feed_mm_min : (N,) each step's chord / Ts.  period_s, decimals : Ts and the
-    digits the limits were planned for.  profile : the speed profile walked.  ratios : the
+    digits the limits were planned for.  profiles : the speed profiles walked, one per piece
+    between stops.  ratios : the
     worst ratio of each axis's finite differences, of the rows rounded to ``decimals``, to
     its limits.  repairs : how often the caps were lowered around offending rows.
     leftover_s : the time from the last row to the path's end (0 when the stream lands on
@@ -58,7 +63,7 @@ class ServoStream:
     feed_mm_min: FloatArray
     period_s: float
     decimals: int
-    profile: SpeedProfile
+    profiles: tuple[SpeedProfile, ...]
     ratios: LimitRatios
     repairs: int
     leftover_s: float
@@ -142,6 +147,39 @@ def _lower_caps(grid: PathGrid, profile: SpeedProfile, arc: FloatArray, rows: In
     return replace(grid, cap_mm_s=frozen(cap))
 
 
+def _stream_piece(x: FloatArray, s: FloatArray, cap: FloatArray, target: AxisLimits,
+                  plan: AxisLimits, *, period_s: float, closed: bool, spacing_mm: float,
+                  start_mm_s: float, end_mm_s: float, phase_s: float
+                  ) -> tuple[FloatArray, FloatArray, IntArray, float, SpeedProfile, int]:
+    """The rows of one piece between stops, checked against ``target`` (the limits less the
+    rounding allowance) and repaired: (points, arc, segment, leftover, profile, repairs)."""
+    grid = path_grid(x, s, cap, spacing_mm=spacing_mm, closed=closed)
+    land = end_mm_s == 0.0
+    at_rest = (start_mm_s == 0.0 and phase_s == 0.0, land)
+    offset = 1 if at_rest[0] else 0
+    repairs = 0
+    while True:
+        profile = time_parameterise(grid, plan, start_mm_s=start_mm_s, end_mm_s=end_mm_s,
+                                    period_s=period_s)
+        points, arc, segment, leftover = walk_profile(x, s, profile, period_s=period_s,
+                                                      land=land, phase_s=phase_s)
+        velocity, accel = row_ratios(points, period_s, target, start_at_rest=at_rest[0],
+                                     end_at_rest=at_rest[1])
+        bad_v = np.flatnonzero(velocity > 1.0)
+        bad_a = np.flatnonzero(accel > 1.0)
+        if len(bad_v) == 0 and len(bad_a) == 0:
+            return points, arc, segment, leftover, profile, repairs
+        if repairs == MAX_REPAIRS:
+            worst = max(float(velocity.max()), float(accel.max()))
+            raise GeometryError(f"no servo stream within the limits was found: after "
+                                f"{repairs} repairs a row is still at {worst:.4f} of a limit")
+        rows = np.concatenate([bad_v - offset, bad_a - offset])
+        # linear in the ratio: a kink's share of the acceleration is linear in the speed
+        factors = np.concatenate([0.995 / velocity[bad_v], 0.98 / accel[bad_a]])
+        grid = _lower_caps(grid, profile, arc, rows, factors)
+        repairs += 1
+
+
 def servo_stream(vertices_mm: FloatArray, arc_mm: FloatArray, limits: AxisLimits, *,
                  period_s: float, feed_cap_mm_s: float | FloatArray, closed: bool = False,
                  stops: IntArray | None = None, decimals: int | None = None,
@@ -154,11 +192,12 @@ def servo_stream(vertices_mm: FloatArray, arc_mm: FloatArray, limits: AxisLimits
     vertices_mm : (P, D) float64, arc_mm : (P,) the polyline and its cumulative length (a
     closed one repeats vertex 0 at the end and says ``closed``).  feed_cap_mm_s : the speed
     cap, one value or (P,) per vertex (the programmed F and Eq. (1)'s chord-error limit,
-    mm/s).  stops : (K,) int64 vertices to come to rest at (sharp corners).  decimals : the
-    digits the rows are written with (default :func:`decimals_for`).  phase_s : the time of
-    row 0 after the path's start (a piece joined on to a moving one).  accel_share : the
-    share of the acceleration limit the planner aims at.  spacing_mm : the longest grid cell
-    (default: one step at the top speed).
+    mm/s).  stops : (K,) int64 interior vertices to come to rest at (sharp corners): each is
+    a row, reached exactly, and the pieces between them are streamed from rest to rest.
+    decimals : the digits the rows are written with (default :func:`decimals_for`).
+    phase_s : the time of row 0 after the path's start (a piece joined on to a moving one).
+    accel_share : the share of the acceleration limit the planner aims at.  spacing_mm :
+    the longest grid cell (default: one step at the top speed).
 
     Raises UsageError where rounding to ``decimals`` alone could break a limit, and
     GeometryError where no stream within the limits is found.
@@ -177,38 +216,40 @@ def servo_stream(vertices_mm: FloatArray, arc_mm: FloatArray, limits: AxisLimits
                          f"rounding alone can add {allow_a:.6g} mm/s^2 to an axis's "
                          f"acceleration (at least {decimals_for(limits, period_s)} decimals)")
     target = limits.reduced(allow_v, allow_a)
-    plan = AxisLimits(velocity_mm_s=target.velocity_mm_s,
+    plan = AxisLimits(velocity_mm_s=frozen(target.velocity_mm_s * VELOCITY_SHARE),
                       accel_mm_s2=frozen(target.accel_mm_s2 * accel_share))
-    cap = np.asarray(feed_cap_mm_s, dtype=np.float64)
+    x = np.ascontiguousarray(vertices_mm, dtype=np.float64)
+    s = np.ascontiguousarray(arc_mm, dtype=np.float64)
+    cap = np.broadcast_to(np.asarray(feed_cap_mm_s, dtype=np.float64), s.shape)
     top = float(min(cap.max(), plan.velocity_mm_s.max()))
     spacing = top * period_s if spacing_mm is None else float(spacing_mm)
-    grid = path_grid(vertices_mm, arc_mm, feed_cap_mm_s, spacing_mm=spacing, closed=closed,
-                     stops=stops)
-    land = end_mm_s == 0.0
-    repairs = 0
-    while True:
-        profile = time_parameterise(grid, plan, start_mm_s=start_mm_s, end_mm_s=end_mm_s,
-                                    period_s=period_s)
-        points, arc, segment, leftover = walk_profile(vertices_mm, arc_mm, profile,
-                                                      period_s=period_s, land=land,
-                                                      phase_s=phase_s)
-        at_rest = (start_mm_s == 0.0 and phase_s == 0.0, land)
+    inner = np.unique(np.asarray([] if stops is None else stops, dtype=np.int64))
+    if len(inner) and (inner.min() < 1 or inner.max() > len(s) - 2):
+        raise GeometryError(f"a stop must be an interior vertex (1 to {len(s) - 2}), got "
+                            f"{int(inner.min() if inner.min() < 1 else inner.max())}")
+    cuts = [0, *inner.tolist(), len(s) - 1]
+    parts: list[tuple[FloatArray, FloatArray, IntArray]] = []
+    profiles, repairs, leftover = [], 0, 0.0
+    for n, (a, b) in enumerate(zip(cuts[:-1], cuts[1:], strict=True)):
+        first, last = n == 0, b == cuts[-1]
+        points, arc, segment, leftover, profile, fixed = _stream_piece(
+            x[a:b + 1], s[a:b + 1] - s[a], cap[a:b + 1], target, plan, period_s=period_s,
+            closed=closed and len(cuts) == 2, spacing_mm=spacing,
+            start_mm_s=start_mm_s if first else 0.0, end_mm_s=end_mm_s if last else 0.0,
+            phase_s=phase_s if first else 0.0)
+        skip = 0 if first else 1  # a piece starts on the stop the one before ended on
+        parts.append((points[skip:], arc[skip:] + s[a], segment[skip:] + a))
+        profiles.append(profile)
+        repairs += fixed
+    points = np.vstack([p for p, _, _ in parts])
+    arc = np.concatenate([q for _, q, _ in parts])
+    segment = np.concatenate([g for _, _, g in parts])
+    at_rest = (start_mm_s == 0.0 and phase_s == 0.0, end_mm_s == 0.0)
+    if len(parts) > 1:  # the joins: half a step of rest on either side (never more)
         velocity, accel = row_ratios(points, period_s, target, start_at_rest=at_rest[0],
                                      end_at_rest=at_rest[1])
-        bad_v = np.flatnonzero(velocity > 1.0)
-        bad_a = np.flatnonzero(accel > 1.0)
-        if len(bad_v) == 0 and len(bad_a) == 0:
-            break
-        if repairs == MAX_REPAIRS:
-            worst = max(float(velocity.max()), float(accel.max()))
-            raise GeometryError(f"no servo stream within the limits was found: after "
-                                f"{repairs} repairs a row is still at {worst:.4f} of a limit")
-        offset = 1 if at_rest[0] else 0
-        rows = np.concatenate([bad_v - offset, bad_a - offset])
-        # linear in the ratio: a kink's share of the acceleration is linear in the speed
-        factors = np.concatenate([0.995 / velocity[bad_v], 0.98 / accel[bad_a]])
-        grid = _lower_caps(grid, profile, arc, rows, factors)
-        repairs += 1
+        if max(float(velocity.max()), float(accel.max())) > 1.0:
+            raise GeometryError("the pieces between the stops do not join within the limits")
     steps = np.linalg.norm(np.diff(points, axis=0), axis=1)
     ratios = limit_ratios(np.round(points, digits), period_s, limits,
                           start_at_rest=at_rest[0], end_at_rest=at_rest[1])
@@ -216,5 +257,5 @@ def servo_stream(vertices_mm: FloatArray, arc_mm: FloatArray, limits: AxisLimits
         array.setflags(write=False)
     return ServoStream(points_mm=points, arc_mm=arc, segment=segment,
                        feed_mm_min=frozen(steps / period_s * 60.0), period_s=float(period_s),
-                       decimals=digits, profile=profile, ratios=ratios, repairs=repairs,
-                       leftover_s=leftover)
+                       decimals=digits, profiles=tuple(profiles), ratios=ratios,
+                       repairs=repairs, leftover_s=leftover)
