@@ -49,7 +49,7 @@ KERNELS: tuple[tuple[str, str, str, tuple[str, ...]], ...] = (
      ("f8[2]r", "i8[1]r", "f8", "f8[2]", "i8[1]", "i8[1]")),
     ("subtraj.core.motion.topp_kernel", "topp_passes", "int64",
      ("f8[1]r", "f8[2]r", "f8[2]r", "f8[1]r", "f8[2]r", "f8", "f8", "f8[1]")),
-    ("subtraj.core.motion.stream_kernel", "stream_walk", "UniTuple(int64, 2)",
+    ("subtraj.core.walk.servo_kernel", "stream_walk", "UniTuple(int64, 2)",
      ("f8[2]r", "f8[1]r", "f8[1]r", "f8[1]r", "f8[1]r", "f8[1]r", "f8", "b1", "i8", "f8",
       "f8[1]r", "i8", "f8[2]", "i8[1]", "f8[1]")),
     ("subtraj.gcode.format_kernel", "format_rows", "UniTuple(int64, 3)",

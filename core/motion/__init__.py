@@ -6,7 +6,8 @@
 * :mod:`.path`: a polyline as the speed planner sees it (grid, derivatives, caps, stops).
 * :mod:`.profile`: the time-optimal speed along it (forward and backward passes,
   :mod:`.topp_kernel`).
-* :mod:`.servo`: the rows, one chord per servo period (:mod:`.stream_kernel`), checked.
+* :mod:`.servo`: the rows, one chord per servo period (the walk of
+  :mod:`subtraj.core.walk.servo_kernel`), checked.
 * :mod:`.corners`: what rounding a sharp corner inside a band gains over stopping at it.
 """
 

@@ -3,12 +3,13 @@ consumer sees them.
 
 :func:`servo_stream` plans the speed (:func:`~subtraj.core.motion.profile.time_parameterise`)
 within the limits less what rounding to the written decimals can add
-(:func:`~subtraj.core.motion.limits.rounding_allowance`), and less a small share for what the
-planner's smooth model of the polyline does not see; walks the rows (one chord per period,
-:mod:`.stream_kernel`); and counts every row's finite differences.  Where a row still exceeds
-the limits less the rounding allowance (a polyline coarser than the steps, a fast change of
-curvature), the speed cap around it is lowered and the stream planned again, so the written,
-rounded rows are within the limits whatever the rounding: the rows returned are checked.
+(:func:`~subtraj.core.motion.limits.rounding_allowance`), less what the polyline's kinks can
+add, and less a small share; walks the rows (one chord per period,
+:mod:`subtraj.core.walk.servo_kernel`); and counts every row's finite differences.  Where a
+row still exceeds the limits less the rounding allowance (a polyline coarser than the steps,
+say), the speed cap around it is lowered and the piece planned again, so the written, rounded
+rows are within the limits whatever the rounding: the rows returned are checked.  Stops
+(sharp corners) split the path into pieces streamed from rest to rest.
 """
 
 from __future__ import annotations
@@ -23,8 +24,8 @@ from subtraj.core.motion.check import LimitRatios, limit_ratios, row_ratios
 from subtraj.core.motion.limits import AxisLimits, decimals_for, rounding_allowance
 from subtraj.core.motion.path import PathGrid, path_grid
 from subtraj.core.motion.profile import SpeedProfile, time_parameterise
-from subtraj.core.motion.stream_kernel import stream_walk, time_in_cell
 from subtraj.core.toolpath import FloatArray, IntArray, frozen
+from subtraj.core.walk.servo_kernel import stream_walk, time_in_cell
 
 __all__ = ["ServoStream", "servo_stream", "walk_profile", "ACCEL_SHARE", "VELOCITY_SHARE",
            "MAX_REPAIRS"]

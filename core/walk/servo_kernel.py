@@ -16,7 +16,7 @@ import math
 
 import numpy as np
 
-from ..walk.kernel import walk
+from .kernel import walk
 
 
 def time_in_cell(distance: float, speed: float, accel: float) -> float:
