@@ -51,11 +51,20 @@ class SpeedProfile:
         return float(self.time_s[-1])
 
 
-def speed_caps(grid: PathGrid, limits: AxisLimits) -> FloatArray:
+def speed_caps(grid: PathGrid, limits: AxisLimits,
+               period_s: float | None = None) -> FloatArray:
     """(G,) the speed cap at each grid point: the grid's own, and each axis's velocity limit
-    along the directions it moves in there."""
+    along the directions it moves in there.
+
+    period_s : the rows' period.  A row's step is one chord, and on a curve of curvature k the
+    arc it spans is longer than the chord by ``(L k)^2 / 24``: the rows move on by that much
+    more than the profile in one period, so an axis's cap is lowered by that factor."""
     with np.errstate(divide="ignore", over="ignore"):
         axis = (limits.velocity_mm_s[None, :] / grid.direction).min(axis=1)
+    if period_s is not None:
+        bend = np.linalg.norm(grid.second, axis=1) * period_s
+        with np.errstate(invalid="ignore", over="ignore"):
+            axis = np.where(np.isfinite(axis), axis / (1.0 + (axis * bend) ** 2 / 24.0), axis)
     return np.minimum(grid.cap_mm_s, axis)
 
 
@@ -107,7 +116,7 @@ def time_parameterise(grid: PathGrid, limits: AxisLimits, *, start_mm_s: float =
     for name, value in (("start", start_mm_s), ("end", end_mm_s)):
         if not (np.isfinite(value) and value >= 0.0):
             raise GeometryError(f"the {name} speed must be finite and >= 0, got {value} mm/s")
-    cap = speed_caps(grid, limits)
+    cap = speed_caps(grid, limits, period_s)
     u = np.empty(len(grid.arc_mm))
     passes = jit.kernel_for(topp_passes, len(u))
     accel = np.broadcast_to(limits.accel_mm_s2, grid.tangent.shape)
