@@ -247,6 +247,20 @@ def test_pieces_join_with_speed_and_phase() -> None:
     assert np.array_equal(rows[-1], x[-1])
 
 
+@pytest.mark.parametrize("sides", [360, 90, 12])
+def test_a_coarse_polygon_is_slowed_at_its_kinks(sides: int) -> None:
+    """A polygon streamed as it is (not fitted, no stops): rows straddling a vertex see its
+    whole turn in one period; the kinks' speed cap and the repairs keep every row within the
+    limits, at a price in time against the smooth circle."""
+    t = np.linspace(0.0, 2.0 * np.pi, sides + 1)
+    x = np.column_stack([10.0 * np.cos(t), 10.0 * np.sin(t)])
+    s = cumulative_length(x)
+    limits = axis_limits(100.0, 1000.0, axes=2)
+    stream = servo_stream(x, s, limits, period_s=PERIOD, feed_cap_mm_s=100.0, closed=True)
+    assert limit_ratios(stream.rounded(), PERIOD, limits).within
+    assert stream.duration_s > 2.0 * np.pi * 10.0 / 100.0
+
+
 def test_refuses_what_it_cannot_keep() -> None:
     x, s = line((0.0, 0.0), (1.0, 0.0))
     with pytest.raises(UsageError, match="3 decimals are too few"):

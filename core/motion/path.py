@@ -135,9 +135,12 @@ def path_grid(vertices_mm: FloatArray, arc_mm: FloatArray, cap_mm_s: float | Flo
     tangent, second, direction, kink = _vertex_derivatives(x, s, closed, stop)
     feed = cap.copy()  # the points inside a segment take the caps of its ends, never a stop's 0
     cap[stop] = 0.0
-    # points inside long segments (at least one between two stops: a cell needs speed)
+    # points inside long segments, and at least one between two points that may be at rest
+    # (stops, the ends): a cell needs speed at one of its ends
     inside = np.maximum(np.ceil(h / spacing_mm).astype(np.int64) - 1, 0)
-    inside[(inside == 0) & stop[:-1] & stop[1:]] = 1
+    rest = stop.copy()
+    rest[0] = rest[-1] = True
+    inside[(inside == 0) & rest[:-1] & rest[1:]] = 1
     owner = np.repeat(np.arange(count - 1), inside)
     rank = np.arange(len(owner)) - np.repeat(np.cumsum(inside) - inside, inside) + 1
     frac = rank / (inside[owner] + 1.0)

@@ -21,11 +21,11 @@ from subtraj.core.motion.topp_kernel import topp_passes
 from subtraj.core.toolpath import FloatArray, frozen
 
 __all__ = ["SpeedProfile", "time_parameterise", "speed_caps", "kink_allowance",
-           "polyline_tolerance_mm", "KINK_CAP", "KINK_SHARE"]
+           "kink_speed_mm_s", "polyline_tolerance_mm", "KINK_CAP", "KINK_SHARE"]
 
-#: The kink allowance takes at most this share of an axis's acceleration limit (beyond it,
-#: the rows' check and the repairs of :mod:`.servo` slow the stream down).
-KINK_CAP = 0.5
+#: The kink allowance takes at most this share of an axis's acceleration limit: where a kink
+#: would take more, the speed there is capped so that it does not (:func:`kink_speed_mm_s`).
+KINK_CAP = 0.9
 #: The share of the acceleration limit a polyline of :func:`polyline_tolerance_mm` costs.
 KINK_SHARE = 0.01
 
@@ -79,10 +79,22 @@ def kink_allowance(grid: PathGrid, limits: AxisLimits, period_s: float,
     (jumps ``k h``) that sum differs from the smooth ``k L^2`` by at most
     ``k L^2 (h / L)^2 / 4`` while L >= h (exact when L is a multiple of h, 12.5 % off at
     L = 4 h / 3), and by at most ``k h L`` below: so by ``jump * min(h / (4 Ts^2), v / Ts)``
-    per axis, h the longer segment at the vertex.  At most KINK_CAP of each limit.
+    per axis, h the longer segment at the vertex.  At most KINK_CAP of each limit (the
+    speeds of :func:`kink_speed_mm_s` keep it below that).
     """
     reach = np.minimum(grid.segment_mm / (4.0 * period_s**2), speed_mm_s / period_s)
     return np.minimum(grid.kink * reach[:, None], KINK_CAP * limits.accel_mm_s2[None, :])
+
+
+def kink_speed_mm_s(grid: PathGrid, limits: AxisLimits, period_s: float) -> FloatArray:
+    """(G,) the speed at which a kink takes at most KINK_CAP of an axis's acceleration limit
+    (``jump * v / Ts <= KINK_CAP * A``) where its allowance at any speed would take more (a
+    coarse polyline, a corner that is not a stop); inf elsewhere."""
+    budget = KINK_CAP * limits.accel_mm_s2[None, :]
+    coarse = grid.kink * (grid.segment_mm / (4.0 * period_s**2))[:, None] > budget
+    with np.errstate(divide="ignore"):
+        speed = np.where(coarse, budget * period_s / grid.kink, np.inf)
+    return speed.min(axis=1)
 
 
 def polyline_tolerance_mm(limits: AxisLimits, period_s: float, *,
@@ -117,6 +129,8 @@ def time_parameterise(grid: PathGrid, limits: AxisLimits, *, start_mm_s: float =
         if not (np.isfinite(value) and value >= 0.0):
             raise GeometryError(f"the {name} speed must be finite and >= 0, got {value} mm/s")
     cap = speed_caps(grid, limits, period_s)
+    if period_s is not None:
+        cap = np.minimum(cap, kink_speed_mm_s(grid, limits, period_s))
     u = np.empty(len(grid.arc_mm))
     passes = jit.kernel_for(topp_passes, len(u))
     accel = np.broadcast_to(limits.accel_mm_s2, grid.tangent.shape)

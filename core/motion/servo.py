@@ -135,16 +135,18 @@ def walk_profile(vertices_mm: FloatArray, arc_mm: FloatArray, profile: SpeedProf
 
 
 def _lower_caps(grid: PathGrid, profile: SpeedProfile, arc: FloatArray, rows: IntArray,
-                factors: FloatArray) -> PathGrid:
-    """``grid`` with the cap of every grid point within two rows of each offending row
-    lowered to ``factor`` times the speed planned there."""
-    cap = grid.cap_mm_s.copy()
+                factors: FloatArray, reach: int) -> PathGrid:
+    """``grid`` with the cap of every grid point within ``reach`` rows of each offending row
+    lowered to its ``factor`` times the speed planned there."""
     last = len(arc) - 1
-    lo = np.searchsorted(grid.arc_mm, arc[np.clip(rows - 2, 0, last)], side="left")
-    hi = np.searchsorted(grid.arc_mm, arc[np.clip(rows + 2, 0, last)], side="right")
-    for a, b, factor in zip(lo, hi, factors, strict=True):
-        span = slice(max(int(a) - 1, 0), int(b) + 1)
-        cap[span] = np.minimum(cap[span], factor * profile.speed_mm_s[span])
+    lo = np.searchsorted(grid.arc_mm, arc[np.clip(rows - reach, 0, last)], side="left") - 1
+    hi = np.searchsorted(grid.arc_mm, arc[np.clip(rows + reach, 0, last)], side="right") + 1
+    lo, hi = np.maximum(lo, 0), np.minimum(hi, len(grid.arc_mm))
+    width = hi - lo
+    point = np.repeat(lo - np.cumsum(width) + width, width) + np.arange(int(width.sum()))
+    scale = np.ones(len(grid.arc_mm))
+    np.minimum.at(scale, point, np.repeat(factors, width))
+    cap = np.minimum(grid.cap_mm_s, np.where(scale < 1.0, scale * profile.speed_mm_s, np.inf))
     return replace(grid, cap_mm_s=frozen(cap))
 
 
@@ -177,7 +179,7 @@ def _stream_piece(x: FloatArray, s: FloatArray, cap: FloatArray, target: AxisLim
         rows = np.concatenate([bad_v - offset, bad_a - offset])
         # linear in the ratio: a kink's share of the acceleration is linear in the speed
         factors = np.concatenate([0.995 / velocity[bad_v], 0.98 / accel[bad_a]])
-        grid = _lower_caps(grid, profile, arc, rows, factors)
+        grid = _lower_caps(grid, profile, arc, rows, factors, 2 + repairs)
         repairs += 1
 
 
