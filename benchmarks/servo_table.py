@@ -26,6 +26,7 @@ import numpy as np
 
 from subtraj.core.curves.polyline import polyline_curve
 from subtraj.core.feed.limit import limited_curve
+from subtraj.core.job import make_job
 from subtraj.core.motion import ServoStream, axis_limits, limit_ratios, servo_stream
 from subtraj.core.motion.profile import polyline_tolerance_mm
 from subtraj.core.prepare.corners import corner_mask
@@ -67,9 +68,10 @@ def servo_path(points_mm: FloatArray, closed: bool, *, feed_mm_min: float, perio
             curve = polyline_curve(stretch)
             cap = np.full(2, feed_mm_min / 60.0)
         else:
+            job = make_job("points", chord_error_mm=chord_error_mm, adaptive=False)
             curve, profile = limited_curve(stretch, ring, feed_mm_min, period_s=period_s,
-                                           chord_error_mm=chord_error_mm,
-                                           tolerance_mm=tolerance_mm)
+                                           tolerance_mm=tolerance_mm, options=job.curve,
+                                           limit=job.feed)
             cap = profile.feed_mm_min / 60.0
         first = 0 if not vertices else 1  # a stretch starts where the one before ended
         if vertices:

@@ -29,7 +29,7 @@ from subtraj.core.motion.corners import fillet_corners, fillet_radius_mm
 from subtraj.core.motion.profile import kink_allowance, polyline_tolerance_mm
 from subtraj.core.motion.servo import ACCEL_SHARE, ServoStream
 
-from curves import smooth_points
+from curves import curve_options, smooth_points
 
 PERIOD = 1e-3
 
@@ -277,7 +277,7 @@ def test_refuses_what_it_cannot_keep() -> None:
 def test_compiled_and_python_give_the_same_rows(monkeypatch: pytest.MonkeyPatch) -> None:
     t = np.linspace(0.0, 2.0 * np.pi, 60, endpoint=False)
     points = np.column_stack([3.0 * np.cos(t) + 0.3 * np.cos(5 * t), 2.0 * np.sin(t)])
-    curve = build_curve(points, True, min_chord_mm=0.05, tolerance_mm=5e-6)
+    curve = build_curve(points, True, curve_options(), min_chord_mm=0.05, tolerance_mm=5e-6)
     limits = axis_limits(100.0, 1000.0, axes=2)
     runs = []
     for choice in ("0", "1"):
@@ -343,9 +343,8 @@ def test_smooth_curves_stream_within_the_limits(
         feed: float, period: float) -> None:
     points, closed = curve
     limits = axis_limits(velocity, [accel_x, accel_y], axes=2)
-    built = build_curve(points, closed, min_chord_mm=1.0,
-                        tolerance_mm=max(polyline_tolerance_mm(limits, period), 1e-7),
-                        paper_rule=False)
+    built = build_curve(points, closed, curve_options(paper_rule=False), min_chord_mm=1.0,
+                        tolerance_mm=max(polyline_tolerance_mm(limits, period), 1e-7))
     x, s = built.vertices_mm, built.arc_mm
     stream = servo_stream(x, s, limits, period_s=period, feed_cap_mm_s=feed, closed=closed)
     check_stream(stream, x, s, limits, period, feed)
