@@ -36,6 +36,10 @@ __all__ = ["convert"]
 @click.option("--to", "to", type=click.Choice([fmt.name for fmt in FORMATS]),
               help="Output format: " + "; ".join(f"{fmt.name}, {fmt.help}" for fmt in FORMATS)
               + " (default: from OUTPUT's suffix, else gcode).")
+@click.option("--blocks", type=click.Choice(["band", "chord"]), default="band",
+              show_default=True,
+              help="G-code output: blocks as long as the band allows (for the controller's "
+                   "planner), or one per servo period, one chord of the servo stream each.")
 @click.option("--decimals", type=click.IntRange(0, 12),
               help="Digits after the point (default: enough for the chord and the band).")
 @job_options

@@ -76,7 +76,12 @@ FEED_OPTIONS: list[Callable[[Callable[..., Any]], Callable[..., Any]]] = [
                  help="centre: the points are the tool-centre path; inside/outside: the points "
                       "are the contour and the tool is on that side."),
     click.option("--max-accel", type=ACCEL,
-                 help="Largest feed change along the path: 500mm/s^2, 2m/s^2 (plain: mm/s^2)."),
+                 help="The machine's axis acceleration, in place of the profile's: a servo "
+                      "table keeps every axis within it, a feed profile its changes and turns "
+                      "(500mm/s^2, 2m/s^2; plain: mm/s^2)."),
+    click.option("--max-velocity", type=SPEED,
+                 help="The machine's axis velocity, in place of the profile's: a servo table "
+                      "keeps every axis within it (100mm/s)."),
     click.option("--strict", is_flag=True,
                  help="Refuse (exit 2) where the tool radius would gouge, instead of warning."),
     click.option("--simulate-error", type=FRACTION,
@@ -87,7 +92,8 @@ FEED_OPTIONS: list[Callable[[Callable[..., Any]], Callable[..., Any]]] = [
 ]
 _NAMES = ("period", "feed", "tolerance", "from_", "interp", "closed", "level", "scheme",
           "adaptive", "curve_kind", "corner_angle", "profile", "chord_error", "tool_radius",
-          "tool_side", "max_accel", "strict", "simulate_error", "seed", "decimals", "max_steps")
+          "tool_side", "max_accel", "max_velocity", "strict", "simulate_error", "seed",
+          "decimals", "max_steps", "blocks")
 
 
 def job_options(func: Callable[..., Any]) -> Callable[..., Any]:
@@ -136,15 +142,13 @@ class CommandLine:
         metrics alone, nothing written, which run the default format's numbers);
         ``metrics``: a report is made."""
         v = self.values
-        if fmt is None or not fmt.uses_profile:
-            self._refuse("profile", "applies to G-code output only")
+        if fmt is not None and not fmt.uses_profile:
+            self._refuse("blocks", "chooses G-code blocks: it is for G-code output")
         if not metrics:
             self._refuse("simulate_error", "only changes the metrics: give --metrics FILE.json "
                                            "(or use subtraj metrics)")
         if v.get("simulate_error") is None:
             self._refuse("seed", "seeds the simulated machine: give --simulate-error as well")
-        if v.get("chord_error") is None:
-            self._refuse("max_accel", "acts in the feed limit: give --chord-error as well")
         if not v.get("tool_radius"):
             self._refuse("strict", "refuses gouges of the tool: give --tool-radius and "
                                    "--tool-side as well")
@@ -170,6 +174,9 @@ class CommandLine:
             tool_radius_mm=float(v.get("tool_radius") or 0.0),
             tool_side=v.get("tool_side") or "centre",
             max_accel_mm_s2=v.get("max_accel"),
+            max_velocity_mm_s=None if v.get("max_velocity") is None
+            else float(v["max_velocity"]) / 60.0,
+            blocks=str(v.get("blocks") or "band"),
             strict=bool(v.get("strict")),
             bubble=v.get("simulate_error"),
             seed=int(v.get("seed") or 0),

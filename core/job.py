@@ -102,22 +102,35 @@ class Controller:
 
     period_s : its servo period, used unless the job gives one (None: DEFAULT_PERIOD_S).
     max_feed_mm_min : the highest feed it takes (None: no cap).
+    max_velocity_mm_s, axis_accel_mm_s2 : each axis's (X, Y, Z) velocity and acceleration
+    limits (None: not known); a servo stream keeps every axis within them.
     How its trajectory planner wants G-code blocks (see :meth:`block_s`): block_periods : the
     fewest servo periods a block may last; block_rate : the most blocks per second it hands
-    its planner (None: no limit); lookahead : blocks its planner looks ahead; accel_mm_s2 :
-    the axis acceleration to plan for.  blends : its planner blends block joins within a
-    tolerance that the output sets (a path mode such as ``G64 P``); blend_share : the share
-    of the band that blending may use.
+    its planner (None: no limit); lookahead : blocks its planner looks ahead; it plans for
+    the axes' acceleration (:attr:`accel_mm_s2`).  blends : its planner blends block joins
+    within a tolerance that the output sets (a path mode such as ``G64 P``); blend_share :
+    the share of the band that blending may use.
     """
 
     period_s: float | None = None
     max_feed_mm_min: float | None = None
+    max_velocity_mm_s: tuple[float, float, float] | None = None
+    axis_accel_mm_s2: tuple[float, float, float] | None = None
     block_periods: int = 1
     block_rate: int | None = None
     lookahead: int | None = None
-    accel_mm_s2: float | None = None
     blends: bool = False
     blend_share: float = 0.0
+
+    @property
+    def accel_mm_s2(self) -> float | None:
+        """The acceleration every axis has: the least of the axes' (None: not known)."""
+        return None if self.axis_accel_mm_s2 is None else min(self.axis_accel_mm_s2)
+
+    @property
+    def has_limits(self) -> bool:
+        """Both the velocity and the acceleration of every axis are known."""
+        return self.max_velocity_mm_s is not None and self.axis_accel_mm_s2 is not None
 
     def block_s(self, period_s: float, feed_mm_min: float) -> float:
         """How long one G-code block lasts at ``feed_mm_min``: a whole number of servo
@@ -327,6 +340,7 @@ def make_job(
     tool_radius_mm: float = 0.0,
     tool_side: ToolSide = "centre",
     max_accel_mm_s2: float | None = None,
+    max_velocity_mm_s: float | None = None,
     max_feed_mm_min: float | None = None,
     strict: bool = False,
     blocks: bool = True,
@@ -337,15 +351,23 @@ def make_job(
     seed: int = 0,
     max_steps: float = DEFAULT_MAX_STEPS,
 ) -> Job:
-    """The checking factory: fills in the defaults (and the controller's period and maximum
-    feed) and refuses values and combinations that cannot work, naming the rule they break.
-    ``source`` : 'gcode', 'points' or an :class:`InputKind`; ``blocks`` and the rest: see
-    :class:`Output`."""
+    """The checking factory: fills in the defaults (and the controller's period, maximum feed
+    and axis limits) and refuses values and combinations that cannot work, naming the rule
+    they break.  ``source`` : 'gcode', 'points' or an :class:`InputKind`.
+    max_accel_mm_s2, max_velocity_mm_s : every axis's limits, in place of the controller's;
+    the acceleration also bounds a feed profile's changes (``--chord-error``).  ``blocks`` and
+    the rest: see :class:`Output`."""
     kind = INPUT_KINDS.get(source) if isinstance(source, str) else source
     if kind is None:
         raise UsageError(f"the input kind must be one of {', '.join(INPUT_KINDS)}, got "
                          f"{source!r}")
     machine = controller if controller is not None else Controller()
+    _positive(max_accel_mm_s2, "the acceleration", "mm/s^2")
+    _positive(max_velocity_mm_s, "the maximum velocity", "mm/s")
+    if max_accel_mm_s2 is not None:
+        machine = replace(machine, axis_accel_mm_s2=(max_accel_mm_s2,) * 3)
+    if max_velocity_mm_s is not None:
+        machine = replace(machine, max_velocity_mm_s=(max_velocity_mm_s,) * 3)
     period = period_s if period_s is not None else machine.period_s or DEFAULT_PERIOD_S
     tolerance = tolerance_mm if tolerance_mm is not None else kind.tolerance_mm
     corner = corner_angle_deg if corner_angle_deg is not None else kind.corner_angle_deg
@@ -353,7 +375,6 @@ def make_job(
     _positive(feed_mm_min, "the feed", "mm/min")
     _positive(tolerance, "the tolerance", "mm")
     _positive(chord_error_mm, "the chord error", "mm")
-    _positive(max_accel_mm_s2, "the acceleration", "mm/s^2")
     if not 0.0 < corner <= 180.0:
         raise UsageError(f"the corner angle must be above 0 and at most 180 degrees, got {corner}")
     if level is not None and not 0 <= level <= MAX_LEVEL:
@@ -404,7 +425,7 @@ def make_job(
         ),
         feed=FeedLimit(
             chord_error_mm=chord_error_mm, tool_radius_mm=tool_radius_mm, tool_side=tool_side,
-            max_accel_mm_s2=max_accel_mm_s2, max_feed_mm_min=min(caps) if caps else None,
+            max_accel_mm_s2=machine.accel_mm_s2, max_feed_mm_min=min(caps) if caps else None,
             strict=strict,
         ),
         output=Output(blocks=blocks, controller=machine, decimals=decimals, digits=digits),

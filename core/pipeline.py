@@ -32,6 +32,7 @@ from subtraj.core.feed import limited_curve
 from subtraj.core.feed.gouge import Gouge, gouges
 from subtraj.core.job import MAX_DECIMALS, Job
 from subtraj.core.prepare import Preparer, RunEnd, Window
+from subtraj.core.servo import ServoRuns, streams_servo, with_servo_tolerance
 from subtraj.core.stream import Piece, Stream
 from subtraj.core.toolpath import FloatArray, IntArray, Item, Run, Verbatim, frozen
 
@@ -211,6 +212,9 @@ def convert(items: Iterable[Item], job: Job, sink: Sink, *,
         same); None: here, piece by piece as they are made (memory stays one piece's)."""
     summary = Summary()
     events: Iterable[Window | Verbatim | RunEnd] = Preparer(job).windows(items)
+    servo = _servo_runs(job) if streams_servo(job) else None
+    if servo is not None:
+        window_map = None  # a run's windows are streamed in order, each after the one before
     mapped = ((event, None) for event in events) if window_map is None else window_map(
         events, job)
     for event, done in mapped:
@@ -222,12 +226,19 @@ def convert(items: Iterable[Item], job: Job, sink: Sink, *,
                 count, first = summary.left_alone.get(event.reason, (0, event.line))
                 summary.left_alone[event.reason] = (count + 1, first)
         elif isinstance(event, RunEnd):
+            if servo is not None:
+                _servo_pieces(servo.run_end(), sink, summary, job)
             sink.run_end(event.run)
             summary.runs += 1
         else:
             if event.starts_run:
                 sink.run_start(event.run)
-            if done is None:
+            if servo is not None:
+                try:
+                    _servo_pieces(servo.window(event), sink, summary, job)
+                except SubtrajError as err:
+                    raise _located(err, event) from None
+            elif done is None:
                 try:
                     for piece in _certified(event, job, summary):
                         sink.piece(piece)
@@ -241,6 +252,31 @@ def convert(items: Iterable[Item], job: Job, sink: Sink, *,
                     sink.piece(with_run(piece, event.run))
             summary.lines = max(summary.lines, int(event.lines[event.own[1]]))
     return summary
+
+
+def _servo_runs(job: Job) -> ServoRuns:
+    """The servo stream's stage for ``job``: its windows' curves and budgets as here (the
+    feed profile without its acceleration passes: the stream keeps the limits itself)."""
+    fitted = with_servo_tolerance(job)
+
+    def curve(window: Window, feed: float, fit_mm: float) -> Stream:
+        return curve_of(window.points_mm, window.closed, fitted, feed_mm_min=feed,
+                        fit_mm=fit_mm, lines=window.lines, run=window.run)
+
+    def budget(window: Window, feed: float) -> Budget:
+        return (_budget if job.source.programmed else _points_budget)(window, job, feed)
+
+    return ServoRuns(job, curve, budget)
+
+
+def _servo_pieces(pieces: Iterable[tuple[Piece, Stream, float]], sink: Sink, summary: Summary,
+                  job: Job) -> None:
+    """The servo stream's pieces into ``sink``, counted (and the tool's gouges warned of)."""
+    for piece, stream, bound in pieces:
+        summary.add(stream, bound)
+        _gouges(stream, job, summary)
+        summary.steps += piece.steps
+        sink.piece(piece)
 
 
 def _located(err: SubtrajError, window: Window) -> SubtrajError:

@@ -153,6 +153,8 @@ def header_parameters(settings: Settings, source_name: str) -> list[tuple[str, s
 
 def _blocks(job: Job) -> str:
     """What the generated blocks are (the header's words)."""
+    if not job.output.blocks:
+        return "one per servo period (a chord of the servo stream), within the axis limits"
     if job.feed.chord_error_mm is None:
         return "as long as the band allows; the planner blends their joins"
     controller = job.output.controller

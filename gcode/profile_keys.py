@@ -13,7 +13,7 @@ from __future__ import annotations
 import math
 import unicodedata
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any, Literal
 
 from subtraj.core.errors import InputError, UsageError
@@ -149,6 +149,28 @@ class Quantity(Kind):
         return result
 
 
+@dataclass(frozen=True)
+class PerAxis(Kind):
+    """A quantity for every axis (X, Y, Z): one value, or a list of three."""
+
+    each: Quantity = field(default_factory=Quantity)
+    nullable: bool = True
+
+    @property
+    def wants(self) -> str:  # type: ignore[override]
+        return (f"{self.each.wants.removesuffix(' or null')}, or a list of three (X, Y, Z)"
+                + (", or null" if self.nullable else ""))
+
+    def check(self, value: Any) -> Any:
+        values = value if isinstance(value, list) else [value] * 3
+        if len(values) != 3:
+            raise BadValue(f"must be {self.wants}, got {len(values)} values")
+        try:
+            return tuple(self.each.check(item) for item in values)
+        except BadValue as err:
+            raise BadValue(f"must be {self.wants}: {err}") from None
+
+
 def _short(value: float) -> str:
     """A bound as written in the docs: 1e-06, 1000000, 0.5."""
     return f"{value:.0e}" if value and (value < 1e-3 or value >= 1e7) else f"{value:.6f}".rstrip(
@@ -241,6 +263,8 @@ class Key:
 _PERIOD = Quantity(parse_duration_s, "s", "1ms", least=1e-6, most=1.0)
 _FEED = Quantity(parse_speed_mm_min, "mm/min", "5000mm/min", least=1e-3, most=1e7)
 _ACCEL = Quantity(parse_accel_mm_s2, "mm/s^2", "1000mm/s^2", least=1e-3, most=1e8)
+_VELOCITY = Quantity(lambda text: parse_speed_mm_min(text) / 60.0, "mm/s", "100mm/s",
+                     least=1e-3, most=1e5)
 
 #: Every key of a profile, in the order of the reference.
 KEYS: tuple[Key, ...] = (
@@ -276,8 +300,12 @@ KEYS: tuple[Key, ...] = (
         "the most blocks per second the controller hands its planner"),
     Key("lookahead", "controller", "lookahead", Count(1, 10**6),
         "how many blocks its planner looks ahead"),
-    Key("accel", "controller", "accel_mm_s2", _ACCEL,
-        "the axis acceleration its planner plans blocks for"),
+    Key("max_velocity", "controller", "max_velocity_mm_s", PerAxis(_VELOCITY),
+        "each axis's highest velocity: a servo table keeps to it (a bare number is mm/min, "
+        "as for every speed)"),
+    Key("accel", "controller", "axis_accel_mm_s2", PerAxis(_ACCEL),
+        "each axis's acceleration: a servo table keeps to it, a feed profile's changes and "
+        "turns too, and the planner plans blocks for the least of them"),
     Key("path_share", "controller", "blend_share", Share(most=0.9),
         "the share of the band the path mode's blending may use"),
 )

@@ -13,6 +13,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
+from subtraj.core.errors import UsageError
 from subtraj.core.job import Job, make_job
 from subtraj.gcode.formats import format_named
 from subtraj.gcode.output_format import Format
@@ -52,22 +53,33 @@ def make_settings(
     profile: str | Profile | None = None,
     version: str = "",
     decimals: int | None = None,
+    blocks: str = "band",
     **options: Any,
 ) -> Settings:
     """The settings for an input of kind ``source`` ('gcode' or 'points') written in format
     ``to``, for ``profile`` (a name, a FILE.yaml, a :class:`Profile`; None: ``linuxcnc``).
 
     decimals : digits after the point (None: the profile's, where its writing rules apply,
-    else automatic).  options : the job's (:func:`~subtraj.core.job.make_job`: period_s,
-    feed_mm_min, tolerance_mm, ...)."""
+    else automatic).  blocks : 'band', the format's own steps (G-code: blocks as long as
+    the band allows, for the controller's planner), or 'chord', one step per servo period
+    (G-code: one block a period).  options : the job's
+    (:func:`~subtraj.core.job.make_job`: period_s, feed_mm_min, tolerance_mm, ...)."""
     fmt = format_named(to) if isinstance(to, str) else to
     machine = profile if isinstance(profile, Profile) else load_profile(profile)
     if source not in fmt.takes:
         raise fmt.refuse_input(source)
+    if blocks not in ("band", "chord"):
+        raise UsageError(f"--blocks must be band or chord, got {blocks!r}")
     if decimals is None and fmt.uses_profile:
         decimals = machine.writing.decimals
-    job = make_job(source, blocks=fmt.blocks, controller=machine.controller,  # type: ignore[arg-type]
-                   decimals=decimals, digits=fmt.digits(machine), **options)
+    job = make_job(source, blocks=fmt.blocks and blocks == "band",  # type: ignore[arg-type]
+                   controller=machine.controller, decimals=decimals,
+                   digits=fmt.digits(machine), **options)
+    if not job.output.blocks and not job.output.controller.has_limits:
+        raise UsageError(f"one point per servo period goes straight to the drives: it keeps "
+                         f"each axis within the machine's limits, and profile "
+                         f"{machine.name!r} gives none: give --max-velocity and --max-accel "
+                         f"(your machine's)")
     settings = Settings(job=job, format=fmt, profile=machine, version=version)
     fmt.check(settings)
     return settings

@@ -1,5 +1,6 @@
-"""End to end through the CLI: uneven point lists of known curves in, fixed-chord streams
-out, at 60 mm/min x 2.5 ms and 600 mm/min x 1 ms."""
+"""End to end through the CLI: uneven point lists of known curves in, servo tables out (one
+chord F Ts a period but where the stream ramps from rest and back to it, within the
+linuxcnc profile's axis limits), at 60 mm/min x 2.5 ms and 600 mm/min x 1 ms."""
 
 from __future__ import annotations
 
@@ -10,13 +11,13 @@ import pytest
 from click.testing import CliRunner
 
 from subtraj.cli.main import cli
+from subtraj.core.motion import axis_limits, limit_ratios
 
 from curves import (
     dense,
     distance_to,
     ellipse,
     open_wave,
-    pipeline_stream,
     trefoil_like,
     uneven_samples,
 )
@@ -64,17 +65,13 @@ def test_convert_follows_the_true_curve(case: str, feed_mm_min: float, period_s:
     chord = feed_mm_min / 60.0 * period_s
     lengths = np.linalg.norm(np.diff(pts, axis=0), axis=1)
     rounding = 2 * np.sqrt(2) * 0.5e-9
-    assert np.abs(lengths[:-1] - chord).max() <= 1e-6 * chord + rounding
+    assert lengths.max() <= chord * (1 + 1e-6) + rounding  # never faster than the feed
+    cruise = np.abs(table[1:, 7] - feed_mm_min) <= 1e-6 * feed_mm_min  # at the feed
+    assert cruise.mean() > 0.5
+    assert np.abs(lengths[cruise] - chord).max() <= 1e-6 * chord + rounding
+    assert not cruise[0] and not cruise[-1]  # it leaves rest and comes back to it
+    assert limit_ratios(pts, period_s, axis_limits(100.0, 1000.0, axes=2)).within
     reference = dense(curve, t0, t1)
     assert distance_to(reference, pts).max() < 0.010  # within 10 µm of the true curve
-    # whole path covered, no backtracking or branch jumps: the CLI's points are the core
-    # walk's, and the walk advances along the fitted curve by about one chord per step
-    stream = pipeline_stream(q, closed=closed, feed_mm_min=feed_mm_min, period_s=period_s)
-    assert np.abs(stream.points_mm - pts).max() <= 0.5e-9 + 1e-12
-    # (a chord across a turn tighter than L covers up to about pi/2 L of arc, and the fitted
-    # tip of the 8 µm hairpin is tighter than that; a jump to the other leg would cover mm)
-    arc_steps = np.diff(stream.samples.arc_mm)
-    assert arc_steps.min() > 0 and arc_steps.max() < 3 * chord
-    assert stream.samples.arc_mm[-1] == pytest.approx(stream.curve.length_mm, rel=1e-12)
     assert np.allclose(pts[0], q[0], atol=1e-9) and np.allclose(pts[-1], q[-1], atol=1e-9)
     assert table[-1, 0] == pytest.approx((len(table) - 1) * period_s)

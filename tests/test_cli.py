@@ -54,13 +54,16 @@ def test_csv_by_suffix_and_by_option(tmp_path: Path) -> None:
     result = run("convert", str(SAMPLES / "spiral.csv"), "--feed", "1mm/s", "--period", "2.5ms",
                  "-o", str(out))
     assert result.exit_code == 0, result.output
-    header, first, second = out.read_text().splitlines()[:3]
+    lines = out.read_text().splitlines()
+    header, first, second = lines[:3]
     assert header == "t_s,x_mm,y_mm,z_mm,dx_mm,dy_mm,dz_mm,feed_mm_min"
     assert first.startswith("0.000000,")
     row = np.array(second.split(","), dtype=float)
     assert row[0] == pytest.approx(0.0025)
-    assert np.hypot(row[4], row[5]) == pytest.approx(0.0025, rel=1e-3)
-    assert row[7] == pytest.approx(60.0)
+    assert 0.0 < np.hypot(row[4], row[5]) < 0.0025  # from rest
+    middle = np.array(lines[len(lines) // 2].split(","), dtype=float)
+    assert np.hypot(middle[4], middle[5]) == pytest.approx(0.0025, rel=1e-3)  # at the feed
+    assert middle[7] == pytest.approx(60.0)
     listed = run("convert", str(SAMPLES / "spiral.csv"), "--feed", "1mm/s", "--to", "csv")
     assert listed.stdout.splitlines()[0] == header
 
@@ -77,7 +80,10 @@ def test_units(feed: str, period: str, expected: float, tmp_path: Path) -> None:
     assert result.exit_code == 0, result.output
     table = np.loadtxt(out, delimiter=",", skiprows=1)
     steps = np.linalg.norm(np.diff(table[:, 1:3], axis=0), axis=1)
-    assert np.abs(steps[:-1] - expected).max() < 1e-8
+    cruise = np.abs(table[1:, 7] / 60.0 * float(table[1, 0]) - expected) < 1e-6 * expected
+    assert cruise.mean() > 0.8  # but where it leaves rest and comes back to it
+    assert np.abs(steps[cruise] - expected).max() < 1e-8
+    assert steps.max() < expected + 1e-8  # the 9 decimals round by up to 1.4e-9 mm
 
 
 @pytest.mark.parametrize(

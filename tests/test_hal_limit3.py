@@ -6,15 +6,16 @@ table.
 comes out (``hal_client``).  limit3 passes a row unchanged exactly when the row's finite
 differences are within its limits, so:
 
-* the fixed-chord table of ``subtraj convert --to csv`` (full feed from the first step,
-  v^2 / rho unlimited on the gear's teeth) is moved by hundreds of micrometres;
-* the tables of :func:`subtraj.core.motion.servo_stream` (``benchmarks/servo_table.py``)
+* a fixed-chord table (the paper's stream: full feed from the first step, v^2 / rho
+  unlimited on the gear's teeth; the pipeline without the machine's limits) is moved by
+  hundreds of micrometres;
+* the tables of ``subtraj convert --to csv`` (the linuxcnc profile: 100 mm/s, 1000 mm/s^2)
   are not moved at all (at most 0.1 um), and the streamer never runs dry.
 """
 
 from __future__ import annotations
 
-import sys
+import io
 from pathlib import Path
 
 import numpy as np
@@ -22,14 +23,15 @@ import pytest
 from click.testing import CliRunner
 
 from subtraj.cli.main import cli
+from subtraj.core.job import make_job
 from subtraj.core.motion import axis_limits, limit_ratios
+from subtraj.core.pipeline import convert
+from subtraj.gcode.csv_writer import CsvWriter
+from subtraj.gcode.points import read_point_run
 
 import hal_client
 
 ROOT = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(ROOT / "benchmarks"))
-
-from servo_table import read_table, servo_table  # noqa: E402
 
 pytestmark = [pytest.mark.slow,
               pytest.mark.skipif(hal_client.unavailable() is not None,
@@ -49,33 +51,44 @@ def play(rows: np.ndarray) -> hal_client.Playback:
         pytest.skip(str(why))
 
 
-def test_the_fixed_chord_table_is_moved_by_limit3() -> None:
-    result = CliRunner().invoke(cli, ["convert", str(ROOT / "samples" / "gears.csv"),
-                                      "--feed", "6000mm/min", "--chord-error", "1um",
-                                      "--max-accel", "500mm/s^2", "--to", "csv"])
-    assert result.exit_code == 0, result.output
-    _, rows = read_table(result.stdout)
+def read_table(text: str) -> np.ndarray:
+    """(N, 3) the positions of a CSV servo table, as a consumer reads them."""
+    return np.loadtxt(io.StringIO(text), delimiter=",", skiprows=1, ndmin=2)[:, 1:4]
+
+
+def test_a_fixed_chord_table_is_moved_by_limit3() -> None:
+    path = ROOT / "samples" / "gears.csv"
+    run = read_point_run(path.read_text().splitlines(), name=str(path))
+    job = make_job("points", feed_mm_min=6000.0, chord_error_mm=0.001, max_accel_mm_s2=500.0,
+                   blocks=False)  # no velocity limit known: the paper's walk
+    out = io.StringIO()
+    writer = CsvWriter(out, period_s=PERIOD)
+    convert([run], job, writer)
+    rows = read_table(out.getvalue())
     ratios = limit_ratios(rows, PERIOD, LIMITS)
-    assert ratios.accel.max() > 10.0  # the jump from rest: 32,560 mm/s^2
+    assert ratios.accel.max() > 5.0  # the jump from rest: 9,234 mm/s^2
     playback = play(rows)
     assert playback.complete
     assert playback.moved_mm > 0.1  # 767 um when measured
 
 
-@pytest.mark.parametrize(("sample", "corner_angle"), [("gears", 180.0), ("flower", 180.0),
-                                                      ("spiral", 180.0), ("square", 45.0)])
-def test_servo_tables_pass_limit3_unchanged(sample: str, corner_angle: float,
+@pytest.mark.parametrize(("sample", "options"), [
+    ("gears", ["--chord-error", "1um"]), ("flower", ["--chord-error", "1um"]),
+    ("spiral", []), ("square", ["--corner-angle", "45"]),
+])
+def test_servo_tables_pass_limit3_unchanged(sample: str, options: list[str],
                                             tmp_path: Path) -> None:
     source = ROOT / "samples" / f"{sample}.csv"
     if sample == "square":
         source = tmp_path / "square.csv"
         source.write_text("x,y\n0,0\n10,0\n10,10\n0,10\n0,0\n")
-    stream, text = servo_table(source, feed_mm_min=6000.0, period_s=PERIOD,
-                               max_velocity_mm_s=VELOCITY, max_accel_mm_s2=ACCEL,
-                               corner_angle_deg=corner_angle)
-    _, rows = read_table(text)
-    assert len(rows) == stream.steps + 1
-    assert limit_ratios(rows, PERIOD, LIMITS).within  # as the written rows count it
+    result = CliRunner().invoke(cli, ["convert", str(source), "--feed", "6000mm/min",
+                                      "--to", "csv", *options])
+    assert result.exit_code == 0, result.output
+    rows = read_table(result.stdout)
+    ratios = limit_ratios(rows, PERIOD, LIMITS)
+    assert ratios.within  # as the written rows count it, from rest to rest
+    assert ratios.accel.max() > 0.9  # and it uses the acceleration it has
     playback = play(rows)
     assert playback.complete  # every row once, in order; no underrun
     assert np.abs(playback.commanded - rows).max() < 1e-6  # halsampler prints 6 decimals

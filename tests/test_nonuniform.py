@@ -26,6 +26,7 @@ from subtraj.core.curves.spline import (
 )
 from subtraj.core.errors import UsageError
 from subtraj.core.job import make_job
+from subtraj.core.motion import axis_limits, limit_ratios
 from subtraj.core.paper.tensor import limit_matrix, refinement_matrix
 from subtraj.core.paper.tensor import nonuniform_tensor as tensor
 from subtraj.core.walk.sampler import sample_fixed_chord
@@ -267,7 +268,10 @@ def test_default_convert_stays_within_half_a_micron(
     points = table[:, 1:3]
     chords = np.linalg.norm(np.diff(points, axis=0), axis=1)
     chord = feed / 60.0 * 1e-3
-    assert np.abs(chords[:-1] - chord).max() < 1e-3 * chord  # fixed chord, to the rounding
+    cruise = np.abs(table[1:, 7] - feed) <= 1e-6 * feed  # at the feed (slower: ramps, turns)
+    assert np.abs(chords[cruise] - chord).max(initial=0.0) < 1e-3 * chord  # to the rounding
+    assert chords.max() < chord * (1 + 1e-3)
+    assert limit_ratios(points, 1e-3, axis_limits(100.0, 1000.0, axes=2)).within
     assert np.array_equal(points[0], points[-1]) if closed else chords[-1] <= chord
     deviation = distance_to(dense(curve, 0.0, t1), points)
     assert deviation.max() < 0.5e-3

@@ -148,10 +148,15 @@ def test_long_line_between_small_bends_is_one_block() -> None:
 
 def test_long_line_between_small_bends_gets_full_blocks() -> None:
     """With a feed profile the blocks are f Tb long on the line but for a few mm at its ends
-    (the chord window of a vertex reaches its neighbours, not whole segment lengths)."""
-    blocks, full = _blocks_on_the_line(chord_error_mm=0.005)
-    assert blocks.max() <= full * (1 + 1e-9)
-    assert np.isclose(blocks, full, rtol=1e-6).sum() * full > 30.0  # of 39.4 mm
+    (the chord window of a vertex reaches its neighbours, not whole segment lengths), and
+    where the feed ramps up from the bends and down to them at the machine's acceleration
+    (v^2 / 2a = 11.6 mm at 1000 mm/s^2)."""
+    steady, full = _blocks_on_the_line(chord_error_mm=0.005, max_accel_mm_s2=1e7)
+    assert steady.max() <= full * (1 + 1e-9)
+    assert np.isclose(steady, full, rtol=1e-6).sum() * full > 30.0  # of 39.4 mm
+    ramped, full = _blocks_on_the_line(chord_error_mm=0.005)  # the profile's 1000 mm/s^2
+    assert ramped.max() <= full * (1 + 1e-9)
+    assert 5.0 < np.isclose(ramped, full, rtol=1e-6).sum() * full < 39.4 - 2 * 5.0
 
 
 def test_ramp_lets_the_chord_grow_along_a_long_segment() -> None:

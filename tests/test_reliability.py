@@ -19,6 +19,7 @@ from click.testing import CliRunner, Result
 
 from subtraj.cli import batch
 from subtraj.cli.main import cli, failure
+from subtraj.core.jit import ahead_of_time
 
 SAMPLES = Path(__file__).resolve().parent.parent / "samples"
 SUBTRAJ = Path(sys.executable).parent / "subtraj"
@@ -252,9 +253,13 @@ def spiral_file(path: Path, count: int) -> Path:
     return path
 
 
-#: Plain-Python kernels (numba's compiler takes much address space of its own) and one BLAS
-#: thread (each thread's buffers do too, and OpenBLAS hangs where it cannot get them).
-SMALL_ENV = {"SUBTRAJ_JIT": "0", "OPENBLAS_NUM_THREADS": "1"}
+#: One BLAS thread (each thread's buffers take address space, and OpenBLAS hangs where it
+#: cannot get them), and plain-Python kernels unless they were built ahead of time (numba's
+#: compiler takes much address space of its own).
+SMALL_ENV = {"OPENBLAS_NUM_THREADS": "1", **({} if ahead_of_time() else {"SUBTRAJ_JIT": "0"})}
+#: A machine fast enough that the table of the spiral is short: 20,000 rows (the steps are
+#: not what the memory tests are about).
+FAST_MACHINE = ("--max-velocity", "10000mm/s", "--max-accel", "1000m/s^2")
 
 
 @installed
@@ -270,8 +275,8 @@ def test_two_million_points_convert_in_the_memory_of_a_small_program(tmp_path: P
     def small_memory() -> None:
         resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
 
-    done = command("convert", str(spiral), "--feed", "600000mm/min", "-o", str(target),
-                   preexec_fn=small_memory, env=dict(os.environ, **SMALL_ENV))
+    done = command("convert", str(spiral), "--feed", "600000mm/min", *FAST_MACHINE, "-o",
+                   str(target), preexec_fn=small_memory, env=dict(os.environ, **SMALL_ENV))
     assert done.returncode == 0, done.stderr
     summary = done.stderr.decode()
     assert "2000000 lines" in summary and leftovers(tmp_path) == []
@@ -294,7 +299,7 @@ def test_peak_memory_is_flat_in_the_number_of_points(tmp_path: Path) -> None:
                    "print(resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss)")
         done = subprocess.run(
             [sys.executable, "-c", measure, str(SUBTRAJ), "convert", str(spiral), "--feed",
-             "600000mm/min", "-o", str(tmp_path / "o.csv")],
+             "600000mm/min", *FAST_MACHINE, "-o", str(tmp_path / "o.csv")],
             capture_output=True, timeout=120, check=True, env=dict(os.environ, **SMALL_ENV))
         peaks.append(int(done.stdout) / 1024)  # KiB on Linux: MiB
     assert peaks[1] - peaks[0] < 40, peaks
@@ -303,8 +308,9 @@ def test_peak_memory_is_flat_in_the_number_of_points(tmp_path: Path) -> None:
 @installed
 @pytest.mark.slow
 def test_memory_stays_flat_however_many_steps_a_window_walks(tmp_path: Path) -> None:
-    """Five million servo rows from one window (80 mm at 1 mm/min): the walk is written chunk
-    by chunk, so the run fits where holding the steps would need another 300 MiB."""
+    """Five million servo rows from one window (80 mm at 1 mm/min): the window is streamed
+    in stretches and written chunk by chunk, so the run fits where holding the rows would
+    need another 300 MiB."""
     points = tmp_path / "l.csv"
     points.write_text("x,y\n0,0\n40,0\n40,40\n")
     limit = 600 << 20
@@ -316,7 +322,8 @@ def test_memory_stays_flat_however_many_steps_a_window_walks(tmp_path: Path) -> 
                    os.devnull, preexec_fn=small_memory,
                    env=dict(os.environ, OPENBLAS_NUM_THREADS="1"))  # its buffers per CPU
     assert done.returncode == 0, done.stderr
-    assert b"5019770 steps" in done.stderr
+    steps = int(done.stderr.split(b" steps")[0].rsplit(b" ", 1)[1])
+    assert 5_000_000 < steps < 5_050_000  # 80 mm at 1 mm/min is 4,800 s: ramps and a turn
 
 
 @installed

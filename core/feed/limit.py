@@ -205,8 +205,8 @@ def limit_feed(
     limit: FeedLimit,
 ) -> FeedProfile:
     """The feed profile of a run on ``curve``: Eq. (1), never above ``feed_mm_min``, and
-    accelerations within the limit's ``max_accel_mm_s2`` (None: no limit), for its tool
-    radius and side.
+    within the limit's ``max_accel_mm_s2`` (None: no limit) in the turns (``v^2 / R``) and
+    along the path (the look-ahead), for its tool radius and side.
 
     budget_mm : the budget for the curvature sagitta (the limit's delta_max less the
     polyline's distance from the curve, see :func:`limited_curve`).
@@ -218,7 +218,9 @@ def limit_feed(
     chord, window_radius = _chords_within(curve, radius, programmed_chord,
                                           budget_mm * DELTA_SAFETY)
     speed = chord / period_s  # mm/s
-    if limit.max_accel_mm_s2 is not None:
+    if limit.max_accel_mm_s2 is not None:  # the turns' v^2 / R, then the feed's changes
+        with np.errstate(invalid="ignore"):
+            speed = np.minimum(speed, np.sqrt(limit.max_accel_mm_s2 * window_radius))
         speed = accel_passes(speed, curve.arc_mm, limit.max_accel_mm_s2, curve.closed)
     floor = programmed_chord * 1e-6
     chord = np.maximum(speed * period_s, floor)

@@ -27,8 +27,8 @@ from subtraj.core.motion.profile import SpeedProfile, time_parameterise
 from subtraj.core.toolpath import FloatArray, IntArray, frozen
 from subtraj.core.walk.servo_kernel import stream_walk, time_in_cell
 
-__all__ = ["ServoStream", "servo_stream", "walk_profile", "ACCEL_SHARE", "VELOCITY_SHARE",
-           "MAX_REPAIRS"]
+__all__ = ["ServoStream", "servo_stream", "entry_speed_mm_s", "walk_profile", "ACCEL_SHARE",
+           "VELOCITY_SHARE", "MAX_REPAIRS"]
 
 #: The share of the acceleration limit (less the rounding allowance) the planner uses: the
 #: rest covers the difference between its smooth model and the rows on the polyline.
@@ -84,11 +84,12 @@ class ServoStream:
 
 
 def walk_profile(vertices_mm: FloatArray, arc_mm: FloatArray, profile: SpeedProfile, *,
-                 period_s: float, land: bool = True,
-                 phase_s: float = 0.0) -> tuple[FloatArray, FloatArray, IntArray, float]:
+                 period_s: float, land: bool = True, phase_s: float = 0.0,
+                 exact: bool = True) -> tuple[FloatArray, FloatArray, IntArray, float]:
     """The rows of one speed profile along its polyline: (points (N + 1, D), arc (N + 1,),
     segment (N + 1,), leftover_s).  Row 0 is where the profile is ``phase_s`` after its
-    start; land : the last row is the end vertex (the profile ends at rest)."""
+    start; land : the last row is the end vertex (the profile ends at rest); exact : the
+    exact chord step, else the paper's Eq. (5)-(6)."""
     x = np.ascontiguousarray(vertices_mm, dtype=np.float64)
     s = np.ascontiguousarray(arc_mm, dtype=np.float64)
     grid = profile.grid
@@ -116,7 +117,7 @@ def walk_profile(vertices_mm: FloatArray, arc_mm: FloatArray, profile: SpeedProf
     p, j = start, seg
     state = 0
     while state == 0:
-        n, state = kernel(x, s, g_arc, g_speed, g_time, g_accel, float(period_s), land,
+        n, state = kernel(x, s, g_arc, g_speed, g_time, g_accel, float(period_s), land, exact,
                           int(j), float(sig), np.ascontiguousarray(p), chunk, out_p, out_seg,
                           out_sig)
         if n:
@@ -152,7 +153,7 @@ def _lower_caps(grid: PathGrid, profile: SpeedProfile, arc: FloatArray, rows: In
 
 def _stream_piece(x: FloatArray, s: FloatArray, cap: FloatArray, target: AxisLimits,
                   plan: AxisLimits, *, period_s: float, closed: bool, spacing_mm: float,
-                  start_mm_s: float, end_mm_s: float, phase_s: float
+                  start_mm_s: float, end_mm_s: float, phase_s: float, exact: bool = True
                   ) -> tuple[FloatArray, FloatArray, IntArray, float, SpeedProfile, int]:
     """The rows of one piece between stops, checked against ``target`` (the limits less the
     rounding allowance) and repaired: (points, arc, segment, leftover, profile, repairs)."""
@@ -165,7 +166,7 @@ def _stream_piece(x: FloatArray, s: FloatArray, cap: FloatArray, target: AxisLim
         profile = time_parameterise(grid, plan, start_mm_s=start_mm_s, end_mm_s=end_mm_s,
                                     period_s=period_s)
         points, arc, segment, leftover = walk_profile(x, s, profile, period_s=period_s,
-                                                      land=land, phase_s=phase_s)
+                                                      land=land, phase_s=phase_s, exact=exact)
         velocity, accel = row_ratios(points, period_s, target, start_at_rest=at_rest[0],
                                      end_at_rest=at_rest[1])
         bad_v = np.flatnonzero(velocity > 1.0)
@@ -183,12 +184,44 @@ def _stream_piece(x: FloatArray, s: FloatArray, cap: FloatArray, target: AxisLim
         repairs += 1
 
 
+def _planned_limits(limits: AxisLimits, period_s: float, decimals: int | None,
+                    accel_share: float) -> tuple[int, AxisLimits, AxisLimits]:
+    """(digits, target, plan): the decimals written, the limits less what rounding to them
+    can add (every row is checked against those), and the limits the planner aims at."""
+    digits = decimals_for(limits, period_s) if decimals is None else int(decimals)
+    allow_v, allow_a, _ = rounding_allowance(digits, period_s)
+    if allow_v >= limits.velocity_mm_s.min() or allow_a >= limits.accel_mm_s2.min():
+        raise UsageError(f"{digits} decimals are too few at a period of {period_s} s: "
+                         f"rounding alone can add {allow_a:.6g} mm/s^2 to an axis's "
+                         f"acceleration (at least {decimals_for(limits, period_s)} decimals)")
+    target = limits.reduced(allow_v, allow_a)
+    plan = AxisLimits(velocity_mm_s=frozen(target.velocity_mm_s * VELOCITY_SHARE),
+                      accel_mm_s2=frozen(target.accel_mm_s2 * accel_share))
+    return digits, target, plan
+
+
+def entry_speed_mm_s(vertices_mm: FloatArray, arc_mm: FloatArray, limits: AxisLimits, *,
+                     period_s: float, feed_cap_mm_s: float | FloatArray,
+                     decimals: int | None = None, accel_share: float = ACCEL_SHARE) -> float:
+    """The fastest speed (mm/s) at which a stream may enter this polyline and still come to
+    rest at its end within the limits: what a piece before it may end at (the look-ahead of
+    a run streamed piece by piece).  Arguments as for :func:`servo_stream`."""
+    _, _, plan = _planned_limits(limits, period_s, decimals, accel_share)
+    s = np.ascontiguousarray(arc_mm, dtype=np.float64)
+    cap = np.broadcast_to(np.asarray(feed_cap_mm_s, dtype=np.float64), s.shape)
+    top = float(min(cap.max(), plan.velocity_mm_s.max()))
+    grid = path_grid(vertices_mm, s, cap, spacing_mm=top * period_s)
+    profile = time_parameterise(grid, plan, start_mm_s=float(cap[0]), end_mm_s=0.0,
+                                period_s=period_s)
+    return float(profile.speed_mm_s[0])
+
+
 def servo_stream(vertices_mm: FloatArray, arc_mm: FloatArray, limits: AxisLimits, *,
                  period_s: float, feed_cap_mm_s: float | FloatArray, closed: bool = False,
                  stops: IntArray | None = None, decimals: int | None = None,
                  start_mm_s: float = 0.0, end_mm_s: float = 0.0, phase_s: float = 0.0,
-                 accel_share: float = ACCEL_SHARE,
-                 spacing_mm: float | None = None) -> ServoStream:
+                 accel_share: float = ACCEL_SHARE, spacing_mm: float | None = None,
+                 exact: bool = True) -> ServoStream:
     """The servo stream of a polyline within ``limits``, from ``start_mm_s`` to ``end_mm_s``
     (default: from rest to rest).
 
@@ -200,7 +233,8 @@ def servo_stream(vertices_mm: FloatArray, arc_mm: FloatArray, limits: AxisLimits
     decimals : the digits the rows are written with (default :func:`decimals_for`).
     phase_s : the time of row 0 after the path's start (a piece joined on to a moving one).
     accel_share : the share of the acceleration limit the planner aims at.  spacing_mm :
-    the longest grid cell (default: one step at the top speed).
+    the longest grid cell (default: one step at the top speed).  exact : each row one exact
+    chord from the last (circle-segment intersection), else the paper's Eq. (5)-(6).
 
     Raises UsageError where rounding to ``decimals`` alone could break a limit, and
     GeometryError where no stream within the limits is found.
@@ -212,15 +246,7 @@ def servo_stream(vertices_mm: FloatArray, arc_mm: FloatArray, limits: AxisLimits
                          "not supported (limit_ratios reports it)")
     if not 0.0 < accel_share <= 1.0:
         raise UsageError(f"the acceleration share must be in (0, 1], got {accel_share}")
-    digits = decimals_for(limits, period_s) if decimals is None else int(decimals)
-    allow_v, allow_a, _ = rounding_allowance(digits, period_s)
-    if allow_v >= limits.velocity_mm_s.min() or allow_a >= limits.accel_mm_s2.min():
-        raise UsageError(f"{digits} decimals are too few at a period of {period_s} s: "
-                         f"rounding alone can add {allow_a:.6g} mm/s^2 to an axis's "
-                         f"acceleration (at least {decimals_for(limits, period_s)} decimals)")
-    target = limits.reduced(allow_v, allow_a)
-    plan = AxisLimits(velocity_mm_s=frozen(target.velocity_mm_s * VELOCITY_SHARE),
-                      accel_mm_s2=frozen(target.accel_mm_s2 * accel_share))
+    digits, target, plan = _planned_limits(limits, period_s, decimals, accel_share)
     x = np.ascontiguousarray(vertices_mm, dtype=np.float64)
     s = np.ascontiguousarray(arc_mm, dtype=np.float64)
     cap = np.broadcast_to(np.asarray(feed_cap_mm_s, dtype=np.float64), s.shape)
@@ -239,7 +265,7 @@ def servo_stream(vertices_mm: FloatArray, arc_mm: FloatArray, limits: AxisLimits
             x[a:b + 1], s[a:b + 1] - s[a], cap[a:b + 1], target, plan, period_s=period_s,
             closed=closed and len(cuts) == 2, spacing_mm=spacing,
             start_mm_s=start_mm_s if first else 0.0, end_mm_s=end_mm_s if last else 0.0,
-            phase_s=phase_s if first else 0.0)
+            phase_s=phase_s if first else 0.0, exact=exact)
         skip = 0 if first else 1  # a piece starts on the stop the one before ended on
         parts.append((points[skip:], arc[skip:] + s[a], segment[skip:] + a))
         profiles.append(profile)

@@ -33,14 +33,16 @@ def time_in_cell(distance: float, speed: float, accel: float) -> float:
 
 def stream_walk(x: np.ndarray, s: np.ndarray, grid_arc: np.ndarray, grid_speed: np.ndarray,
                 grid_time: np.ndarray, grid_accel: np.ndarray, period: float, land: bool,
-                j0: int, sig0: float, p0: np.ndarray, max_steps: int, out_p: np.ndarray,
+                exact: bool, j0: int, sig0: float, p0: np.ndarray, max_steps: int,
+                out_p: np.ndarray,
                 out_seg: np.ndarray, out_sig: np.ndarray) -> tuple[int, int]:
     """Walk up to ``max_steps`` rows along a polyline under a speed profile.
 
     x : (P, D) float64 vertices, s : (P,) their arc lengths.  grid_arc, grid_speed,
     grid_time : (G,) the profile's grid (arc lengths on the same polyline), speed and time;
     grid_accel : (G - 1,) s'' per cell.  period : Ts.  land : the profile ends at rest, so
-    the step that would pass its end lands on the polyline's last vertex instead.
+    the step that would pass its end lands on the polyline's last vertex instead.  exact :
+    each step is the exact chord (circle-segment intersection), else Eq. (5)-(6) as printed.
     j0, sig0, p0 : the current row (D,) on segment j0 at arc length sig0.
     out_p (max_steps, D), out_seg, out_sig (max_steps,) receive the next rows.
     Returns (n, state): n rows written; state 0 = max_steps reached, 1 = landed on the end
@@ -85,7 +87,7 @@ def stream_walk(x: np.ndarray, s: np.ndarray, grid_arc: np.ndarray, grid_speed: 
             chord = 1e-12 * (1.0 + abs(sig))
         chord_v[j] = chord
         chord_v[j + 1] = chord
-        _, done = walk(x, s, chord_v, True, j, sig, p, offsets, False, 1, one_p, one_seg,
+        _, done = walk(x, s, chord_v, exact, j, sig, p, offsets, False, 1, one_p, one_seg,
                        one_sig)
         for d in range(dim):
             p[d] = one_p[0, d]
