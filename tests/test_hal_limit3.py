@@ -59,14 +59,14 @@ def read_table(text: str) -> np.ndarray:
 def test_a_fixed_chord_table_is_moved_by_limit3() -> None:
     path = ROOT / "samples" / "gears.csv"
     run = read_point_run(path.read_text().splitlines(), name=str(path))
-    job = make_job("points", feed_mm_min=6000.0, chord_error_mm=0.001, max_accel_mm_s2=500.0,
-                   blocks=False)  # no velocity limit known: the paper's walk
+    job = make_job("points", feed_mm_min=6000.0, chord_error_mm=0.001,
+                   blocks=False)  # no machine limits: the paper's walk, Eq. (1) only
     out = io.StringIO()
     writer = CsvWriter(out, period_s=PERIOD)
     convert([run], job, writer)
     rows = read_table(out.getvalue())
     ratios = limit_ratios(rows, PERIOD, LIMITS)
-    assert ratios.accel.max() > 5.0  # the jump from rest: 9,234 mm/s^2
+    assert ratios.accel.max() > 10.0  # the jump from rest: 32,560 mm/s^2
     playback = play(rows)
     assert playback.complete
     assert playback.moved_mm > 0.1  # 767 um when measured
