@@ -12,12 +12,13 @@ import os
 from subtraj.core.errors import UsageError
 from subtraj.gcode.csv_writer import CSV
 from subtraj.gcode.gcode_writer import GCODE
+from subtraj.gcode.hal_writer import HAL
 from subtraj.gcode.output_format import Format
 
 __all__ = ["FORMATS", "DEFAULT_FORMAT", "format_named", "format_for"]
 
 #: Every output format, the default first.
-FORMATS: tuple[Format, ...] = (GCODE, CSV)
+FORMATS: tuple[Format, ...] = (GCODE, CSV, HAL)
 DEFAULT_FORMAT = FORMATS[0]
 
 

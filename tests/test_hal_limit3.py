@@ -93,3 +93,21 @@ def test_servo_tables_pass_limit3_unchanged(sample: str, options: list[str],
     assert playback.complete  # every row once, in order; no underrun
     assert np.abs(playback.commanded - rows).max() < 1e-6  # halsampler prints 6 decimals
     assert playback.moved_mm <= 1e-4
+
+
+def test_a_hal_stream_plays_as_it_is_written(tmp_path: Path) -> None:
+    """``--to hal``: comment lines, then rows of numbers separated by spaces (halstreamer's
+    input); the rows are the CSV table's, and limit3 moves none of them."""
+    source = ROOT / "samples" / "flower.csv"
+    stream = CliRunner().invoke(cli, ["convert", str(source), "--feed", "6000mm/min",
+                                      "--to", "hal"])
+    table = CliRunner().invoke(cli, ["convert", str(source), "--feed", "6000mm/min",
+                                     "--to", "csv"])
+    assert stream.exit_code == 0 and table.exit_code == 0, stream.output
+    lines = stream.stdout.splitlines()
+    header = [line for line in lines if line.startswith("#")]
+    assert lines[: len(header)] == header and "cfg=ff" in header[-1]
+    rows = np.loadtxt(io.StringIO(stream.stdout), comments="#", ndmin=2)
+    assert np.array_equal(rows, read_table(table.stdout)[:, :2])
+    playback = play(np.column_stack([rows, np.zeros(len(rows))]))
+    assert playback.complete and playback.moved_mm <= 1e-4

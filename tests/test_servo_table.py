@@ -1,0 +1,101 @@
+"""The servo table of the command and the program API: every row within the machine's axis
+limits as a consumer counts them (the written, rounded rows, from rest to rest), from the
+profile or from --max-velocity and --max-accel; one chord F Ts a period where the feed is
+reached; --blocks chord as one G1 block a period; a table for a machine without known
+limits refused."""
+
+from __future__ import annotations
+
+import io
+import re
+from pathlib import Path
+
+import numpy as np
+import pytest
+from click.testing import CliRunner
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from subtraj.cli.main import cli
+from subtraj.core.errors import UsageError
+from subtraj.core.motion import axis_limits, limit_ratios
+from subtraj.gcode.program import convert_text
+
+from curves import smooth_points
+
+SAMPLES = Path(__file__).resolve().parent.parent / "samples"
+
+
+def _rows(csv_text: str) -> np.ndarray:
+    return np.loadtxt(io.StringIO(csv_text), delimiter=",", skiprows=1, ndmin=2)
+
+
+def test_options_set_the_limits_the_table_keeps() -> None:
+    text = (SAMPLES / "flower.csv").read_text()
+    table = _rows(convert_text(text, kind="points", to="csv", feed_mm_min=6000.0,
+                               max_velocity_mm_s=40.0, max_accel_mm_s2=300.0))
+    xy = table[:, 1:3]
+    slow = limit_ratios(xy, 0.001, axis_limits(40.0, 300.0, axes=2))
+    assert slow.within and slow.worst > 0.95  # within, and using what it may
+    assert not limit_ratios(xy, 0.001, axis_limits(40.0, 200.0, axes=2)).within
+    default = _rows(convert_text(text, kind="points", to="csv", feed_mm_min=6000.0))
+    assert len(default) < len(table)  # the profile's 100 mm/s and 1000 mm/s^2 are faster
+    assert limit_ratios(default[:, 1:3], 0.001, axis_limits(100.0, 1000.0, axes=2)).within
+
+
+def test_a_table_for_a_machine_without_limits_is_refused() -> None:
+    with pytest.raises(UsageError, match="give --max-velocity and --max-accel"):
+        convert_text("0,0\n1,0\n1,1\n", kind="points", to="csv", feed_mm_min=600.0,
+                     profile="generic")
+    text = convert_text("0,0\n1,0\n1,1\n", kind="points", to="csv", feed_mm_min=600.0,
+                        profile="generic", max_velocity_mm_s=50.0, max_accel_mm_s2=500.0)
+    assert limit_ratios(_rows(text)[:, 1:3], 0.001, axis_limits(50.0, 500.0, axes=2)).within
+
+
+def test_chord_blocks_are_one_period_each(tmp_path: Path) -> None:
+    feed = 1200.0
+    out = tmp_path / "spiral.ngc"
+    result = CliRunner().invoke(cli, ["convert", str(SAMPLES / "spiral.csv"), "--feed",
+                                      f"{feed}mm/min", "--blocks", "chord", "-o", str(out)])
+    assert result.exit_code == 0, result.output
+    text = out.read_text()
+    assert "(blocks: one per servo period [a chord of the servo stream], within the axis " \
+           "limits)" in text
+    points, feeds, now = [], [], None
+    for line in text.splitlines():
+        if line.startswith("G1 "):
+            words = dict(re.findall(r"([XYF])(-?[0-9.]+)", line))
+            now = float(words["F"]) if "F" in words else now
+            points.append([float(words["X"]), float(words["Y"])])
+            feeds.append(now)
+    chords = np.linalg.norm(np.diff(np.array(points), axis=0), axis=1)
+    block_feeds = np.array(feeds[1:])
+    # each block is one period at its F: its chord is F Ts (F is exact to 1e-6, the
+    # coordinates to their 6 decimals); the feed itself where the turns allow it
+    expected = block_feeds / 60.0 * 0.001
+    assert np.all(np.abs(chords - expected) <= 1e-6 * expected + 1.5e-6)
+    assert block_feeds.max() == feed and chords.max() <= feed / 60.0 * 0.001 + 1.5e-6
+
+
+@settings(max_examples=25, deadline=None)
+@given(smooth_points(), st.floats(20.0, 150.0), st.floats(200.0, 3000.0),
+       st.sampled_from([600.0, 3000.0, 9000.0]), st.sampled_from([0.001, 0.0005]))
+def test_random_curves_stream_within_the_limits(curve: tuple[np.ndarray, bool],
+                                                velocity: float, accel: float, feed: float,
+                                                period: float) -> None:
+    points, closed = curve
+    ring = np.vstack([points, points[:1]]) if closed else points
+    text = "".join(f"{x:.9f},{y:.9f}\n" for x, y in ring)
+    written = convert_text(text, kind="points", to="csv", feed_mm_min=feed, period_s=period,
+                           max_velocity_mm_s=velocity, max_accel_mm_s2=accel)
+    table = _rows(written)
+    rows = table[:, 1:3]
+    decimals = len(written.splitlines()[1].split(",")[1].split(".")[1])
+    rounding = 2.0 * np.sqrt(2.0) * 0.5 * 10.0**-decimals
+    assert limit_ratios(rows, period, axis_limits(velocity, accel, axes=2)).within
+    last_digit = 0.5 * 10.0**-decimals * (1 + 1e-9)  # the ends, as written
+    assert np.abs(rows[0] - ring[0]).max() <= last_digit
+    assert np.abs(rows[-1] - ring[-1]).max() <= last_digit
+    steps = np.linalg.norm(np.diff(rows, axis=0), axis=1)
+    assert steps.max() <= feed / 60.0 * period * (1 + 1e-6) + rounding
+    assert np.allclose(table[:, 0], np.arange(len(table)) * period)
