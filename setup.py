@@ -1,25 +1,40 @@
 """The build of subtraj's compiled kernels (everything else is in pyproject.toml).
 
-numba's ahead-of-time compiler (``numba.pycc``) compiles the kernels listed in
-``core/kernel_table.py`` into the extension module ``subtraj.core._kernels``, which needs
-neither numba nor LLVM at run time.  The kernels' modules are read from the source tree by
-path (they import only ``math``, ``typing`` and numpy).  Where the build fails (no C compiler,
-say), the package installs without the extension and compiles the kernels with numba at run
-time instead (see ``core/jit.py``); the build says so.
+numba's ahead-of-time compiler (``numba.pycc.CC``, its public API: ``export``, ``compile``,
+``output_dir``, ``output_file``) compiles the kernels listed in ``core/kernel_table.py`` into
+the extension module ``subtraj.core._kernels``, which needs neither numba nor LLVM at run
+time.  The kernels' modules are read from the source tree by path (they import only ``math``,
+``typing`` and numpy).
+
+The extension is optional, as ezdxf's are: whatever stops its build (no numba or no
+``numba.pycc``, no C compiler, a C compiler but no C++ one, a kernel that does not compile, a
+link that fails) is caught, said in one line on stderr (``pip install -v`` shows it), and
+written into the package (``subtraj/cli/kernel_build.txt``), so that ``subtraj --version``
+says why the kernels run as ``jit``: numba compiles them at run time instead (``core/jit.py``).
+The package installs either way.
 """
 
 from __future__ import annotations
 
 import importlib.util
+import os
 import sys
+import tempfile
+import warnings
 from pathlib import Path
 from types import ModuleType
+from typing import Any
 
-from setuptools import setup
+from setuptools import Extension, setup
 from setuptools.command.build_ext import build_ext
 
 ROOT = Path(__file__).resolve().parent
 FOLDERS = {"subtraj.core": "core", "subtraj.gcode": "gcode", "subtraj.cli": "cli"}
+#: Where the reason the kernels were not built goes, inside the built package (read by
+#: ``subtraj.cli.version``).
+NOTE = ("subtraj", "cli", "kernel_build.txt")
+#: A reason is cut to this many characters (a compiler's message can be pages long).
+REASON_CHARS = 200
 
 
 def source_module(name: str) -> ModuleType:
@@ -44,50 +59,91 @@ def source_module(name: str) -> ModuleType:
     return module
 
 
-def kernel_extensions() -> list:
-    """The extension of compiled kernels, or none where numba is missing."""
+class NotBuilt(Exception):
+    """The kernels cannot be built here; the message says why, in a few words."""
+
+
+def check_c_compiler(compiler: Any) -> None:
+    """Compile an empty C function with the compiler the build would use (``CC`` honoured):
+    a missing or broken compiler is told in a few words, not in numba's page of advice."""
+    with tempfile.TemporaryDirectory(prefix="subtraj-cc-") as folder:
+        source = os.path.join(folder, "probe.c")
+        with open(source, "w", encoding="ascii") as handle:
+            handle.write("int subtraj_probe(void) { return 0; }\n")
+        try:
+            compiler.compile([source], output_dir=folder)
+        except Exception as error:  # noqa: BLE001 - setuptools' CompileError, OSError, ...
+            shown = os.environ.get("CC") or " ".join(getattr(compiler, "compiler_so", [])[:1])
+            raise NotBuilt(f"no working C compiler ({shown or 'none found'}): "
+                           f"{_first_line(error)}") from None
+
+
+def kernels_compiler(output: str) -> Any:
+    """numba's ``CC`` with every kernel of ``core/kernel_table.py`` exported, writing the
+    extension module to the file ``output``."""
     try:
-        from numba import njit
-        from numba.core import types
-        from numba.pycc import CC
+        with warnings.catch_warnings():  # pycc is pending deprecation: docs/method.md's plan
+            warnings.simplefilter("ignore")
+            from numba import njit, types
+            from numba.pycc import CC
     except ImportError as error:
-        print(f"subtraj: building without the compiled kernels ({error})", file=sys.stderr)
-        return []
+        raise NotBuilt(f"numba's ahead-of-time compiler is missing ({error})") from None
     table = source_module("subtraj.core.kernel_table")
     scalars = {"i8": types.int64, "f8": types.float64, "b1": types.boolean}
     dtypes = {"i8": types.int64, "f8": types.float64, "u1": types.uint8}
 
-    def param(text: str) -> types.Type:
+    def param(text: str) -> Any:
         if "[" not in text:
             return scalars[text]
         dtype, rank = text.split("[")
         return types.Array(dtypes[dtype], int(rank[0]), "C", readonly=rank.endswith("r"))
 
-    cc = CC(table.EXTENSION.rsplit(".", 1)[-1])
+    try:
+        cc = CC(table.EXTENSION.rsplit(".", 1)[-1])
+    except RuntimeError as error:  # numba's toolchain probe: it needs a C and a C++ compiler
+        raise NotBuilt("numba's toolchain probe found no working C and C++ compilers "
+                       f"({_first_line(error)})") from None
+    cc.output_dir, cc.output_file = os.path.split(output)
     for module_name, function, result, params in table.KERNELS:
         signature = eval(result, {}, vars(types))(*(param(p) for p in params))  # numba's types
         kernel = table.with_helpers(getattr(source_module(module_name), function), njit)
         cc.export(table.export_name(module_name, function), signature)(kernel)
-    extension = cc.distutils_extension()
-    extension.name = table.EXTENSION
-    return [extension]
+    return cc
+
+
+def _first_line(error: BaseException) -> str:
+    text = " ".join(str(error).split()) or type(error).__name__
+    text = text if len(text) <= REASON_CHARS else text[: REASON_CHARS - 3] + "..."
+    return f"{type(error).__name__}: {text}" if not isinstance(error, NotBuilt) else text
 
 
 class BuildKernels(build_ext):
-    """Compiles the kernels' object code before the extension is linked, and installs the
-    package without them where that fails."""
+    """Builds the optional extension of compiled kernels with numba's public API, and
+    installs the package without it, saying why, where that fails."""
 
-    def build_extension(self, ext) -> None:  # noqa: ANN001 - setuptools' Extension
-        prepare = getattr(ext, "_prepare_object_files", None)
-        if prepare is None:
-            super().build_extension(ext)
-            return
+    def build_extension(self, ext: Extension) -> None:
+        output = self.get_ext_fullpath(ext.name)
+        note = None if self.inplace else os.path.join(self.build_lib, *NOTE)
         try:
-            prepare(self)
-            super().build_extension(ext)
+            check_c_compiler(self.compiler)
+            os.makedirs(os.path.dirname(output), exist_ok=True)
+            kernels_compiler(output).compile()
         except Exception as error:  # noqa: BLE001 - any failure: install without them
-            print(f"subtraj: the compiled kernels were not built ({error}); numba will "
-                  "compile them at run time", file=sys.stderr)
+            reason = _first_line(error)
+            if not isinstance(error, NotBuilt):
+                reason = f"a kernel did not compile or link: {reason}"
+            print(f"subtraj: the compiled kernels were not built ({reason}); numba compiles "
+                  "them at run time instead ('subtraj --version' says 'kernels: jit')",
+                  file=sys.stderr)
+            if note is not None:
+                os.makedirs(os.path.dirname(note), exist_ok=True)
+                with open(note, "w", encoding="utf-8") as handle:
+                    handle.write(reason + "\n")
+            return
+        if note is not None and os.path.exists(note):
+            os.remove(note)
 
 
-setup(ext_modules=kernel_extensions(), cmdclass={"build_ext": BuildKernels})
+# the extension is built by BuildKernels from the kernels' Python source, not from C sources
+setup(ext_modules=[Extension(source_module("subtraj.core.kernel_table").EXTENSION, sources=[])],
+      cmdclass={"build_ext": BuildKernels})

@@ -32,9 +32,10 @@ from typing import Any
 import click
 
 from subtraj.cli.conversion import convert_input, output_kind, summary_line, warnings_of
+from subtraj.cli.files import check_files, run_inputs
 from subtraj.cli.main import EXIT_BAD_INPUT, EXIT_INTERNAL, EXIT_OK, EXIT_SIGNAL_BASE, failure
 from subtraj.cli.options import CommandLine
-from subtraj.cli.output import Staged, check_output, commit, discard, stage
+from subtraj.cli.output import Staged, commit, discard, stage
 from subtraj.cli.processes import death, die_with, usable_cpus
 from subtraj.cli.signals import deferred, forked, signal_number
 from subtraj.cli.version import package_version
@@ -167,17 +168,22 @@ def _run(tasks: list[_Task], line: CommandLine, workers: int) -> list[Result]:
     return [results[index] for index in range(len(tasks))]
 
 
-def batch_outputs(inputs: tuple[str, ...], directory: str) -> list[str]:
-    """DIR/<input's name> for every input; refuses stdin, repeats and writing over an input."""
+def batch_outputs(inputs: tuple[str, ...], directory: str,
+                  profile: str | None = None) -> list[str]:
+    """DIR/<input's name> for every input; refuses stdin, two inputs of the same name, and an
+    output that is an input (the profile's file too) or cannot be written."""
     outputs = []
+    named: dict[str, str] = {}  # output -> the input it is for
     for path in inputs:
         if path == "-":
             raise UsageError("'-' (stdin) cannot be one of several inputs")
-        outputs.append(os.path.join(directory, os.path.basename(path)))
-    if len(set(outputs)) != len(outputs):
-        raise UsageError("two inputs have the same name; their outputs would collide")
-    for out in outputs:
-        check_output(out, inputs)
+        out = os.path.join(directory, os.path.basename(path))
+        if out in named:
+            raise UsageError(f"the inputs {named[out]} and {path} have the same name "
+                             f"{os.path.basename(path)}: both would be written to {out}")
+        named[out] = path
+        outputs.append(out)
+    check_files(run_inputs(inputs, profile), [("output", out) for out in outputs])
     return outputs
 
 
@@ -190,7 +196,7 @@ def convert_batch(
         os.makedirs(directory)  # `-o DIR/` names a folder: make it, as the trailing / asks
     if not os.path.isdir(directory):
         raise UsageError(f"{directory} is not a directory (several inputs need -o DIR/)")
-    outputs = batch_outputs(inputs, directory)
+    outputs = batch_outputs(inputs, directory, line.values.get("profile"))
     cpus = usable_cpus()
     workers = min(jobs if jobs is not None else cpus, cpus, len(inputs))
     tasks = [_Task(i, o, output_kind(to, o)) for i, o in zip(inputs, outputs, strict=True)]

@@ -10,7 +10,9 @@ from typing import TYPE_CHECKING
 import click
 import numpy as np
 
-from subtraj.cli.output import atomic_bytes_output, atomic_text_output, check_output
+from subtraj.cli.figures import plot_format, require_matplotlib
+from subtraj.cli.files import check_files
+from subtraj.cli.output import atomic_bytes_output, atomic_text_output
 from subtraj.cli.params import FRACTION
 from subtraj.core.errors import InputError, UsageError
 from subtraj.core.toolpath import FloatArray
@@ -120,21 +122,11 @@ def _summary(rows: list[BenchRow]) -> list[str]:
     return lines
 
 
-def _need_matplotlib() -> None:
-    try:
-        import matplotlib  # noqa: F401
-    except ImportError as err:
-        raise UsageError("--plot needs matplotlib (the optional extra): "
-                         "pip install 'subtraj[plot]'") from err
-
-
 def write_plot(rows: list[BenchRow], path: str) -> None:
-    """Figs. 5-6 the paper's way: time per step vs period (top) and vs feed (bottom)."""
-    _need_matplotlib()
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    """Figs. 5-6 the paper's way: time per step vs period (top) and vs feed (bottom), drawn
+    in the format of ``path``'s suffix (.png, .svg, .pdf)."""
+    kind = plot_format(path)
+    plt = require_matplotlib()
 
     from subtraj.core.baseline.bench import SWEEP_FEED_MM_S, SWEEP_PERIOD_S
 
@@ -175,7 +167,7 @@ def write_plot(rows: list[BenchRow], path: str) -> None:
     fig.tight_layout(rect=(0.0, 0.0, 1.0, 0.96))
     try:
         with atomic_bytes_output(path) as out:
-            fig.savefig(out, format="png", dpi=110)
+            fig.savefig(out, format=kind, dpi=110)
     finally:
         plt.close(fig)
 
@@ -193,7 +185,8 @@ def write_plot(rows: list[BenchRow], path: str) -> None:
     "(the paper: 10%); the walk and Newton compensate, the Taylor steps do not.",
 )
 @click.option("--json", "json_path", metavar="FILE", help="Write the rows as JSON.")
-@click.option("--plot", "plot_path", metavar="FILE.png", help="Draw Figs. 5-6 (needs matplotlib).")
+@click.option("--plot", "plot_path", metavar="FILE.png|.svg|.pdf",
+              help="Draw Figs. 5-6 (needs matplotlib).")
 def bench(
     curves: tuple[str, ...],
     quick: bool,
@@ -203,11 +196,13 @@ def bench(
     plot_path: str | None,
 ) -> None:
     """Subdivision vs NURBS: time per step and accuracy on CURVES (default: the 4 samples)."""
+    if plot_path is not None:  # fail before the run, not after it
+        plot_format(plot_path)
+    check_files([("curve", path) for path in curves],
+                [(what, path) for path, what in ((json_path, "JSON report"),
+                                                 (plot_path, "plot")) if path is not None])
     if plot_path is not None:
-        _need_matplotlib()  # fail before the run, not after it
-    for path, what in ((json_path, "JSON report"), (plot_path, "plot")):
-        if path is not None:
-            check_output(path, curves, what=what)
+        require_matplotlib()
     from rich.console import Console
 
     from subtraj.core.baseline.bench import run_bench

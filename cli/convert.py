@@ -6,8 +6,8 @@ by :func:`~subtraj.cli.conversion.convert_input`, which builds its
 :mod:`subtraj.gcode.points`), runs the pipeline (:mod:`subtraj.core.pipeline`) and writes the
 result (:mod:`subtraj.gcode.gcode_writer`, :mod:`subtraj.gcode.csv_writer`).  Several inputs
 go into a directory (:mod:`subtraj.cli.batch`).  Outputs are written safely
-(:mod:`subtraj.cli.output`): an output that is the input, or whose folder is missing, is
-refused before anything is read.
+(:mod:`subtraj.cli.output`): an output that is an input (the profile too) or another output,
+or that cannot be written, is refused before anything is read (:mod:`subtraj.cli.files`).
 """
 
 from __future__ import annotations
@@ -18,8 +18,8 @@ from typing import Any
 import click
 
 from subtraj.cli.conversion import convert_input, output_kind, summary_line, warn
+from subtraj.cli.files import check_files, run_inputs
 from subtraj.cli.options import CommandLine, job_options
-from subtraj.cli.output import check_output
 from subtraj.cli.version import package_version
 from subtraj.core.errors import UsageError
 from subtraj.core.pipeline import Recorder
@@ -61,9 +61,10 @@ def convert(input_paths: tuple[str, ...], output: str, to: str | None,
                          "and -o DIR/")
     if output != "-" and os.path.isdir(output):
         raise UsageError(f"{output} is a directory; give a file name (or DIR/ for a batch)")
-    check_output(output, input_paths)
+    outputs = [("output", output)]
     if metrics_path is not None:
-        check_output(metrics_path, input_paths, what="metrics report")
+        outputs.append(("metrics report", metrics_path))
+    check_files(run_inputs(input_paths, line.values.get("profile")), outputs)
     recorder = Recorder() if metrics_path is not None else None
     outcome = convert_input(input_paths[0], output, line, kind=kind, version=package_version(),
                             recorder=recorder)

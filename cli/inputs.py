@@ -9,17 +9,22 @@ import io
 import os
 import re
 import sys
-import tempfile
 from collections.abc import Iterator
 from dataclasses import dataclass
 from typing import IO
 
 from subtraj.cli.output import NamedFile
+from subtraj.cli.scratch import scratch_file
 from subtraj.core.errors import InputError, UsageError
 from subtraj.core.job import Source
-from subtraj.gcode.points import POINT_SUFFIXES, looks_like_points
+from subtraj.gcode.points import (
+    POINT_SUFFIXES,
+    SNIFFED_SUFFIXES,
+    looks_like_gcode,
+    looks_like_points,
+)
 
-__all__ = ["Input", "PointLines", "open_input", "kind_by_name"]
+__all__ = ["Input", "PointLines", "open_input", "kind_by_name", "kind_by_content"]
 
 #: Bytes of a file's head read to decide its kind by content.
 _SNIFF_BYTES = 4096
@@ -46,13 +51,26 @@ class Input:
 
 
 def kind_by_name(path: str, kind: str | None) -> Source | None:
-    """``--from`` if given, else the suffix's kind, else None (the content decides)."""
+    """``--from`` if given, else the suffix's kind, else None (the content decides: no
+    suffix, stdin, or a suffix that both kinds use, ``.txt``)."""
     if kind in ("points", "gcode"):
         return kind  # type: ignore[return-value]
     suffix = os.path.splitext(path)[1].lower() if path != "-" else ""
+    if suffix in SNIFFED_SUFFIXES:
+        return None
     if suffix in POINT_SUFFIXES:
         return "points"
     return "gcode" if suffix else None
+
+
+def kind_by_content(path: str, head: str) -> Source:
+    """The kind of an input that its name does not tell, from its first bytes: rows of
+    numbers are a point list; a ``.txt`` is G-code only where it reads as G-code (a CAM
+    program saved as text), so that a broken point list is still read, and refused, as one;
+    anything else without a suffix is G-code."""
+    if os.path.splitext(path)[1].lower() in SNIFFED_SUFFIXES:
+        return "gcode" if looks_like_gcode(head) and not looks_like_points(head) else "points"
+    return "points" if looks_like_points(head) else "gcode"
 
 
 def _open(path: str) -> io.BufferedReader:
@@ -110,7 +128,7 @@ def open_input(path: str, kind: str | None = None) -> Iterator[Input]:
         text = head[:_SNIFF_BYTES].decode("latin-1")
         decided = kind_by_name(path, kind)
         if decided is None:
-            decided = "points" if looks_like_points(text) else "gcode"
+            decided = kind_by_content(path, text)
         end = text.find("\n")
         newline = "\r\n" if end > 0 and text[end - 1] == "\r" else "\n"
         stream = io.TextIOWrapper(raw, encoding="latin-1", newline="")
@@ -149,8 +167,9 @@ class PointLines:
 
     def __iter__(self) -> Iterator[str]:
         kept = self._kept
-        if kept is None:
-            yield from self._stream
+        if kept is None:  # not `yield from`: closing this generator would close the stream
+            for line in self._stream:  # noqa: UP028
+                yield line
         else:
             for line in self._stream:  # ends early once the rest is spooled
                 kept.append(line)
@@ -165,8 +184,8 @@ class PointLines:
         all of it; None where no temporary file can be made for a pipe's rest."""
         if self._binary is None:
             try:
-                spool = tempfile.TemporaryFile()
-            except OSError:
+                spool = scratch_file()
+            except UsageError:  # no temporary file: the list is read whole, in memory
                 return None
             assert self._kept is not None
             spool.write("".join(self._kept).encode("latin-1"))

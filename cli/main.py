@@ -8,6 +8,12 @@ signal N (130 SIGINT, 143 SIGTERM, 129 SIGHUP, 131 SIGQUIT: :mod:`subtraj.cli.si
 reader of stdout that goes away (``| head``) is not an error: exit 0.  :func:`failure` turns
 an exception into its exit status and message, for one run here and for each input of a
 batch (:mod:`subtraj.cli.batch`).
+
+The exit status tells the truth whatever becomes of stderr: messages are written as far as
+stderr takes them (a closed, full or gone stderr drops them, :mod:`subtraj.cli.streams`), and
+a run whose output was written exits 0.  A standard stream closed at the start is held by
+``/dev/null``, so that no file the run opens takes its number (a message would land in it).
+No traceback reaches the user, from click's own output (``--help`` on a full stdout) either.
 """
 
 from __future__ import annotations
@@ -23,7 +29,7 @@ from typing import Any
 import click
 
 from subtraj.cli.signals import handle_stop_signals, signal_number
-from subtraj.cli.version import package_version
+from subtraj.cli.streams import guard_standard_streams, silence_stdout
 from subtraj.core.errors import BatchError, SubtrajError
 
 EXIT_OK = 0
@@ -92,7 +98,7 @@ class SubtrajGroup(click.Group):
             raise
         except BrokenPipeError:
             # the reader of our stdout went away (e.g. `| head`): not an error of ours
-            _silence_stdout()
+            silence_stdout()
             ctx.exit(EXIT_OK)
         except KeyboardInterrupt as stop:
             if os.environ.get("SUBTRAJ_DEBUG"):
@@ -105,6 +111,8 @@ class SubtrajGroup(click.Group):
             status, message = failure(err)
             if status == EXIT_INTERNAL and os.environ.get("SUBTRAJ_DEBUG"):
                 traceback.print_exc()
+            if isinstance(err, OSError) and err.filename == "stdout":
+                silence_stdout()  # what it could not take is not tried again at exit
             click.echo(message, err=True)
             ctx.exit(status)
 
@@ -139,16 +147,21 @@ def _os_message(err: OSError, prefix: str) -> str:
     return f"subtraj: {path}: {reason}"
 
 
-def _silence_stdout() -> None:
-    try:
-        devnull = os.open(os.devnull, os.O_WRONLY)
-        os.dup2(devnull, sys.stdout.fileno())
-    except (AttributeError, OSError, ValueError):  # pragma: no cover - stdout without a fd
-        pass
+def _show_version(ctx: click.Context, _param: click.Parameter, value: bool) -> None:
+    if not value or ctx.resilient_parsing:
+        return
+    from subtraj.cli.version import version_text
+
+    if sys.stdout is None:  # closed: the version would go nowhere
+        raise OSError(errno.EBADF, os.strerror(errno.EBADF), "stdout")
+    click.echo(version_text())
+    ctx.exit()
 
 
 @click.group(cls=SubtrajGroup, context_settings={"help_option_names": ["-h", "--help"]})
-@click.version_option(package_version(), "--version", prog_name="subtraj")
+@click.option("--version", is_flag=True, expose_value=False, is_eager=True,
+              callback=_show_version,
+              help="Show the version, the form the compiled kernels run in, and exit.")
 def cli() -> None:
     """Fixed-chord servo streams from toolpaths, by subdivision curves."""
 
@@ -164,8 +177,48 @@ def main() -> None:
     """Console-script entry point."""
     for name in BLAS_THREADS:
         os.environ.setdefault(name, "1")
+    guard_standard_streams()
     handle_stop_signals()
-    cli(prog_name="subtraj")
+    try:
+        cli(prog_name="subtraj")
+    except SystemExit as done:
+        status = done.code if isinstance(done.code, int) else (EXIT_OK if done.code is None
+                                                                else EXIT_BAD_INPUT)
+    except OSError as err:  # click's own output (--help, --version, a usage error)
+        status = _stream_failure(err)
+    else:  # pragma: no cover - click exits
+        status = EXIT_OK
+    sys.exit(_flushed(status))
+
+
+def _stream_failure(err: OSError) -> int:
+    """Exit status of an OS error outside a command (click writing help to a full stdout)."""
+    if isinstance(err, BrokenPipeError):
+        silence_stdout()
+        return EXIT_OK
+    named = OSError(err.errno, err.strerror, err.filename or "stdout")
+    status, message = failure(named)
+    silence_stdout()
+    click.echo(message, err=True)
+    return status
+
+
+def _flushed(status: int) -> int:
+    """``status``, once what waits in stdout's buffer is written (it is part of the output: a
+    failure here fails the run, and is not left to the interpreter's exit, which would print
+    a traceback and exit 120)."""
+    stream = sys.stdout
+    if stream is None:
+        return status
+    try:
+        stream.flush()
+    except BrokenPipeError:
+        silence_stdout()
+    except (OSError, ValueError) as err:
+        if isinstance(err, OSError) and status == EXIT_OK:
+            status = _stream_failure(err)
+        silence_stdout()
+    return status
 
 
 if __name__ == "__main__":

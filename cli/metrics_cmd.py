@@ -7,33 +7,29 @@ stdout as JSON with ``--json``, and ``--plot`` draws the figures.
 
 from __future__ import annotations
 
-import os
 from typing import Any
 
 import click
 
 from subtraj.cli.conversion import convert_input, warn
+from subtraj.cli.figures import plot_format, require_matplotlib
+from subtraj.cli.files import check_files, run_inputs
 from subtraj.cli.options import CommandLine, job_options
-from subtraj.cli.output import check_output
 from subtraj.cli.version import package_version
-from subtraj.core.errors import UsageError
 from subtraj.core.pipeline import Recorder
 
-__all__ = ["metrics", "PLOT_SUFFIXES"]
+__all__ = ["metrics"]
 
-PLOT_SUFFIXES = (".png", ".svg", ".pdf")
-
-
-def _check_plot(path: str | None, input_path: str) -> None:
-    """Refuse a plot that could not be written before the run, not after it."""
-    if path is None:
-        return
-    if os.path.splitext(path)[1].lower() not in PLOT_SUFFIXES:
-        raise UsageError(f"--plot {path}: the file must end in {', '.join(PLOT_SUFFIXES)}")
-    check_output(path, [input_path], what="plot")
-    from subtraj.cli.plots import require_matplotlib
-
-    require_matplotlib()
+def _check_files(input_path: str, profile: str | None, json_stdout: bool,
+                 plot_path: str | None) -> None:
+    """Refuse, before the run, outputs that could not be written or that are inputs."""
+    outputs = [("JSON report", "-")] if json_stdout else []
+    if plot_path is not None:
+        plot_format(plot_path)
+        outputs.append(("plot", plot_path))
+    check_files(run_inputs([input_path], profile), outputs)
+    if plot_path is not None:
+        require_matplotlib()
 
 
 @click.command()
@@ -46,8 +42,8 @@ def _check_plot(path: str | None, input_path: str) -> None:
 def metrics(input_path: str, json_stdout: bool, plot_path: str | None, **values: Any) -> None:
     """Report eps1..eps5, the chord error and gouge warnings for INPUT (the options of convert;
     the program itself is not written)."""
-    _check_plot(plot_path, input_path)
     line = CommandLine.take(values)
+    _check_files(input_path, line.values.get("profile"), json_stdout, plot_path)
     recorder = Recorder()
     outcome = convert_input(input_path, None, line, kind="gcode", version=package_version(),
                             recorder=recorder)

@@ -84,7 +84,7 @@ FEED_OPTIONS: list[Callable[[Callable[..., Any]], Callable[..., Any]]] = [
     click.option("--simulate-error", type=FRACTION,
                  help="Simulated machine: miss each target by up to this share of the step "
                       "(10%); only the metrics see it, the program is unchanged."),
-    click.option("--seed", type=int, default=0, show_default=True,
+    click.option("--seed", type=click.IntRange(min=0), default=0, show_default=True,
                  help="Seed of the simulated machine's errors."),
 ]
 _NAMES = ("period", "feed", "tolerance", "from_", "interp", "closed", "level", "scheme",

@@ -10,8 +10,13 @@ goes through here:
   so the link stays a link (and points at the new content).
 * A device (``/dev/null``, a serial port), a FIFO and stdout (``-``) are written straight
   through and never replaced; what was written before an error stays written there.
-* An output that is one of the inputs (the same file by any name: a symlink, a hard link,
-  stdin or stdout redirected to it) is refused before anything is read (:func:`check_output`).
+* A path that names an open descriptor (``/dev/stdout``, ``/dev/stderr``, ``/dev/fd/N``,
+  ``/proc/self/fd/N``, or a link to one) is written through that descriptor, whatever it
+  leads to: the file that the shell opened is appended to (``>> log``) or written on from
+  where it stands (``{ ...; } > f``), never renamed over.
+* An output that is an input or another output (the same file by any name), that cannot be
+  written (a read-only file, a missing folder, a closed stream) is refused before anything is
+  read (:func:`subtraj.cli.files.check_files`; :func:`check_output` for one output).
 * Batch workers write into a temporary file that the parent made (:func:`stage`) and only the
   parent renames it into place (:func:`commit`), so no output appears once the parent is gone.
 
@@ -31,8 +36,8 @@ import tempfile
 from collections.abc import Iterator, Sequence
 from typing import IO, Any, BinaryIO, TextIO, TypeVar
 
+from subtraj.cli.files import check_files, descriptor_of, standard_stream_closed
 from subtraj.cli.signals import deferred
-from subtraj.core.errors import UsageError
 
 __all__ = [
     "NamedFile", "Staged", "atomic_bytes_output", "atomic_text_output", "check_output",
@@ -163,6 +168,21 @@ def _to_stdout(stream: _Stream) -> Iterator[_Stream]:
             stream.flush()  # on an error too: what was written goes out (a pipe keeps it)
 
 
+@contextlib.contextmanager
+def _through_descriptor(fd: int, path: str) -> Iterator[BinaryIO]:
+    """Write to the open descriptor ``fd`` that ``path`` names (a duplicate of it, so that
+    its offset and its append mode are the shell's)."""
+    if fd <= 2 and standard_stream_closed(fd):
+        raise OSError(errno.EBADF, os.strerror(errno.EBADF), path)
+    if fd in (1, 2):  # what the process wrote there before goes first
+        with contextlib.suppress(Exception):
+            (sys.stdout if fd == 1 else sys.stderr).flush()
+    with _naming(path):
+        duplicate = os.dup(fd)
+    with io.BufferedWriter(NamedFile(duplicate, "wb", label=path), _BUFFER_BYTES) as stream:
+        yield stream
+
+
 def _open_straight(path: str) -> BinaryIO:
     with _naming(path):
         fd = os.open(path, os.O_WRONLY | os.O_NOCTTY | os.O_CLOEXEC)  # never O_CREAT
@@ -180,6 +200,11 @@ def atomic_bytes_output(path: str) -> Iterator[BinaryIO]:
             yield stream
         return
     own = not isinstance(path, Staged)
+    fd = descriptor_of(path) if own else None
+    if fd is not None:
+        with _through_descriptor(fd, path) as through:
+            yield through
+        return
     staged = path
     try:
         if own:
@@ -221,28 +246,8 @@ def atomic_text_output(path: str, *, encoding: str = "latin-1") -> Iterator[Text
                 text.detach()
 
 
-def _identity(path: str, fd: int) -> os.stat_result | None:
-    """What ``path`` is on disk ('-' = the stream ``fd``), or None if it does not exist."""
-    try:
-        return os.fstat(fd) if path == "-" else os.stat(path)
-    except OSError:
-        return None
-
-
 def check_output(output: str, inputs: Sequence[str], *, what: str = "output") -> None:
     """Refuse, before anything is read, an ``output`` ('-' = stdout) that is one of the
-    ``inputs`` ('-' = stdin) by any name, or whose folder does not exist."""
-    if output != "-":
-        folder = os.path.dirname(os.path.abspath(output))
-        if not os.path.isdir(folder):
-            raise FileNotFoundError(errno.ENOENT, os.strerror(errno.ENOENT), output)
-    out = _identity(output, 1)
-    if out is None or not stat.S_ISREG(out.st_mode):  # a terminal may be stdin and stdout
-        return
-    for path in inputs:
-        source = _identity(path, 0)
-        if source is not None and os.path.samestat(source, out):
-            shown = "stdout" if output == "-" else output
-            named = "stdin" if path == "-" else path
-            raise UsageError(f"the {what} {shown} is the input {named}: refusing to write "
-                             "over it (the input is never modified)")
+    ``inputs`` ('-' = stdin) by any name, or that cannot be written
+    (:func:`subtraj.cli.files.check_files`)."""
+    check_files([("input", path) for path in inputs], [(what, output)])

@@ -8,12 +8,12 @@ several bubble sizes (Figs. 7, 8); (e) eps1, eps2, eps3 against feed for the cho
 
 from __future__ import annotations
 
-import os
 from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
 
+from subtraj.cli.figures import plot_format, require_matplotlib
 from subtraj.cli.output import atomic_bytes_output
 from subtraj.core.errors import UsageError
 from subtraj.core.job import Job
@@ -21,7 +21,7 @@ from subtraj.core.paper.metrics import RunMetrics
 from subtraj.core.paper.sweeps import feed_sweep, level_sweep
 from subtraj.core.stream import Stream
 
-__all__ = ["require_matplotlib", "plot_report", "SWEEP_BUBBLES", "SWEEP_FEED_SHARES"]
+__all__ = ["plot_report", "SWEEP_BUBBLES", "SWEEP_FEED_SHARES"]
 
 #: Bubble sizes of panels (c) and (d), as fractions of the step.
 SWEEP_BUBBLES = (0.02, 0.05, 0.10, 0.20)
@@ -30,20 +30,6 @@ SWEEP_FEED_SHARES = (0.1, 0.2, 0.4, 0.6, 0.8, 1.0)
 #: Levels of panel (f): from the paper's minimum level up this many.
 SWEEP_LEVELS = 5
 _LEVEL_SWEEP_MAX_VERTICES = 1_000_000
-
-
-def require_matplotlib() -> Any:
-    """matplotlib.pyplot (Agg backend), or a UsageError that says how to install it."""
-    try:
-        import matplotlib
-    except ImportError:
-        raise UsageError(
-            "plots need matplotlib: pip install 'subtraj[plot]' (or pip install matplotlib)"
-        ) from None
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
 
 
 def _path_panel(ax: Any, fig: Any, stream: Stream, metrics: RunMetrics) -> None:
@@ -147,6 +133,6 @@ def plot_report(
     fig.tight_layout()
     try:
         with atomic_bytes_output(path) as out:
-            fig.savefig(out, format=os.path.splitext(path)[1][1:].lower(), dpi=110)
+            fig.savefig(out, format=plot_format(path), dpi=110)
     finally:
         plt.close(fig)

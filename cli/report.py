@@ -11,8 +11,6 @@ import json
 from collections.abc import Sequence
 from typing import TYPE_CHECKING, Any
 
-import click
-
 from subtraj.cli.output import atomic_text_output
 from subtraj.core.job import Job
 from subtraj.core.paper.machine import simulate
@@ -192,8 +190,9 @@ def deliver(
     if metrics_path is not None:
         with atomic_text_output(metrics_path, encoding="utf-8") as out:
             out.write(text)
-    if json_stdout:
-        click.echo(text, nl=False)
+    if json_stdout:  # through the safe writer: a closed or full stdout is an error
+        with atomic_text_output("-", encoding="utf-8") as out:
+            out.write(text)
     elif table:
         from rich.console import Console
 

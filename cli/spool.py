@@ -10,11 +10,10 @@ from __future__ import annotations
 
 import dataclasses
 import pickle
-import tempfile
 from collections.abc import Iterator
 from types import TracebackType
 
-from subtraj.core.errors import UsageError
+from subtraj.cli.scratch import scratch_file
 from subtraj.core.toolpath import Arcs, Item, Run, frozen
 
 __all__ = ["Spool"]
@@ -27,11 +26,7 @@ class Spool:
     """Items written in order, then read back once in the same order."""
 
     def __init__(self) -> None:
-        try:
-            self._file = tempfile.TemporaryFile(prefix="subtraj-spool-")
-        except OSError as err:
-            raise UsageError(f"cannot make a temporary file in {tempfile.gettempdir()}: "
-                             f"{err.strerror} (set TMPDIR)") from None
+        self._file = scratch_file()  # its errors name the temporary folder
         self._batch: list[Item] = []
 
     def __enter__(self) -> Spool:
@@ -49,12 +44,7 @@ class Spool:
 
     def _flush(self) -> None:
         if self._batch:
-            try:
-                pickle.dump(self._batch, self._file, protocol=pickle.HIGHEST_PROTOCOL)
-            except OSError as err:
-                raise UsageError(f"cannot write the temporary file in "
-                                 f"{tempfile.gettempdir()}: {err.strerror} (set TMPDIR)"
-                                 ) from None
+            pickle.dump(self._batch, self._file, protocol=pickle.HIGHEST_PROTOCOL)
             self._batch = []
 
     def items(self) -> Iterator[Item]:

@@ -31,6 +31,8 @@ from collections.abc import Iterable, Iterator
 from types import TracebackType
 from typing import Any
 
+import click
+
 from subtraj.cli.processes import death, die_with, usable_cpus
 from subtraj.cli.signals import deferred, forked
 from subtraj.core.errors import SubtrajError
@@ -40,7 +42,8 @@ from subtraj.core.pipeline import Certified, certify_window, light_run, light_wi
 from subtraj.core.prepare import RunEnd, Window
 from subtraj.core.toolpath import Run, Verbatim
 
-__all__ = ["WindowWorkers", "WorkerDied", "worker_count", "MIN_POINTS_PER_WORKER", "AHEAD",
+__all__ = ["WindowWorkers", "WorkerDied", "worker_count", "asked_workers",
+           "MIN_POINTS_PER_WORKER", "AHEAD",
            "BATCH_POINTS",
            "MAX_WAITING"]
 
@@ -64,17 +67,31 @@ class WorkerDied(SubtrajError):
 def worker_count(points: int) -> int:
     """How many worker processes a conversion with ``points`` points to fit should use (0:
     none, certify here): one per usable CPU, one per :data:`MIN_POINTS_PER_WORKER` points.
-    ``SUBTRAJ_WORKERS=N`` sets it (0 or 1: none)."""
-    asked = os.environ.get("SUBTRAJ_WORKERS", "")
-    wanted = int(asked) if asked.isdigit() else min(usable_cpus(),
-                                                    points // MIN_POINTS_PER_WORKER)
-    if wanted < 2 or not hasattr(os, "fork") or not ahead_of_time():
-        return 0
+    ``SUBTRAJ_WORKERS=N`` sets it (0 or 1: none), at most one per usable CPU; a value that is
+    not a whole number of 0 or more is named on stderr, and the default holds."""
     import multiprocessing
 
     if multiprocessing.parent_process() is not None:  # a batch's worker: the batch shares
         return 0
+    cpus = usable_cpus()
+    asked = asked_workers(os.environ.get("SUBTRAJ_WORKERS"))
+    wanted = min(cpus, points // MIN_POINTS_PER_WORKER) if asked is None else min(asked, cpus)
+    if wanted < 2 or not hasattr(os, "fork") or not ahead_of_time():
+        return 0
     return wanted
+
+
+def asked_workers(value: str | None) -> int | None:
+    """The number of workers ``SUBTRAJ_WORKERS`` asks for (None: unset, empty or not a whole
+    number of 0 or more, which is said on stderr)."""
+    if value is None or not value.strip():
+        return None
+    text = value.strip()
+    if text.isdigit() and text.isascii():
+        return int(text)
+    click.echo(f"subtraj: warning: SUBTRAJ_WORKERS={value!r} is not a number of worker "
+               "processes (0 or more); one per CPU is used", err=True)
+    return None
 
 
 class WindowWorkers:

@@ -20,7 +20,8 @@ Python loops that numba compiles unchanged.  They come compiled in one of two fo
 
 Both forms and the plain Python give the same numbers (the same operations in the same order).
 ``SUBTRAJ_JIT=1`` forces the compiled kernels, ``SUBTRAJ_JIT=0`` the Python ones;
-``SUBTRAJ_AOT=0`` ignores the ahead-of-time build (numba at run time).
+``SUBTRAJ_AOT=0`` ignores the ahead-of-time build (numba at run time).  :func:`kernel_form`
+names the form a big job runs in (``subtraj --version`` shows it).
 """
 
 from __future__ import annotations
@@ -30,14 +31,18 @@ import os
 import threading
 from collections.abc import Callable
 from functools import lru_cache
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 
 from subtraj.core.kernel_table import EXTENSION, KERNELS, export_name, with_helpers
 
 __all__ = ["use_compiled", "compiled", "kernel_for", "preload", "loaded", "ahead_of_time",
-           "checked", "JIT_MIN_STEPS"]
+           "checked", "kernel_form", "KernelForm", "JIT_MIN_STEPS"]
+
+#: The forms the kernels run in: built ahead of time, compiled by numba at run time, or the
+#: plain Python they are written in.
+KernelForm = Literal["built", "jit", "python"]
 
 #: A job of at least this many steps runs compiled (the Python walk takes about 7 us a step,
 #: the Python lexer 6-7 us a line: 20,000 pay for loading numba).
@@ -67,6 +72,21 @@ def ahead_of_time() -> bool:
     return bool(_built())
 
 
+def kernel_form() -> KernelForm:
+    """The form the kernels of a big job run in: 'built' (ahead of time, at the install),
+    'jit' (numba compiles them at run time; small jobs run them as plain Python) or 'python'
+    (``SUBTRAJ_JIT=0``, or numba cannot be imported).  Imports numba where not built."""
+    if os.environ.get("SUBTRAJ_JIT", "") == "0":
+        return "python"
+    if ahead_of_time():
+        return "built"
+    try:
+        import numba  # noqa: F401
+    except Exception:  # noqa: BLE001 - missing, or broken (a numpy it does not support)
+        return "python"
+    return "jit"
+
+
 def compiled(function: Callable[..., Any], *,
              check: bool = True) -> Callable[..., Any] | None:
     """The compiled form of a plain-Python kernel: built ahead of time, else numba's (loaded
@@ -90,7 +110,7 @@ def _built() -> dict[tuple[str, str], Callable[..., Any]]:
         return {}
     try:
         extension = importlib.import_module(EXTENSION)
-    except ImportError:
+    except (ImportError, OSError):  # not built, or built for another numpy or machine
         return {}
     return {(module, function): checked(getattr(extension, export_name(module, function)),
                                          f"{module}.{function}", params)
@@ -164,7 +184,7 @@ def _describe(value: Any) -> str:
 def _compile(function: Callable[..., Any]) -> Callable[..., Any] | None:
     try:
         import numba
-    except ImportError:  # pragma: no cover - numba is a dependency, but stay usable without
+    except Exception:  # noqa: BLE001 - a dependency, but missing or broken: plain Python
         return None
     helper = numba.njit(cache=True, nogil=True)
     result: Callable[..., Any] = numba.njit(cache=True, nogil=True)(

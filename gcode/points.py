@@ -1,7 +1,9 @@
 """Point-list reader: one point a row, ``x y [z]`` in mm, streamed in bounded parts.
 
-Cells are separated by commas, tabs or spaces; ``#`` starts a comment; the first non-comment
-row may be a header (``x,y[,z]``).  Every error names the file, line and column.
+Cells are separated by commas, or by tabs and spaces; ``#`` starts a comment; the first
+non-comment row may be a header (``x,y[,z]``).  Rows are read strictly
+(:mod:`subtraj.gcode.point_rows`: no empty field, plain decimal numbers only, every row as wide
+as the header and the first row).  Every error names the file, line and column.
 
 The rows are read :data:`PART_ROWS` lines at a time and each block is parsed at once (numpy;
 a block with anything unusual in it goes through the checked reader, which names the cell).
@@ -18,21 +20,31 @@ from __future__ import annotations
 
 import io
 import itertools
-import math
-import re
 from collections.abc import Callable, Iterable, Iterator, Sequence
 from dataclasses import dataclass
 
 import numpy as np
 
-from subtraj.core.errors import InputError, quote
+from subtraj.core.errors import InputError
 from subtraj.core.prepare import OVERLAP_POINTS
 from subtraj.core.toolpath import FloatArray, IntArray, Run, frozen
+from subtraj.gcode.point_rows import cells as row_cells
+from subtraj.gcode.point_rows import (
+    header_width,
+    looks_like_gcode,
+    looks_like_points,
+    number,
+    plain_block,
+    plain_value,
+)
 
-__all__ = ["read_points", "read_point_run", "looks_like_points", "Ending", "POINT_SUFFIXES",
-           "PART_ROWS", "RING_ROWS"]
+__all__ = ["read_points", "read_point_run", "looks_like_points", "looks_like_gcode", "Ending",
+           "POINT_SUFFIXES", "SNIFFED_SUFFIXES", "PART_ROWS", "RING_ROWS"]
 
 POINT_SUFFIXES = (".csv", ".txt", ".xy", ".xyz")
+#: Point-list suffixes that G-code programs have too (CAM systems save as .txt): the content
+#: decides (:func:`looks_like_gcode`).
+SNIFFED_SUFFIXES = (".txt",)
 #: Lines read and parsed at a time (a long list's parts hold about this many points).
 PART_ROWS = 65536
 #: Rows of a ring's end and of its start carried across the seam as context (the windows
@@ -43,9 +55,6 @@ ENDING_BYTES = 1 << 16
 #: The most bytes of the end read ahead (an end that is mostly comments: the list is then
 #: read whole, in memory).
 MAX_ENDING_BYTES = 1 << 24
-_SEPARATOR = re.compile(r"[,\t ]+")
-_HEADER_WORDS = {"x", "y", "z", "x_mm", "y_mm", "z_mm", "x(mm)", "y(mm)", "z(mm)"}
-
 #: The input's end: ``ending(size)`` gives the complete lines among its last ``size`` bytes
 #: (a line cut by the start of those bytes left out) and whether they are the whole input;
 #: None when the end cannot be read ahead.
@@ -60,23 +69,6 @@ class _Block:
     points: FloatArray
     lines: IntArray
     dims: int
-
-
-def _cells(line: str) -> list[tuple[str, int]]:
-    """Split a row into (cell, 1-based column) pairs, comment removed."""
-    text = line.split("#", 1)[0].rstrip("\r\n")
-    out: list[tuple[str, int]] = []
-    pos = 0
-    for match in _SEPARATOR.finditer(text + " "):
-        if match.start() > pos:
-            out.append((text[pos : match.start()], pos + 1))
-        pos = match.end()
-    return out
-
-
-def _is_header(cells: list[tuple[str, int]]) -> bool:
-    return bool(cells) and all(
-        cell.strip().strip("\"'").lower() in _HEADER_WORDS for cell, _ in cells)
 
 
 def read_points(
@@ -218,11 +210,13 @@ def _part(points: FloatArray, lines: IntArray, dims: int, name: str, *, closed: 
 
 @dataclass
 class _State:
-    """What the blocks read so far decided: the rows' width (0: no row yet), and whether the
-    header's place (the first row that is not blank or a comment) has passed."""
+    """What the blocks read so far decided: the rows' width (0: no row yet), whether the
+    header's place (the first row that is not blank or a comment) has passed, and the line of
+    the header that set the width (0: none, the first row did)."""
 
     width: int = 0
     started: bool = False
+    header_line: int = 0
 
 
 def _blocks(lines: Iterable[str], name: str, part_rows: int) -> Iterator[_Block]:
@@ -258,16 +252,18 @@ def _parse(chunk: list[str], first_line: int, state: _State,
     whose first is line ``first_line``: at once where the block is plain, else checked."""
     start = 0
     if not state.started:  # the first row that is not blank or a comment may be a header
-        while start < len(chunk) and not _cells(chunk[start]):
+        while start < len(chunk) and not row_cells(chunk[start]):
             start += 1
         if start < len(chunk):
             state.started = True
-            if _is_header(_cells(chunk[start])):
+            width = header_width(row_cells(chunk[start]), name=name, line=first_line + start)
+            if width is not None:
+                state.width, state.header_line = width, first_line + start
                 start += 1
     body = chunk[start:]
     fast = _parse_fast(body, state.width)
     if fast is None:
-        values, offsets = _parse_checked(body, first_line + start, state.width, name)
+        values, offsets = _parse_checked(body, first_line + start, state, name)
     else:
         values, offsets = fast
     if len(values) and not state.width:
@@ -276,11 +272,11 @@ def _parse(chunk: list[str], first_line: int, state: _State,
 
 
 def _parse_fast(body: list[str], width: int) -> tuple[FloatArray, IntArray] | None:
-    """Unchecked fast path for the common block: no comments, one width (``width`` if the
-    rows before gave one), all numbers finite.  None whenever anything is unusual: the
-    checked reader then finds and names it."""
+    """Unchecked fast path for the common block: plain numbers only (:func:`plain_block`), no
+    comments, one width (``width`` if the header or the rows before gave one), all numbers
+    finite.  None whenever anything is unusual: the checked reader then finds and names it."""
     text = "".join(body)
-    if "#" in text:
+    if not plain_block(text):
         return None
     if not text.strip(" ,\t\r\n"):
         return np.zeros((0, width or 2)), np.zeros(0, dtype=np.int64)
@@ -301,17 +297,18 @@ def _parse_fast(body: list[str], width: int) -> tuple[FloatArray, IntArray] | No
     return values, np.asarray(offsets, dtype=np.int64)
 
 
-def _parse_checked(body: list[str], first_line: int, width: int,
+def _parse_checked(body: list[str], first_line: int, state: _State,
                    name: str) -> tuple[FloatArray, IntArray]:
     """The checked reader: every bad cell is an InputError with its line and column."""
     rows: list[list[float]] = []
     offsets: list[int] = []
+    width = state.width
     for offset, line in enumerate(body):
-        cells = _cells(line)
-        if not cells:
+        row = row_cells(line)
+        if not row:
             continue
         lineno = first_line + offset
-        values = [_number(cell, name, lineno, col) for cell, col in cells]
+        values = [number(cell, name=name, line=lineno, col=col) for cell, col in row]
         if width == 0:
             if len(values) not in (2, 3):
                 raise InputError(
@@ -320,25 +317,14 @@ def _parse_checked(body: list[str], first_line: int, width: int,
                 )
             width = len(values)
         elif len(values) != width:
-            raise InputError(
-                f"row has {len(values)} coordinates, earlier rows have {width}",
-                file=name, line=lineno, col=cells[0][1],
-            )
+            what = (f"the header (line {state.header_line}) names {width}" if state.header_line
+                    else f"earlier rows have {width}")
+            raise InputError(f"row has {len(values)} coordinates, {what}", file=name,
+                             line=lineno, col=row[0][1])
         rows.append(values)
         offsets.append(offset)
     values_array = np.asarray(rows, dtype=np.float64).reshape(len(rows), width or 2)
     return values_array, np.asarray(offsets, dtype=np.int64)
-
-
-def _number(cell: str, name: str, lineno: int, col: int) -> float:
-    try:
-        value = float(cell)
-    except ValueError:
-        raise InputError(f"{quote(cell)} is not a number", file=name, line=lineno,
-                         col=col) from None
-    if not math.isfinite(value):
-        raise InputError(f"{quote(cell)} is not a finite number", file=name, line=lineno, col=col)
-    return value
 
 
 # -- a ring's end, read ahead ----------------------------------------------------------------
@@ -371,18 +357,16 @@ def _last_rows(lines: list[str], whole: bool, dims: int,
     repeat ``start``) of ``lines``, read from the end; None for a row the reader refuses."""
     found: list[list[float]] = []
     closing = 0
-    first_row = next((i for i, line in enumerate(lines) if _cells(line)), len(lines))
+    first_row = next((i for i, line in enumerate(lines) if row_cells(line)), len(lines))
     for index in range(len(lines) - 1, -1, -1):
-        cells = _cells(lines[index])
+        cells = row_cells(lines[index])
         if not cells:
             continue
-        if whole and index == first_row and _is_header(cells):
+        if whole and index == first_row and _header(cells):
             break
-        try:
-            values = [float(cell) for cell, _ in cells]
-        except ValueError:
-            return None
-        if len(values) != dims or not all(math.isfinite(v) for v in values):
+        parsed = [plain_value(cell) for cell, _ in cells]
+        values = [value for value in parsed if value is not None]
+        if len(values) != dims or len(parsed) != dims:
             return None
         row = values + [0.0] * (3 - dims)
         if not found and row == start.tolist():
@@ -408,23 +392,10 @@ def _sequence_ending(lines: Sequence[str]) -> Ending:
     return ending
 
 
-def looks_like_points(head: str) -> bool:
-    """True when the first meaningful rows of ``head`` are numbers (after an optional header)."""
-    checked = 0
-    for line in head.splitlines():
-        cells = _cells(line)
-        if not cells:
-            continue
-        if checked == 0 and _is_header(cells):
-            checked = 1
-            continue
-        try:
-            [float(cell) for cell, _ in cells]
-        except ValueError:
-            return False
-        if len(cells) not in (2, 3):
-            return False
-        checked += 1
-        if checked >= 5:
-            break
-    return checked > 0
+def _header(row: list[tuple[str, int]]) -> bool:
+    """Whether ``row`` (at a list's first row) is a header; a header the reader refuses is
+    no row of points either."""
+    try:
+        return header_width(row, name="", line=0) is not None
+    except InputError:
+        return True

@@ -24,6 +24,7 @@ __all__ = [
     "check_line",
     "normal_code",
     "load_profile",
+    "profile_path",
     "parse_profile",
     "builtin_profiles",
     "code_name",
@@ -91,9 +92,17 @@ def builtin_profiles() -> list[str]:
     return sorted(p[:-5] for p in os.listdir(PROFILE_DIR) if p.endswith(".yaml"))
 
 
+def profile_path(spec: str) -> str | None:
+    """The file that ``--profile spec`` reads (an input of the run), or None for a shipped
+    profile's name."""
+    if spec.endswith((".yaml", ".yml")) or os.sep in spec or "/" in spec:
+        return spec
+    return None
+
+
 def load_profile(spec: str) -> Profile:
     """A shipped profile by name, or a YAML file by path."""
-    if spec.endswith((".yaml", ".yml")) or os.sep in spec or "/" in spec:
+    if profile_path(spec) is not None:
         try:
             with open(spec, encoding="utf-8") as handle:
                 text = handle.read()

@@ -96,7 +96,7 @@ def test_cr_line_ends_split_rows_in_the_fast_path() -> None:
 @pytest.mark.parametrize(("bad", "col", "message"), [
     ("10, abc\n", 5, "'abc' is not a number"),
     ("10,inf\n", 4, "not a finite number"),
-    ("10,1,1\n", 1, "row has 3 coordinates, earlier rows have 2"),
+    ("10,1,1\n", 1, "row has 3 coordinates, the header (line 1) names 2"),
     ("  10\n", 3, "row has 1 coordinates"),
 ])
 def test_a_bad_row_beyond_the_first_part_names_its_line_and_column(bad: str, col: int,
