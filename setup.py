@@ -8,16 +8,18 @@ time.  The kernels' modules are read from the source tree by path (they import o
 
 The extension is optional, as ezdxf's are: whatever stops its build (no numba or no
 ``numba.pycc``, no C compiler, a C compiler but no C++ one, a kernel that does not compile, a
-link that fails) is caught, said in one line on stderr (``pip install -v`` shows it), and
+link that fails) is caught and said in one line, on stderr (``pip install -v`` shows it) and
+on the terminal (pip shows a build's output only when the build fails).  The reason is also
 written into the package (``subtraj/cli/kernel_build.txt``), so that ``subtraj --version``
-says why the kernels run as ``jit``: numba compiles them at run time instead (``core/jit.py``).
-The package installs either way.
+says why the kernels run as ``jit``: numba compiles them at run time instead
+(``core/jit.py``).  The package installs either way.
 """
 
 from __future__ import annotations
 
 import importlib.util
 import os
+import signal
 import sys
 import tempfile
 import warnings
@@ -72,10 +74,31 @@ def check_c_compiler(compiler: Any) -> None:
             handle.write("int subtraj_probe(void) { return 0; }\n")
         try:
             compiler.compile([source], output_dir=folder)
-        except Exception as error:  # noqa: BLE001 - setuptools' CompileError, OSError, ...
-            shown = os.environ.get("CC") or " ".join(getattr(compiler, "compiler_so", [])[:1])
-            raise NotBuilt(f"no working C compiler ({shown or 'none found'}): "
-                           f"{_first_line(error)}") from None
+        except Exception:  # noqa: BLE001 - setuptools' CompileError, OSError, ...
+            used = os.environ.get("CC") and f"CC={os.environ['CC']}"
+            used = used or " ".join(getattr(compiler, "compiler_so", [])[:1]) or "none found"
+            raise NotBuilt(f"no working C compiler ({used}): an empty C file did not "
+                           "compile") from None
+
+
+def tell(line: str) -> None:
+    """``line`` on stderr, and on the terminal where stderr is not one: pip keeps a build's
+    output to itself unless it fails (or ``pip install -v``), and the user should see this."""
+    print(line, file=sys.stderr, flush=True)
+    if sys.stderr.isatty():
+        return
+    blocked = {signal.SIGTTOU} if hasattr(signal, "SIGTTOU") else set()
+    before = signal.pthread_sigmask(signal.SIG_BLOCK, blocked)  # a background job may write
+    try:
+        tty = os.open("/dev/tty", os.O_WRONLY | os.O_NOCTTY | os.O_NONBLOCK)
+        try:
+            os.write(tty, ("\n" + line + "\n").encode("utf-8", "replace"))
+        finally:
+            os.close(tty)
+    except OSError:  # no terminal (CI, a container): stderr and the note say it
+        pass
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, before)
 
 
 def kernels_compiler(output: str) -> Any:
@@ -100,9 +123,11 @@ def kernels_compiler(output: str) -> Any:
 
     try:
         cc = CC(table.EXTENSION.rsplit(".", 1)[-1])
-    except RuntimeError as error:  # numba's toolchain probe: it needs a C and a C++ compiler
-        raise NotBuilt("numba's toolchain probe found no working C and C++ compilers "
-                       f"({_first_line(error)})") from None
+    except RuntimeError:  # numba's toolchain probe: it compiles a C and a C++ file
+        used = ", ".join(f"{key}={os.environ[key]}" for key in ("CC", "CXX")
+                         if os.environ.get(key))
+        raise NotBuilt("no working C++ compiler: numba's toolchain needs a C and a C++ "
+                       f"compiler{f' ({used})' if used else ''}") from None
     cc.output_dir, cc.output_file = os.path.split(output)
     for module_name, function, result, params in table.KERNELS:
         signature = eval(result, {}, vars(types))(*(param(p) for p in params))  # numba's types
@@ -129,12 +154,13 @@ class BuildKernels(build_ext):
             os.makedirs(os.path.dirname(output), exist_ok=True)
             kernels_compiler(output).compile()
         except Exception as error:  # noqa: BLE001 - any failure: install without them
+            if os.path.exists(output):  # an earlier build's, in a reused build folder
+                os.remove(output)
             reason = _first_line(error)
             if not isinstance(error, NotBuilt):
                 reason = f"a kernel did not compile or link: {reason}"
-            print(f"subtraj: the compiled kernels were not built ({reason}); numba compiles "
-                  "them at run time instead ('subtraj --version' says 'kernels: jit')",
-                  file=sys.stderr)
+            tell(f"subtraj: the compiled kernels were not built ({reason}); numba compiles "
+                 "them at run time instead ('subtraj --version' says 'kernels: jit')")
             if note is not None:
                 os.makedirs(os.path.dirname(note), exist_ok=True)
                 with open(note, "w", encoding="utf-8") as handle:
@@ -144,6 +170,8 @@ class BuildKernels(build_ext):
             os.remove(note)
 
 
-# the extension is built by BuildKernels from the kernels' Python source, not from C sources
-setup(ext_modules=[Extension(source_module("subtraj.core.kernel_table").EXTENSION, sources=[])],
-      cmdclass={"build_ext": BuildKernels})
+if __name__ == "__main__":  # as setuptools runs it (the tests import it to test its parts)
+    # the extension is built by BuildKernels from the kernels' Python source, not from C
+    setup(ext_modules=[Extension(source_module("subtraj.core.kernel_table").EXTENSION,
+                                 sources=[])],
+          cmdclass={"build_ext": BuildKernels})

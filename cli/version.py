@@ -18,7 +18,7 @@ BUILD_NOTE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "kernel_bu
 #: What each form of the kernels means, for ``--version``.
 FORMS = {
     "built": "compiled ahead of time, at the install",
-    "jit": "numba compiles them at run time, for big jobs; small ones run plain Python",
+    "jit": "numba compiles them at run time for big jobs, small ones run plain Python",
     "python": "plain Python",
 }
 
@@ -53,6 +53,6 @@ def version_text() -> str:
         if os.environ.get("SUBTRAJ_AOT", "") == "0":
             why += "; SUBTRAJ_AOT=0 leaves the built ones aside"
         elif note is not None:
-            why += f"; the install did not build them: {note}"
+            why += f"; not built at the install: {note}"
     return (f"subtraj, version {VERSION}\nkernels: {form} ({why})\n"
             f"Python ({platform.python_implementation()}) {platform.python_version()}")

@@ -21,7 +21,10 @@ def test_matches_lapack(n: int, lower: int, upper: int) -> None:
     ab = rng.normal(size=(lower + upper + 1, n))
     ab[upper] += 2.0  # well conditioned, yet not diagonally dominant: pivoting happens
     rhs = rng.normal(size=(n, 3))
-    expected = scipy.linalg.solve_banded((lower, upper), ab, rhs)
+    if lower == upper == 0:  # diagonal: older scipy's solve_banded fails on a 2-D rhs here
+        expected = rhs / ab[0][:, None]
+    else:
+        expected = scipy.linalg.solve_banded((lower, upper), ab, rhs)
     scale = np.abs(expected).max()
     assert np.abs(solve_banded(lower, upper, ab, rhs) - expected).max() < 1e-10 * scale
     single = solve_banded(lower, upper, ab, rhs[:, 0])

@@ -1,19 +1,34 @@
 """Stop signals through the installed command: a stopped run exits 128 + N, leaves no
 temporary file and no new output, and an existing output is untouched; a batch's parent
-takes its workers with it, and a worker that dies costs its own input only."""
+takes its workers with it, and a worker that dies costs its own input only.
+
+The tests hold however they are started, and never race: a signal that this run ignores (and
+so every process it starts: ``nohup`` and SIGHUP) is skipped with the reason, and the runs to
+be stopped read an input that the test holds open, so that they cannot end before the signal
+comes; each test waits for a marker that the run is where it should be (its temporary output
+made, its input read, a worker holding the input), never for a while."""
 
 from __future__ import annotations
 
-import math
+import fcntl
 import os
 import signal
 import subprocess
 import sys
-import time
-from collections.abc import Callable
+from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
+from stops import (
+    PATIENCE_S,
+    alive,
+    children,
+    holding,
+    skip_if_ignored,
+    temporary_files,
+    unread_bytes,
+    wait_for,
+)
 
 SAMPLES = Path(__file__).resolve().parent.parent / "samples"
 SUBTRAJ = Path(sys.executable).parent / "subtraj"
@@ -24,141 +39,154 @@ pytestmark = [
     pytest.mark.skipif(not os.path.isdir("/proc/self/fd"), reason="needs Linux's /proc"),
 ]
 
-#: Long enough to stop any process of these tests (they end within about a second).
-PATIENCE_S = 60.0
+STOPS = [signal.SIGINT, signal.SIGTERM, signal.SIGHUP, signal.SIGQUIT]
+#: What the runs to be stopped are given first (the rest never comes).
+POINT_ROWS = "x,y\n" + "".join(f"{i * 0.1:.3f},{(i % 7) * 0.2:.3f}\n" for i in range(3000))
+GCODE_LINES = "G21 G90\nG0 X0 Y0\nG1 F600\n" + "".join(
+    f"X{i * 0.01:.3f} Y{(i % 13) * 0.01:.3f}\n" for i in range(1, 5000))
 
 
-@pytest.fixture(scope="module")
-def big_program(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    """200,000 short G1 moves: a conversion that runs for a second or so."""
-    path = tmp_path_factory.mktemp("big") / "big.nc"
-    lines = ["G21 G90", "G0 X0 Y0 Z0", "G1 F600"]
-    lines += [f"X{i * 0.01:.3f} Y{math.sin(i * 0.001) * 5:.4f}" for i in range(1, 200_000)]
-    path.write_text("\n".join([*lines, "M2", ""]))
-    return path
+def stopped(process: subprocess.Popen[bytes], signum: int) -> str:
+    """Send ``signum``, wait for the process to end (its input still open), its stderr."""
+    process.send_signal(signum)
+    process.wait(timeout=PATIENCE_S)
+    assert process.stderr is not None
+    return process.stderr.read().decode()
 
 
-def wait_for(condition: Callable[[], object], what: str) -> object:
-    deadline = time.monotonic() + PATIENCE_S
-    while time.monotonic() < deadline:
-        found = condition()
-        if found:
-            return found
-        time.sleep(0.005)
-    raise AssertionError(f"timed out waiting for {what}")
-
-
-def temporary_files(folder: Path) -> list[Path]:
-    return list(folder.glob(".subtraj-*.part"))
-
-
-def children(pid: int) -> list[int]:
-    """The processes whose parent is ``pid``."""
-    found = []
-    for entry in os.listdir("/proc"):
-        if entry.isdigit():
-            try:
-                with open(f"/proc/{entry}/stat") as stat:
-                    fields = stat.read().rsplit(")", 1)[1].split()
-            except OSError:
-                continue
-            if int(fields[1]) == pid:
-                found.append(int(entry))
-    return found
-
-
-def alive(pid: int) -> bool:
-    """Running (not gone, not a zombie waiting for its parent)."""
-    try:
-        with open(f"/proc/{pid}/stat") as stat:
-            return stat.read().rsplit(")", 1)[1].split()[0] != "Z"
-    except OSError:
-        return False
-
-
-def holding(pids: list[int], path: Path) -> int | None:
-    """The one of ``pids`` that has ``path`` open."""
-    target = str(path.resolve())
-    for pid in pids:
-        try:
-            fds = os.listdir(f"/proc/{pid}/fd")
-            if any(os.readlink(f"/proc/{pid}/fd/{fd}") == target for fd in fds):
-                return pid
-        except OSError:
-            continue
-    return None
-
-
-@pytest.mark.parametrize("signum", [signal.SIGINT, signal.SIGTERM, signal.SIGHUP,
-                                    signal.SIGQUIT], ids=lambda s: signal.Signals(s).name)
-def test_a_stopped_run_cleans_up(signum: int, big_program: Path, tmp_path: Path) -> None:
+def held_run(tmp_path: Path, *args: str) -> tuple[subprocess.Popen[bytes], Path]:
+    """A conversion of stdin into ``out.nc`` (which holds 'old'), stdin held open."""
     output = tmp_path / "out.nc"
     output.write_text("old\n")
-    with subprocess.Popen([str(SUBTRAJ), "convert", str(big_program), "-o", str(output)],
-                          stderr=subprocess.PIPE, stdout=subprocess.DEVNULL) as process:
-        wait_for(lambda: temporary_files(tmp_path), "the temporary file")
-        process.send_signal(signum)
-        _, error = process.communicate(timeout=PATIENCE_S)
+    process = subprocess.Popen([str(SUBTRAJ), "convert", "-", *args, "-o", str(output)],
+                               stdin=subprocess.PIPE, stderr=subprocess.PIPE,
+                               stdout=subprocess.DEVNULL)
+    return process, output
+
+
+def assert_clean_stop(process: subprocess.Popen[bytes], signum: int, error: str,
+                      output: Path) -> None:
     assert process.returncode == 128 + signum, error
-    assert error.decode().count("\n") == 1 and b"Traceback" not in error
-    assert temporary_files(tmp_path) == [] and output.read_text() == "old\n", error
+    assert error.count("\n") == 1 and "Traceback" not in error, error
+    assert temporary_files(output.parent) == [] and output.read_text() == "old\n", error
 
 
-def start_batch(big_program: Path, out: Path) -> tuple[subprocess.Popen[bytes], list[Path]]:
-    """A batch of a small input, the big one and another small one, two workers at a time;
-    returns once a worker is converting the big one."""
-    inputs = [SAMPLES / "vectric_pocket.tap", big_program, SAMPLES / "pcb2gcode_iso.ngc"]
+@pytest.mark.parametrize("signum", STOPS, ids=lambda s: signal.Signals(s).name)
+def test_a_run_stopped_while_it_writes_cleans_up(signum: int, tmp_path: Path) -> None:
+    skip_if_ignored(signum)
+    process, output = held_run(tmp_path, "--feed", "600mm/min")
+    assert process.stdin is not None
+    with process:
+        process.stdin.write(POINT_ROWS.encode())
+        process.stdin.flush()
+        wait_for(lambda: temporary_files(tmp_path), "the temporary output")  # writing it
+        error = stopped(process, signum)
+    assert_clean_stop(process, signum, error, output)
+
+
+@pytest.mark.parametrize("signum", STOPS, ids=lambda s: signal.Signals(s).name)
+def test_a_run_stopped_while_it_reads_cleans_up(signum: int, tmp_path: Path) -> None:
+    skip_if_ignored(signum)
+    process, output = held_run(tmp_path, "--from", "gcode")
+    assert process.stdin is not None
+    with process:
+        process.stdin.write(GCODE_LINES.encode())
+        process.stdin.flush()
+        # read to the last byte given: the run is in the scan, its handlers long set
+        wait_for(lambda: unread_bytes(process.stdin.fileno()) == 0, "the input to be read")
+        error = stopped(process, signum)
+    assert_clean_stop(process, signum, error, output)
+
+
+@pytest.fixture
+def held_fifo(tmp_path: Path) -> Iterator[tuple[Path, list[int]]]:
+    """A FIFO input whose writing end the test opens once a reader is there (``opened``
+    gets its descriptor) and holds open until the test ends: a run reading it never ends
+    before the test lets it."""
+    fifo = tmp_path / "big.nc"
+    os.mkfifo(fifo)
+    opened: list[int] = []
+    yield fifo, opened
+    for fd in opened:
+        os.close(fd)
+
+
+def open_writer(fifo: Path, opened: list[int]) -> None:
+    """Open ``fifo`` for writing as soon as a reader has it open, and give it G-code."""
+    def attempt() -> int | None:
+        try:
+            return os.open(fifo, os.O_WRONLY | os.O_NONBLOCK)
+        except OSError:  # ENXIO: no reader yet
+            return None
+
+    fd = wait_for(attempt, "a reader of the FIFO")
+    assert isinstance(fd, int)
+    opened.append(fd)
+    fcntl.fcntl(fd, fcntl.F_SETFL, fcntl.fcntl(fd, fcntl.F_GETFL) & ~os.O_NONBLOCK)
+    os.write(fd, GCODE_LINES[:4000].encode())
+
+
+def start_batch(fifo: Path, opened: list[int],
+                out: Path) -> tuple[subprocess.Popen[bytes], list[Path], int]:
+    """A batch of a small input, the held FIFO and another small one, two workers at a time;
+    returns once a worker is reading the FIFO: (process, inputs, that worker)."""
+    inputs = [SAMPLES / "vectric_pocket.tap", fifo, SAMPLES / "pcb2gcode_iso.ngc"]
     out.mkdir()
-    (out / big_program.name).write_text("old\n")
+    (out / fifo.name).write_text("old\n")
     process = subprocess.Popen(
         [str(SUBTRAJ), "convert", *map(str, inputs), "-o", f"{out}/", "--jobs", "2",
          "--period", "5ms"], stderr=subprocess.PIPE, stdout=subprocess.DEVNULL)
-    wait_for(lambda: holding(children(process.pid), big_program), "a worker on the big input")
-    return process, inputs
+    open_writer(fifo, opened)
+    worker = wait_for(lambda: holding(children(process.pid), fifo), "a worker on the FIFO")
+    assert isinstance(worker, int)
+    return process, inputs, worker
 
 
-def test_a_stopped_batch_takes_its_workers_with_it(big_program: Path, tmp_path: Path) -> None:
+def test_a_stopped_batch_takes_its_workers_with_it(held_fifo: tuple[Path, list[int]],
+                                                    tmp_path: Path) -> None:
+    skip_if_ignored(signal.SIGTERM)
+    fifo, opened = held_fifo
     out = tmp_path / "out"
-    process, _ = start_batch(big_program, out)
+    process, _, _ = start_batch(fifo, opened, out)
     with process:
         workers = children(process.pid)
         assert workers
-        process.send_signal(signal.SIGTERM)
-        _, error = process.communicate(timeout=PATIENCE_S)
+        error = stopped(process, signal.SIGTERM)
     assert process.returncode == 128 + signal.SIGTERM, error
-    assert not [pid for pid in workers if alive(pid)]
-    before = sorted(p.name for p in out.iterdir())
-    time.sleep(2)  # nothing appears after the parent is gone
-    assert sorted(p.name for p in out.iterdir()) == before
-    assert temporary_files(out) == [] and (out / big_program.name).read_text() == "old\n"
+    # the workers go with it, and with them any chance of a file appearing: only the parent
+    # renames a finished output into place
+    wait_for(lambda: not [pid for pid in workers if alive(pid)], "the workers to end")
+    assert temporary_files(out) == [] and (out / fifo.name).read_text() == "old\n"
 
 
-def test_a_killed_parent_leaves_nothing_behind(big_program: Path, tmp_path: Path) -> None:
+def test_a_killed_parent_leaves_nothing_behind(held_fifo: tuple[Path, list[int]],
+                                               tmp_path: Path) -> None:
+    fifo, opened = held_fifo
     out = tmp_path / "out"
-    process, _ = start_batch(big_program, out)
+    process, _, _ = start_batch(fifo, opened, out)
     with process:
         workers = children(process.pid)
         process.kill()  # no cleanup of its own: the workers see it and clean up after it
         process.communicate(timeout=PATIENCE_S)
     wait_for(lambda: not [pid for pid in workers if alive(pid)], "the workers to end")
     wait_for(lambda: not temporary_files(out), "the temporary files to go")
-    assert (out / big_program.name).read_text() == "old\n"
+    assert (out / fifo.name).read_text() == "old\n"
 
 
-def test_a_dead_worker_costs_its_own_input_only(big_program: Path, tmp_path: Path) -> None:
+def test_a_dead_worker_costs_its_own_input_only(held_fifo: tuple[Path, list[int]],
+                                                tmp_path: Path) -> None:
+    fifo, opened = held_fifo
     out = tmp_path / "out"
-    process, inputs = start_batch(big_program, out)
+    process, inputs, worker = start_batch(fifo, opened, out)
     with process:
-        worker = holding(children(process.pid), big_program)
-        assert worker is not None
         os.kill(worker, signal.SIGKILL)  # as the kernel's out-of-memory killer would
         _, error = process.communicate(timeout=PATIENCE_S)
     text = error.decode()
     assert process.returncode == 2, text
-    assert f"subtraj: {big_program}: worker died (signal 9" in text
+    assert f"subtraj: {fifo}: worker died (signal 9" in text
     assert "1 of 3 inputs failed" in text
     assert sorted(p.name for p in out.iterdir()) == sorted(p.name for p in inputs)
-    assert (out / big_program.name).read_text() == "old\n" and temporary_files(out) == []
+    assert (out / fifo.name).read_text() == "old\n" and temporary_files(out) == []
     for path in inputs:
-        if path != big_program:
+        if path != fifo:
             assert (out / path.name).read_bytes().startswith(b"(generated by subtraj")

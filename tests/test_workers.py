@@ -14,7 +14,7 @@ import sys
 from pathlib import Path
 
 import pytest
-from test_signals import PATIENCE_S, alive, children, temporary_files, wait_for
+from stops import PATIENCE_S, alive, children, skip_if_ignored, temporary_files, wait_for
 
 from subtraj.cli import workers
 from subtraj.core import jit
@@ -124,6 +124,7 @@ def start(big: Path, output: Path) -> tuple[subprocess.Popen[bytes], list[int]]:
 @pytest.mark.parametrize("signum", [signal.SIGINT, signal.SIGTERM],
                          ids=lambda s: signal.Signals(s).name)
 def test_a_stop_takes_the_workers_with_it(big: Path, tmp_path: Path, signum: int) -> None:
+    skip_if_ignored(signum)
     output = tmp_path / "out.ngc"
     process, pids = start(big, output)
     with process:
