@@ -165,28 +165,30 @@ def test_no_c_compiler_installs_without_the_kernels(tmp_path: Path) -> None:
     assert_installs_without_kernels(output, wheel, "no working C compiler (CC=/bin/false)")
 
 
-@pytest.mark.slow
-@needs_build_tools
-def test_a_c_compiler_without_cplusplus_installs_without_the_kernels(tmp_path: Path) -> None:
-    """numba's toolchain probe compiles a C and a C++ file, and raises RuntimeError."""
-    if shutil.which("cc") is None and shutil.which("gcc") is None:
-        pytest.skip("no C compiler here: the C++ probe is not reached")
-    output, wheel = built_wheel(tmp_path, {"CXX": "/bin/false"})
-    assert_installs_without_kernels(output, wheel, "no working C++ compiler")
-
-
-@pytest.mark.slow
-@needs_build_tools
-def test_a_kernel_that_does_not_compile_installs_without_the_kernels(tmp_path: Path) -> None:
-    if shutil.which("cc") is None and shutil.which("gcc") is None:
-        pytest.skip("no C compiler here: the kernels' compilation is not reached")
-    # the lexer, the first kernel the build compiles, gets a line numba cannot type
-    body = ("    means the tables are too small for the next line (grow words or comments).\n"
+#: The lexer, the first kernel the build compiles, with a line numba cannot type.
+LEX_BODY = ("    means the tables are too small for the next line (grow words or comments).\n"
             '    """\n')
-    untypable = body + "    pos += len(object())\n"
-    output, wheel = built_wheel(tmp_path, {}, {"gcode/lex_kernel.py": (body, untypable)})
-    assert_installs_without_kernels(output, wheel, "a kernel did not compile or link: "
-                                                   "TypingError")
+#: A build that gets past the C compiler's probe and fails after it: (environment, changed
+#: source file -> (old, new), the reason said).
+LATER_FAILURES = {
+    "no C++ compiler": ({"CXX": "/bin/false"}, {}, "no working C++ compiler"),
+    "a kernel that does not compile": (
+        {}, {"gcode/lex_kernel.py": (LEX_BODY, LEX_BODY + "    pos += len(object())\n")},
+        "a kernel did not compile or link: TypingError"),
+}
+
+
+@pytest.mark.slow
+@needs_build_tools
+@pytest.mark.parametrize("case", list(LATER_FAILURES))
+def test_a_later_build_failure_installs_without_the_kernels(case: str, tmp_path: Path) -> None:
+    """numba's toolchain probe compiles a C and a C++ file (RuntimeError without C++); a
+    kernel may fail to type."""
+    if shutil.which("cc") is None and shutil.which("gcc") is None:
+        pytest.skip("no C compiler here: the build fails before this point")
+    env, change, reason = LATER_FAILURES[case]
+    output, wheel = built_wheel(tmp_path, env, change)
+    assert_installs_without_kernels(output, wheel, reason)
 
 
 # -- what --version says -----------------------------------------------------------------------

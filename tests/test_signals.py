@@ -71,29 +71,35 @@ def assert_clean_stop(process: subprocess.Popen[bytes], signum: int, error: str,
     assert temporary_files(output.parent) == [] and output.read_text() == "old\n", error
 
 
-@pytest.mark.parametrize("signum", STOPS, ids=lambda s: signal.Signals(s).name)
-def test_a_run_stopped_while_it_writes_cleans_up(signum: int, tmp_path: Path) -> None:
-    skip_if_ignored(signum)
-    process, output = held_run(tmp_path, "--feed", "600mm/min")
-    assert process.stdin is not None
-    with process:
-        process.stdin.write(POINT_ROWS.encode())
-        process.stdin.flush()
-        wait_for(lambda: temporary_files(tmp_path), "the temporary output")  # writing it
-        error = stopped(process, signum)
-    assert_clean_stop(process, signum, error, output)
+def writing(process: subprocess.Popen[bytes], tmp_path: Path) -> object:
+    """The marker of a run that writes its output: its temporary file is there."""
+    return temporary_files(tmp_path)
 
 
+def reading(process: subprocess.Popen[bytes], tmp_path: Path) -> object:
+    """The marker of a run in its scan: it has read every byte given, its handlers long set."""
+    assert process.stdin is not None
+    return unread_bytes(process.stdin.fileno()) == 0
+
+
+#: (the options, what the run is given, the marker that it is where it is stopped).
+HELD_RUNS = {
+    "while it writes": (("--feed", "600mm/min"), POINT_ROWS, writing),
+    "while it reads": (("--from", "gcode"), GCODE_LINES, reading),
+}
+
+
+@pytest.mark.parametrize("when", list(HELD_RUNS))
 @pytest.mark.parametrize("signum", STOPS, ids=lambda s: signal.Signals(s).name)
-def test_a_run_stopped_while_it_reads_cleans_up(signum: int, tmp_path: Path) -> None:
+def test_a_stopped_run_cleans_up(signum: int, when: str, tmp_path: Path) -> None:
     skip_if_ignored(signum)
-    process, output = held_run(tmp_path, "--from", "gcode")
+    args, given, marker = HELD_RUNS[when]
+    process, output = held_run(tmp_path, *args)
     assert process.stdin is not None
     with process:
-        process.stdin.write(GCODE_LINES.encode())
+        process.stdin.write(given.encode())
         process.stdin.flush()
-        # read to the last byte given: the run is in the scan, its handlers long set
-        wait_for(lambda: unread_bytes(process.stdin.fileno()) == 0, "the input to be read")
+        wait_for(lambda: marker(process, tmp_path), f"the run to be stopped {when}")
         error = stopped(process, signum)
     assert_clean_stop(process, signum, error, output)
 
