@@ -6,8 +6,9 @@ BIN     = $(VENV)/bin
 STAMP   = $(VENV)/.deps-stamp
 # every package, build dependencies included, at the version constraints.txt pins
 PINNED  = -c constraints.txt --build-constraint constraints.txt
-# the lowest Python and versions declared (python3 where the machine has no python3.10)
-PYTHON_MIN ?= $(shell command -v python3.10 || command -v python3)
+# the lowest Python and versions declared: python3.10 (on PATH, or pyenv's), else python3
+PYTHON_MIN ?= $(shell for p in python3.10 $$HOME/.pyenv/versions/3.10*/bin/python3.10 python3; \
+  do "$$p" -c 'import venv' 2>/dev/null && { echo "$$p"; break; }; done)
 MIN_VENV   ?= .venv-min
 MIN_STAMP   = $(MIN_VENV)/.deps-stamp
 LOWEST      = -c constraints-min.txt --build-constraint constraints-min.txt

@@ -5,6 +5,7 @@
   writes to that number (a message, a library's warning) would write into that file.  Python
   has already set ``sys.stdin``, ``sys.stdout`` or ``sys.stderr`` to None for it, which is how
   the run still knows that stdout was closed (:func:`subtraj.cli.files.standard_stream_closed`).
+* stdout's errors name it, wherever they happen (``--help`` to a full disk).
 * stderr carries the messages, as far as it takes them: a full (``2>/dev/full``), closed or
   gone stderr drops them instead of failing the run, so the exit status tells what happened to
   the output, not to the messages about it.  A stderr closed at the start is a stream to
@@ -18,6 +19,8 @@ import io
 import os
 import sys
 from typing import Any
+
+from subtraj.cli.output import NamedFile
 
 __all__ = ["guard_standard_streams", "silence_stdout", "QuietWriter"]
 
@@ -50,7 +53,8 @@ class QuietWriter(io.RawIOBase):
 
 
 def guard_standard_streams() -> None:
-    """Fill closed standard descriptors with /dev/null and make stderr quiet on errors."""
+    """Fill closed standard descriptors with /dev/null, make stdout's errors name it, and
+    make stderr quiet on errors."""
     for fd in (0, 1, 2):
         try:
             os.fstat(fd)
@@ -60,6 +64,7 @@ def guard_standard_streams() -> None:
                 if null != fd:
                     os.dup2(null, fd)
                     os.close(null)
+    _name_stdout()
     stderr = sys.stderr
     fd = 2
     if stderr is not None:
@@ -75,6 +80,24 @@ def guard_standard_streams() -> None:
     sys.stderr = io.TextIOWrapper(io.BufferedWriter(QuietWriter(fd)), encoding=encoding,
                                   errors="backslashreplace", line_buffering=True,
                                   write_through=True)
+
+
+def _name_stdout() -> None:
+    """stdout anew over a raw stream whose errors name it ('stdout'), wherever they happen
+    (click's help on a full disk, a report, the program): the message says which stream."""
+    stdout = sys.stdout
+    if stdout is None:
+        return
+    try:
+        fd = stdout.fileno()
+        stdout.flush()
+    except (AttributeError, OSError, ValueError):  # a test runner's stream: left alone
+        return
+    raw = NamedFile(fd, "wb", label="stdout", closefd=False)
+    sys.stdout = io.TextIOWrapper(
+        io.BufferedWriter(raw), encoding=getattr(stdout, "encoding", None) or "utf-8",
+        errors=getattr(stdout, "errors", None) or "strict",
+        line_buffering=bool(getattr(stdout, "line_buffering", False)))
 
 
 def silence_stdout() -> None:

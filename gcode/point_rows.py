@@ -25,8 +25,9 @@ __all__ = ["cells", "header_width", "number", "plain_value", "plain_block", "loo
 HEADER_AXES = ("x", "y", "z")
 #: A header cell: an axis, optionally with its unit.
 _HEADER_CELL = re.compile(r"([xyz])(?:_mm|\(mm\)|\[mm\])?")
-#: A plain decimal number, the only kind a point list holds.
-_PLAIN = re.compile(r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?")
+#: A plain decimal number, the only kind a point list holds (ASCII digits only: Python's float
+#: reads other scripts' digits too).
+_PLAIN = re.compile(r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?", re.ASCII)
 #: Cells of a row without commas.
 _SPACED = re.compile(r"[^ \t]+")
 #: What keeps a block of rows off the fast path (the checked reader then names it): a
@@ -35,7 +36,7 @@ _SPACED = re.compile(r"[^ \t]+")
 _UNUSUAL = re.compile(r"[^0-9eE+\-., \t\r\n]|,[ \t]*(?:,|[\r\n]|\Z)|(?:\A|[\r\n])[ \t]*,")
 _SPACE_PARTED = re.compile(r"[0-9.][ \t]+[0-9.+\-]")
 #: A G-code line's start: a program delimiter, a comment, or a word (a letter and a number).
-_GCODE_START = re.compile(r"[%(;]|[A-Za-z][ \t]*[-+.\d]")
+_GCODE_START = re.compile(r"[%(;]|[A-Za-z][ \t]*[-+.\d]", re.ASCII)
 
 
 def cells(line: str) -> list[tuple[str, int]]:
