@@ -17,6 +17,7 @@ from subtraj.cli.files import check_files, run_inputs
 from subtraj.cli.options import CommandLine, job_options
 from subtraj.cli.version import package_version
 from subtraj.core.pipeline import Recorder
+from subtraj.gcode.formats import DEFAULT_FORMAT
 
 __all__ = ["metrics"]
 
@@ -45,11 +46,11 @@ def metrics(input_path: str, json_stdout: bool, plot_path: str | None, **values:
     line = CommandLine.take(values)
     _check_files(input_path, line.values.get("profile"), json_stdout, plot_path)
     recorder = Recorder()
-    outcome = convert_input(input_path, None, line, kind="gcode", version=package_version(),
-                            recorder=recorder)
+    outcome = convert_input(input_path, None, line, fmt=DEFAULT_FORMAT,
+                            version=package_version(), recorder=recorder)
     warn(outcome)
     from subtraj.cli.report import deliver
 
-    deliver(recorder.streams, outcome.job, outcome.name, left_alone=outcome.summary.left_alone,
-            json_stdout=json_stdout,
+    deliver(recorder.streams, outcome.settings.job, outcome.name,
+            left_alone=outcome.summary.left_alone, json_stdout=json_stdout,
             table=not json_stdout, plot_path=plot_path)

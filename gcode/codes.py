@@ -1,14 +1,16 @@
 """The G and M codes subtraj knows, as rs274ngc (LinuxCNC 2.9) groups and checks them.
 
 Tables: the modal group of every code (tenths: ``G59.1`` is 591), the codes refused on
-purpose with the reason, and which words each code uses; :func:`g_groups`, :func:`m_groups`
-and :func:`check_words` apply rs274ngc's checks to a tokenized line, raising an
-:class:`~subtraj.core.errors.InputError` at the offending word.
+purpose with the reason, and which words each code uses; :func:`modal_groups` and
+:func:`check_words` apply rs274ngc's checks to a tokenized line, raising an
+:class:`~subtraj.core.errors.InputError` at the offending word.  The tables make up the
+rs274ngc dialect (:data:`subtraj.gcode.dialect.RS274NGC`).
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
+import math
+from collections.abc import Callable, Mapping
 
 from subtraj.gcode.events import Plane
 from subtraj.gcode.lexer import Block
@@ -16,9 +18,30 @@ from subtraj.gcode.lexer import Block
 __all__ = [
     "CYCLES", "G_GROUP", "REFUSED_G", "M_GROUP", "REFUSED_M", "AXIS_USERS_0", "ALL_AXES",
     "FREE_WORDS", "WORD_USERS", "AXES", "FEED_LINE_WORDS", "FEED_ARC_WORDS", "PLANE_AXES",
-    "PLANE_OFFSETS", "PLANES", "PLANE_NAMES", "UNKNOWN_MOTION", "word_name", "g_groups",
-    "m_groups", "check_words",
+    "PLANE_OFFSETS", "PLANES", "PLANE_NAMES", "UNKNOWN_MOTION", "modal_groups",
+    "check_words", "code_name", "normal_code",
 ]
+
+
+def code_name(letter: str, tenths: int) -> str:
+    """('G', 901) -> 'G90.1'; ('M', 30) -> 'M3'."""
+    whole, tenth = divmod(tenths, 10)
+    return f"{letter}{whole}.{tenth}" if tenth else f"{letter}{whole}"
+
+
+def normal_code(text: str) -> str | None:
+    """'g01' -> 'G1', 'G90.10' -> 'G90.1'; None if not a G or M code."""
+    text = str(text).strip().upper()
+    if len(text) < 2 or text[0] not in "GM":
+        return None
+    try:
+        value = float(text[1:])
+    except ValueError:
+        return None
+    tenths = round(value * 10)
+    if not math.isfinite(value) or value < 0 or abs(value * 10 - tenths) > 1e-6:
+        return None
+    return code_name(text[0], tenths)
 
 # G codes (tenths) -> modal group, as rs274ngc groups them (0 = non-modal).
 CYCLES = frozenset({730, 740, 810, 820, 830, 840, 850, 860, 870, 880, 890})
@@ -152,42 +175,28 @@ PLANE_NAMES = {"G17": "XY", "G18": "XZ", "G19": "YZ"}
 
 UNKNOWN_MOTION = -1  # after a '/' line that changed the motion mode
 
-def word_name(code: int, letter: str = "G") -> str:
-    return f"{letter}{code // 10}" + (f".{code % 10}" if code % 10 else "")
-
-
 # ------------------------------------------------------------ validation
-def g_groups(block: Block) -> dict[int, int]:
+def modal_groups(block: Block, letter: str, groups_of: Mapping[int, int],
+                 refused: Mapping[int, str]) -> dict[int, int]:
+    """Modal group -> code of the line's ``letter`` codes ('G' or 'M'), as rs274ngc groups
+    them (``groups_of``; a code in ``refused`` is refused with its reason, any other unknown
+    one as unknown); two codes of one group are an error, but G80 beside a motion code
+    (which wins)."""
     groups: dict[int, int] = {}
-    for code in block.g:
-        group = G_GROUP.get(code)
-        key = f"G{code}"
+    for code in block.g if letter == "G" else block.m:
+        group = groups_of.get(code)
+        key = f"{letter}{code}"
         if group is None:
-            reason = REFUSED_G.get(code, "unknown G code")
-            raise block.error(key, reason)
+            raise block.error(key, refused.get(code, f"unknown {letter} code"))
         if group in groups:
-            if group == G_GROUP[800] and 800 in (code, groups[group]):
+            if letter == "G" and group == groups_of[800] and 800 in (code, groups[group]):
                 # rs274ngc lets G80 share a line with a motion code, which wins
                 # (Vectric posts start with `G00 G21 G17 G90 G40 G49 G80`)
                 groups[group] = groups[group] if code == 800 else code
                 continue
-            raise block.error(key, f"two G codes from the same modal group "
-                                   f"({word_name(groups[group])} and {word_name(code)})")
-        groups[group] = code
-    return groups
-
-
-def m_groups(block: Block) -> dict[int, int]:
-    groups: dict[int, int] = {}
-    for code in block.m:
-        group = M_GROUP.get(code)
-        key = f"M{code}"
-        if group is None:
-            raise block.error(key, REFUSED_M.get(code, "unknown M code"))
-        if group in groups:
-            raise block.error(key, f"two M codes from the same modal group "
-                                   f"({word_name(groups[group], 'M')} and "
-                                   f"{word_name(code, 'M')})")
+            raise block.error(key, f"two {letter} codes from the same modal group "
+                                   f"({code_name(letter, groups[group])} and "
+                                   f"{code_name(letter, code)})")
         groups[group] = code
     return groups
 
@@ -200,7 +209,7 @@ def check_words(block: Block, groups: dict[int, int], mgroups: dict[int, int],
     if has_axes:
         if nonmodal in AXIS_USERS_0 and 1 in groups:
             raise block.error(f"G{groups[1]}", "two G codes that both use axis values "
-                              f"({word_name(nonmodal)} and {word_name(groups[1])})")
+                              f"({code_name('G', nonmodal)} and {code_name('G', groups[1])})")
         if groups.get(1) == 800:
             raise block.error("G800", "cannot use axis values with G80")
         if effective == UNKNOWN_MOTION and nonmodal not in AXIS_USERS_0:

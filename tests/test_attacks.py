@@ -21,7 +21,7 @@ import pytest
 
 SAMPLES = Path(__file__).resolve().parent.parent / "samples"
 SUBTRAJ = Path(sys.executable).parent / "subtraj"
-PROFILE = SAMPLES / "profiles" / "linuxcnc.yaml"
+PROFILE = SAMPLES.parent / "gcode" / "builtin_profiles" / "linuxcnc.yaml"
 
 pytestmark = pytest.mark.skipif(not SUBTRAJ.exists(), reason="the subtraj command is not installed")
 
