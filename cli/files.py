@@ -9,8 +9,9 @@ when they are the same inode (a hard link, a symbolic link, stdin or stdout redi
 (a file still to be made), or the same stream (``-`` twice).  Character devices (``/dev/null``,
 a terminal) take any number of writers and are never a collision.
 
-An output is also refused where it cannot be written: its folder is missing, it is a folder,
-an existing file has no write permission (mode 0444: refused as ``cp`` and ``>`` refuse it,
+An output is also refused where it cannot be written: its name is empty, its folder is
+missing, it is a folder or a socket, its name cannot be followed (a link loop, too long), an
+existing file has no write permission (mode 0444: refused as ``cp`` and ``>`` refuse it,
 and for root too, who could write it: a file nobody may write is a file to keep), or it is a
 descriptor (``/dev/stdout``) that is closed.
 
@@ -128,6 +129,8 @@ def _stream(fd: int, what: str, path: str, *, output: bool) -> _File:
 
 def _place(what: str, path: str, *, output: bool) -> _File:
     """The identities of ``path`` ('-': stdin for an input, stdout for an output)."""
+    if not path:
+        raise UsageError(f"the {what} has an empty name: give it a file name (or '-')")
     if path == "-":
         return _stream(1 if output else 0, what, path, output=output)
     fd = descriptor_of(path)
@@ -139,9 +142,14 @@ def _place(what: str, path: str, *, output: bool) -> _File:
         name = ("name", os.path.abspath(path))
     try:
         info = os.stat(path)
-    except (OSError, ValueError):
+    except FileNotFoundError:
         if output:
             _check_folder(path)
+        return _File(what, path, frozenset({name}))
+    except (OSError, ValueError) as err:  # a link loop, a name too long, a NUL in it
+        if output:
+            raise OSError(getattr(err, "errno", None) or errno.EINVAL,
+                          getattr(err, "strerror", None) or str(err), path) from None
         return _File(what, path, frozenset({name}))
     if output:
         _check_writable(path, info)
@@ -160,6 +168,8 @@ def _check_writable(path: str, info: os.stat_result) -> None:
     """An existing output: not a folder, and a regular file that may be written."""
     if stat.S_ISDIR(info.st_mode):
         raise IsADirectoryError(errno.EISDIR, os.strerror(errno.EISDIR), path)
+    if stat.S_ISSOCK(info.st_mode):  # a socket cannot be opened as a file
+        raise OSError(errno.ENXIO, os.strerror(errno.ENXIO), path)
     if stat.S_ISREG(info.st_mode) and (not info.st_mode & 0o222
                                        or not os.access(path, os.W_OK)):
         raise UsageError(f"{path}: permission denied: the file is read-only (as cp and > "

@@ -1,8 +1,9 @@
 """One row of a point list: its cells, its numbers and the header, read strictly.
 
 A row holds 2 or 3 plain decimal numbers (``-1.5``, ``.5``, ``2.``, ``1e-3``), separated by
-commas (spaces around them allowed) or, in a row without a comma, by spaces and tabs.  Refused,
-each with its line and column: an empty field (``1,,2``, ``1,2,``), a number that is not plain
+commas (blanks around them allowed), else by tabs (spaces around them allowed), else by spaces.
+Refused, each with its line and column: an empty field (``1,,2``, ``1,2,``, two tabs in a row
+between cells), a number that is not plain
 decimal (``1_0``, ``0x10``, ``inf``, ``nan``, ``1e999``), a row whose width is not the header's
 or the first row's.  The optional header names the columns ``x, y[, z]`` in that order (units
 may follow: ``x_mm``, ``x(mm)``); columns named in another order are refused, not swapped.
@@ -34,25 +35,40 @@ _SPACED = re.compile(r"[^ \t]+")
 #: character no plain row has, an empty comma field, or (in a block with commas) two cells
 #: parted by blanks alone, which a comma row would read as one cell.
 _UNUSUAL = re.compile(r"[^0-9eE+\-., \t\r\n]|,[ \t]*(?:,|[\r\n]|\Z)|(?:\A|[\r\n])[ \t]*,")
-_SPACE_PARTED = re.compile(r"[0-9.][ \t]+[0-9.+\-]")
+_BLANK_PARTED = re.compile(r"[0-9.][ \t]+[0-9.+\-]")
+#: ... and in a block with tabs: two cells parted by spaces alone, or an empty tab field.
+_SPACE_PARTED = re.compile(r"[0-9.] +[0-9.+\-]")
+_EMPTY_TAB_FIELD = re.compile(r"[^ \t\r\n][ ]*\t[ ]*\t")
 #: A G-code line's start: a program delimiter, a comment, or a word (a letter and a number).
 _GCODE_START = re.compile(r"[%(;]|[A-Za-z][ \t]*[-+.\d]", re.ASCII)
 
 
 def cells(line: str) -> list[tuple[str, int]]:
     """A row's (cell, 1-based column) pairs, comment removed; an empty field is the cell ''
-    (at the column where it is missing).  A blank row has none."""
+    (at the column where it is missing).  A blank row has none.  A row with a comma is split
+    at its commas (blanks around a cell allowed), else one with a tab between its cells at its
+    tabs (spaces around a cell allowed: two tabs in a row are an empty field, as a
+    spreadsheet writes one), else at its runs of spaces."""
     text = line.split("#", 1)[0].rstrip("\r\n")
-    if "," not in text:
-        return [(m.group(), m.start() + 1) for m in _SPACED.finditer(text)]
-    if not text.strip(" \t"):
+    inner = text.strip(" \t")
+    if not inner:
         return []
+    if "," in text:
+        return _split(text, 0, ",", " \t")
+    if "\t" in inner:
+        start = len(text) - len(text.lstrip(" \t"))
+        return _split(inner, start, "\t", " ")
+    return [(m.group(), m.start() + 1) for m in _SPACED.finditer(text)]
+
+
+def _split(text: str, offset: int, separator: str, blanks: str) -> list[tuple[str, int]]:
+    """``text`` (at 0-based ``offset`` in its row) split at ``separator``, each cell without
+    the ``blanks`` around it."""
     out: list[tuple[str, int]] = []
-    start = 0
-    for piece in text.split(","):
-        stripped = piece.lstrip(" \t")
-        column = start + len(piece) - len(stripped) + 1
-        out.append((stripped.rstrip(" \t"), column))
+    start = offset
+    for piece in text.split(separator):
+        stripped = piece.lstrip(blanks)
+        out.append((stripped.rstrip(blanks), start + len(piece) - len(stripped) + 1))
         start += len(piece) + 1
     return out
 
@@ -115,7 +131,10 @@ def plain_block(text: str) -> bool:
     would read otherwise than numpy's parser of the same text with commas as blanks."""
     if _UNUSUAL.search(text) is not None:
         return False
-    return "," not in text or _SPACE_PARTED.search(text) is None
+    if "," in text:
+        return _BLANK_PARTED.search(text) is None
+    return "\t" not in text or (_SPACE_PARTED.search(text) is None
+                                and _EMPTY_TAB_FIELD.search(text) is None)
 
 
 def _lenient(cell: str) -> bool:

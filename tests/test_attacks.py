@@ -163,6 +163,16 @@ CASES: dict[str, Case] = {
     "a folder as the output": Case(f"mkdir d; $S convert g.csv {FEED} -o d", 2, "directory"),
     "a folder as the metrics report": Case(f"mkdir d; $S convert g.csv {FEED} -o o.ngc "
                                            "--metrics d", 2, "is a directory"),
+    "an empty output name": Case(f"$S convert g.csv {FEED} -o ''", 2, "the output has an "
+                                 "empty name"),
+    "an empty metrics name": Case(f"$S convert g.csv {FEED} -o o.ngc --metrics ''", 2,
+                                  "the metrics report has an empty name"),
+    "a metrics report in a link loop": Case(
+        f"ln -s loop loop; $S convert g.csv {FEED} -o o.ngc --metrics loop", 2,
+        "loop: too many levels of symbolic links"),
+    "a socket as the metrics report": Case(
+        "python3 -c \"import socket; socket.socket(socket.AF_UNIX).bind('s')\"; "
+        f"$S convert g.csv {FEED} -o o.ngc --metrics s", 2, "s: no such device"),
     "the output folder is missing": Case(f"$S convert g.csv {FEED} -o no/o.ngc", 2,
                                          "the folder no does not exist"),
     "metrics --json to a closed stdout": Case(f"$S metrics g.csv {FEED} --json >&-", 2,

@@ -35,11 +35,15 @@ def test_cells_and_their_columns() -> None:
     assert cells("  1\t 2  # a comment, with a comma") == [("1", 3), ("2", 6)]
     assert cells(" , ") == [("", 2), ("", 4)]
     assert cells("   \r\n") == [] and cells("# only a comment") == []
+    assert cells("\t1\t 2 \t3\t") == [("1", 2), ("2", 5), ("3", 8)]  # a tab row
+    assert cells("1\t\t2") == [("1", 1), ("", 3), ("2", 4)]  # a spreadsheet's empty cell
+    assert cells("1 2\t3") == [("1 2", 1), ("3", 5)]
 
 
 @pytest.mark.parametrize(("text", "line", "col", "message"), [
     ("0,0\n1,,2\n3,4\n", 2, 3, "an empty field (nothing between two separators)"),
     ("0,0\n1,2,\n3,4\n", 2, 5, "an empty field (nothing between two separators)"),
+    ("0\t0\n1\t\t2\n3\t4\n", 2, 3, "an empty field (nothing between two separators)"),
     ("0,0\n,1\n3,4\n", 2, 1, "an empty field (nothing between two separators)"),
     ("x,y\n0,0,0\n", 2, 1, "row has 3 coordinates, the header (line 1) names 2"),
     ("# c\nx,y,z\n0,0\n", 3, 1, "row has 2 coordinates, the header (line 2) names 3"),
