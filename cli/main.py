@@ -28,7 +28,7 @@ from typing import Any
 
 import click
 
-from subtraj.cli.signals import handle_stop_signals, signal_number
+from subtraj.cli.signals import STOP_SIGNALS, handle_stop_signals, signal_number
 from subtraj.cli.streams import guard_standard_streams, silence_stdout
 from subtraj.core.errors import BatchError, SubtrajError
 
@@ -188,7 +188,11 @@ def main() -> None:
         status = _stream_failure(err)
     else:  # pragma: no cover - click exits
         status = EXIT_OK
-    sys.exit(_flushed(status))
+    status = _flushed(status)
+    # the run is over and its status decided: a stop signal now would only interrupt the
+    # interpreter's exit (a traceback, a wrong status), so it waits until the process is gone
+    signal.pthread_sigmask(signal.SIG_BLOCK, STOP_SIGNALS)
+    sys.exit(status)
 
 
 def _stream_failure(err: OSError) -> int:
