@@ -228,3 +228,13 @@ def test_version_says_why_the_install_did_not_build_them(monkeypatch: pytest.Mon
                     "(CC=/bin/false): an empty C file did not compile)")
     monkeypatch.setattr(version, "BUILD_NOTE", str(tmp_path / "none.txt"))
     assert version.build_note() is None
+
+
+def test_the_form_without_numba_is_python(monkeypatch: pytest.MonkeyPatch) -> None:
+    """No extension and no numba that imports: the kernels run as the Python they are."""
+    monkeypatch.delenv("SUBTRAJ_JIT", raising=False)
+    monkeypatch.setattr(jit, "ahead_of_time", lambda: False)
+    monkeypatch.setitem(sys.modules, "numba", None)  # import numba fails
+    assert jit.kernel_form() == "python"
+    assert version.version_text().splitlines()[1].startswith(
+        "kernels: python (plain Python: numba cannot be imported")
