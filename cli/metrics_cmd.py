@@ -17,6 +17,7 @@ from subtraj.cli.files import check_files, run_inputs
 from subtraj.cli.options import CommandLine, job_options
 from subtraj.cli.version import package_version
 from subtraj.core.pipeline import Recorder
+from subtraj.core.trace import Trace
 from subtraj.gcode.formats import DEFAULT_FORMAT
 
 __all__ = ["metrics"]
@@ -42,10 +43,14 @@ def _check_files(input_path: str, profile: str | None, json_stdout: bool,
               help="Draw the figures (needs matplotlib: pip install 'subtraj[plot]').")
 def metrics(input_path: str, json_stdout: bool, plot_path: str | None, **values: Any) -> None:
     """Report eps1..eps5, the chord error and gouge warnings for INPUT (the options of convert;
-    the program itself is not written)."""
+    the program itself is not written).  --plot draws a G-code program whole (the output
+    coloured by its distance to the programmed path), a point list as the paper's figures."""
     line = CommandLine.take(values)
     _check_files(input_path, line.values.get("profile"), json_stdout, plot_path)
     recorder = Recorder()
+    trace = Trace() if plot_path is not None else None  # the whole program, for its figure
+    if trace is not None:
+        recorder.tee(trace)
     outcome = convert_input(input_path, None, line, fmt=DEFAULT_FORMAT,
                             version=package_version(), recorder=recorder)
     warn(outcome)
@@ -53,4 +58,4 @@ def metrics(input_path: str, json_stdout: bool, plot_path: str | None, **values:
 
     deliver(recorder.streams, outcome.settings.job, outcome.name,
             left_alone=outcome.summary.left_alone, json_stdout=json_stdout,
-            table=not json_stdout, plot_path=plot_path)
+            table=not json_stdout, plot_path=plot_path, trace=trace)
