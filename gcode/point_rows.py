@@ -19,8 +19,8 @@ import re
 
 from subtraj.core.errors import InputError, quote
 
-__all__ = ["cells", "header_width", "number", "plain_value", "plain_block", "looks_like_points",
-           "looks_like_gcode", "HEADER_AXES"]
+__all__ = ["cells", "header_width", "number", "plain_value", "plain_block", "block_delimiter",
+           "looks_like_points", "looks_like_gcode", "HEADER_AXES"]
 
 #: The columns a header may name, in this order.
 HEADER_AXES = ("x", "y", "z")
@@ -31,14 +31,9 @@ _HEADER_CELL = re.compile(r"([xyz])(?:_mm|\(mm\)|\[mm\])?")
 _PLAIN = re.compile(r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?", re.ASCII)
 #: Cells of a row without commas.
 _SPACED = re.compile(r"[^ \t]+")
-#: What keeps a block of rows off the fast path (the checked reader then names it): a
-#: character no plain row has, an empty comma field, or (in a block with commas) two cells
-#: parted by blanks alone, which a comma row would read as one cell.
-_UNUSUAL = re.compile(r"[^0-9eE+\-., \t\r\n]|,[ \t]*(?:,|[\r\n]|\Z)|(?:\A|[\r\n])[ \t]*,")
-_BLANK_PARTED = re.compile(r"[0-9.][ \t]+[0-9.+\-]")
-#: ... and in a block with tabs: two cells parted by spaces alone, or an empty tab field.
-_SPACE_PARTED = re.compile(r"[0-9.] +[0-9.+\-]")
-_EMPTY_TAB_FIELD = re.compile(r"[^ \t\r\n][ ]*\t[ ]*\t")
+#: The bytes a block of rows on the fast path may hold: digits, signs, points, exponents, the
+#: separators and line ends (anything else, a comment or a letter, goes to the checked reader).
+_PLAIN_BYTES = b"0123456789eE+-., \t\r\n"
 #: A G-code line's start: a program delimiter, a comment, or a word (a letter and a number).
 _GCODE_START = re.compile(r"[%(;]|[A-Za-z][ \t]*[-+.\d]", re.ASCII)
 
@@ -127,14 +122,22 @@ def _hint(cell: str) -> str:
 
 
 def plain_block(text: str) -> bool:
-    """Whether a block of rows may take the fast path: nothing in it that the checked reader
-    would read otherwise than numpy's parser of the same text with commas as blanks."""
-    if _UNUSUAL.search(text) is not None:
+    """Whether a block of rows holds only what plain rows hold (:data:`_PLAIN_BYTES`), so
+    that numpy's parser, splitting at :func:`block_delimiter`, reads it as the checked reader
+    does or refuses it (an empty field, two cells in one: numpy's strict delimited mode)."""
+    try:
+        data = text.encode("latin-1")
+    except UnicodeEncodeError:
         return False
+    return not data.translate(None, _PLAIN_BYTES)
+
+
+def block_delimiter(text: str) -> str | None:
+    """What a plain block's cells are split at for numpy's parser: ',' where it has a comma,
+    else a tab where it has one, else None (runs of blanks)."""
     if "," in text:
-        return _BLANK_PARTED.search(text) is None
-    return "\t" not in text or (_SPACE_PARTED.search(text) is None
-                                and _EMPTY_TAB_FIELD.search(text) is None)
+        return ","
+    return "\t" if "\t" in text else None
 
 
 def _lenient(cell: str) -> bool:

@@ -28,8 +28,8 @@ import numpy as np
 from subtraj.core.errors import InputError
 from subtraj.core.prepare import OVERLAP_POINTS
 from subtraj.core.toolpath import FloatArray, IntArray, Run, frozen
-from subtraj.gcode.point_rows import cells as row_cells
 from subtraj.gcode.point_rows import (
+    block_delimiter,
     header_width,
     looks_like_gcode,
     looks_like_points,
@@ -37,6 +37,7 @@ from subtraj.gcode.point_rows import (
     plain_block,
     plain_value,
 )
+from subtraj.gcode.point_rows import cells as row_cells
 
 __all__ = ["read_points", "read_point_run", "looks_like_points", "looks_like_gcode", "Ending",
            "POINT_SUFFIXES", "SNIFFED_SUFFIXES", "PART_ROWS", "RING_ROWS"]
@@ -278,11 +279,11 @@ def _parse_fast(body: list[str], width: int) -> tuple[FloatArray, IntArray] | No
     text = "".join(body)
     if not plain_block(text):
         return None
-    if not text.strip(" ,\t\r\n"):
+    if not text.strip(" \t\r\n"):
         return np.zeros((0, width or 2)), np.zeros(0, dtype=np.int64)
-    flat = text.replace(",", " ").replace("\t", " ").replace("\r", "\n")
-    try:
-        values = np.loadtxt(io.StringIO(flat), dtype=np.float64, comments=None, ndmin=2)
+    try:  # numpy's delimited mode refuses an empty field and two cells in one
+        values = np.loadtxt(io.StringIO(text.replace("\r", "\n")), dtype=np.float64,
+                            delimiter=block_delimiter(text), comments=None, ndmin=2)
     except ValueError:
         return None
     if values.shape[1] not in (2, 3) or (width and values.shape[1] != width):
@@ -291,7 +292,7 @@ def _parse_fast(body: list[str], width: int) -> tuple[FloatArray, IntArray] | No
         return None
     if len(values) == len(body):
         return values, np.arange(len(body), dtype=np.int64)
-    offsets = [i for i, line in enumerate(body) if line.strip(" ,\t\r\n")]  # blank lines
+    offsets = [i for i, line in enumerate(body) if line.strip(" \t\r\n")]  # blank lines
     if len(offsets) != len(values):
         return None
     return values, np.asarray(offsets, dtype=np.int64)
