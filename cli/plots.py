@@ -19,6 +19,7 @@ from typing import Any
 
 import numpy as np
 
+from subtraj.cli.figures import plot_format, require_matplotlib
 from subtraj.cli.output import atomic_bytes_output
 from subtraj.core.errors import UsageError
 from subtraj.core.job import Job
@@ -27,8 +28,7 @@ from subtraj.core.paper.sweeps import feed_sweep, level_sweep
 from subtraj.core.stream import Stream
 from subtraj.core.trace import Trace
 
-__all__ = ["require_matplotlib", "plot_report", "plot_program", "SWEEP_BUBBLES",
-           "SWEEP_FEED_SHARES"]
+__all__ = ["plot_report", "plot_program", "SWEEP_BUBBLES", "SWEEP_FEED_SHARES"]
 
 #: Bubble sizes of panels (c) and (d), as fractions of the step.
 SWEEP_BUBBLES = (0.02, 0.05, 0.10, 0.20)
@@ -37,20 +37,6 @@ SWEEP_FEED_SHARES = (0.1, 0.2, 0.4, 0.6, 0.8, 1.0)
 #: Levels of panel (f): from the paper's minimum level up this many.
 SWEEP_LEVELS = 5
 _LEVEL_SWEEP_MAX_VERTICES = 1_000_000
-
-
-def require_matplotlib() -> Any:
-    """matplotlib.pyplot (Agg backend), or a UsageError that says how to install it."""
-    try:
-        import matplotlib
-    except ImportError:
-        raise UsageError(
-            "plots need matplotlib: pip install 'subtraj[plot]' (or pip install matplotlib)"
-        ) from None
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
 
 
 def _path_panel(ax: Any, fig: Any, stream: Stream, metrics: RunMetrics) -> None:
@@ -139,7 +125,7 @@ def _save(fig: Any, path: str, plt: Any) -> None:
     """``fig`` written atomically to ``path`` in its suffix's format, then closed."""
     try:
         with atomic_bytes_output(path) as out:
-            fig.savefig(out, format=os.path.splitext(path)[1][1:].lower(), dpi=110)
+            fig.savefig(out, format=plot_format(path), dpi=110)
     finally:
         plt.close(fig)
 

@@ -34,6 +34,7 @@ __all__ = [
     "Writing",
     "check_line",
     "load_profile",
+    "profile_path",
     "parse_profile",
     "read_profile_text",
     "builtin_profiles",
@@ -138,10 +139,18 @@ def builtin_profiles() -> list[str]:
     return sorted(p[:-5] for p in os.listdir(PROFILE_DIR) if p.endswith(".yaml"))
 
 
+def profile_path(spec: str) -> str | None:
+    """The file that ``--profile spec`` reads (an input of the run), or None for a shipped
+    profile's name."""
+    if spec.endswith((".yaml", ".yml")) or os.sep in spec or "/" in spec:
+        return spec
+    return None
+
+
 def load_profile(spec: str | None = None) -> Profile:
     """A shipped profile by name (None: :data:`DEFAULT_PROFILE`), or a YAML file by path."""
     spec = DEFAULT_PROFILE if spec is None else spec
-    if spec.endswith((".yaml", ".yml")) or os.sep in spec or "/" in spec:
+    if profile_path(spec) is not None:
         return parse_profile(read_profile_text(spec), source=spec)
     return _builtin(spec)
 
