@@ -46,11 +46,14 @@ def source_module(name: str) -> ModuleType:
     package = next(p for p in FOLDERS if name == p or name.startswith(p + "."))
     folder = ROOT / FOLDERS[package]
     parts = name[len(package) + 1:].split(".")
-    for depth in range(len(parts)):  # the packages above the module, empty but for __path__
-        dotted = ".".join([f"_subtraj_build.{package}", *parts[:depth]])
+    # every package of the folder, empty but for __path__ (a kernel may import another
+    # package's kernel relatively: ``from ..curves.fit_kernel import fit_open``)
+    for init in sorted(folder.rglob("__init__.py")):
+        inner = init.parent.relative_to(folder).parts
+        dotted = ".".join([f"_subtraj_build.{package}", *inner])
         if dotted not in sys.modules:
             stub = ModuleType(dotted)
-            stub.__path__ = [str(folder.joinpath(*parts[:depth]))]
+            stub.__path__ = [str(init.parent)]
             sys.modules[dotted] = stub
     path = folder / Path(*parts).with_suffix(".py")
     spec = importlib.util.spec_from_file_location(f"_subtraj_build.{name}", path)

@@ -55,6 +55,15 @@ KERNELS: tuple[tuple[str, str, str, tuple[str, ...]], ...] = (
     ("subtraj.gcode.format_kernel", "format_rows", "UniTuple(int64, 3)",
      ("f8[2]r", "i8[1]r", "i8[1]r", "u1[1]r", "i8[1]r", "u1[1]r", "i8[1]r", "i8[1]r", "u1[1]",
       "i8", "i8")),
+    ("subtraj.core.batch.prepare_kernel", "prepare_windows", "int64",
+     ("f8[2]r", "i8[1]r", "i8[2]r", "f8", "b1", "f8", "f8", "i8", "i8", "i8", "f8[2]", "i8[1]",
+      "i8[2]", "i8[1]")),
+    ("subtraj.core.batch.certify_kernel", "certify_windows", "int64",
+     ("f8[2]r", "i8[1]r", "i8[2]r", "f8[2]r", "f8[1]r", "i8", "f8[2]", "i8[2]", "f8[2]",
+      "i8[1]", "i8[1]")),
+    ("subtraj.gcode.table_kernel", "write_table", "UniTuple(int64, 2)",
+     ("f8[2]r", "i8[1]r", "i8[1]r", "i8[1]r", "i8[1]r", "f8[1]r", "i8[1]r", "f8[1]r", "u1[2]r",
+      "i8[2]r", "i8[1]r", "u1[1]r", "i8[1]r", "i8[1]", "i8[1]", "u1[1]")),
 )
 
 

@@ -205,11 +205,20 @@ class WindowMap(Protocol):
 
 
 def convert(items: Iterable[Item], job: Job, sink: Sink, *,
-            window_map: WindowMap | None = None) -> Summary:
+            window_map: WindowMap | None = None, batched: bool = True) -> Summary:
     """Convert a reader's items into ``sink``; raises SubtrajError (located) on bad input.
 
     window_map : certify the windows elsewhere, a whole window at a time (the output is the
-        same); None: here, piece by piece as they are made (memory stays one piece's)."""
+        same); None: here, piece by piece as they are made (memory stays one piece's).
+    batched : G-code blocks into a sink that takes tables go through the batch stage
+        (:mod:`subtraj.core.batch`: windows in groups, the same output); False: window by
+        window."""
+    if batched and window_map is None:
+        from subtraj.core.batch.stage import batchable, convert_batched
+
+        if batchable(job, sink):
+            summary: Summary = convert_batched(items, job, sink)
+            return summary
     summary = Summary()
     events: Iterable[Window | Verbatim | RunEnd] = Preparer(job).windows(items)
     servo = _servo_runs(job) if streams_servo(job) else None

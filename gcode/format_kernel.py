@@ -10,8 +10,8 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["format_rows", "ROUNDED", "FIXED", "PLAIN", "STATUS_DONE", "STATUS_FULL",
-           "STATUS_RANGE", "LIMIT", "DIGITS"]
+__all__ = ["format_rows", "write_number", "powers", "ROUNDED", "FIXED", "PLAIN",
+           "STATUS_DONE", "STATUS_FULL", "STATUS_RANGE", "LIMIT", "DIGITS"]
 
 ROUNDED = 0  #: G1 blocks: np.round(v, d) + 0.0, then %.{d}f
 FIXED = 1  #: numbers.fixed: %.{d}f of v, no '-' on a zero
@@ -26,6 +26,75 @@ LIMIT = 4.5e15
 SPLIT = 134217729.0  # 2**27 + 1, Dekker's splitting constant for doubles
 DIGITS = 16  # digits of an integer below LIMIT
 
+
+
+def powers() -> tuple[np.ndarray, np.ndarray]:
+    """(10.0**k for k = 0..22 (every one exact), 10**k for k = 0..16 as int64): the tables
+    :func:`write_number` takes."""
+    pow10 = np.empty(23)
+    tens = np.empty(17, dtype=np.int64)
+    p = 1.0
+    for k in range(23):  # exact: every power up to 1e22 is a double
+        pow10[k] = p
+        if k < 17:
+            tens[k] = 10**k
+        p *= 10.0
+    return pow10, tens
+
+
+def write_number(out: Any, pos: int, v: float, d: int, mode: int, pow10: np.ndarray,
+                 tens: np.ndarray) -> int:
+    """``v`` with ``d`` digits after the point in ``mode`` (ROUNDED, FIXED or PLAIN) into
+    ``out`` from byte ``pos``; returns the byte after it, or -1 (nothing written) where
+    ``|v| * 10**d`` is not below LIMIT (inf and NaN included).  pow10, tens: :func:`powers`."""
+    scale = float(pow10[d])
+    x = v * scale
+    if not abs(x) < LIMIT:
+        return -1
+    n = int(np.rint(x))  # ties to even, as np.round
+    if mode != ROUNDED:
+        half = x - n
+        if half == 0.5 or half == -0.5:
+            # x is at a half: the exact v * scale = x + y decides (Dekker)
+            cv = SPLIT * v
+            vh = cv - (cv - v)
+            vl = v - vh
+            cs = SPLIT * scale
+            sh = cs - (cs - scale)
+            sl = scale - sh
+            y = ((vh * sh - x) + vh * sl + vl * sh) + vl * sl
+            if half == 0.5 and y > 0.0:
+                n += 1
+            elif half == -0.5 and y < 0.0:
+                n -= 1
+    negative = n < 0
+    if mode == PLAIN:
+        negative = v < 0.0 or (v == 0.0 and math.copysign(1.0, v) < 0.0)
+    if n < 0:
+        n = -n
+    if negative:
+        out[pos] = 45
+        pos += 1
+    width = 1  # digits of n, at least d + 1, and the point
+    while width < DIGITS and n >= tens[width]:
+        width += 1
+    if width < d + 1:
+        width = d + 1
+    if d > 0:
+        width += 1
+    k = pos + width - 1
+    for _ in range(d):
+        out[k] = 48 + n % 10
+        n //= 10
+        k -= 1
+    if d > 0:
+        out[k] = 46
+        k -= 1
+    while k >= pos:
+        out[k] = 48 + n % 10
+        n //= 10
+        k -= 1
+    return pos + width
 
 def format_rows(
     values: np.ndarray,
@@ -55,14 +124,7 @@ def format_rows(
     """
     n_cells = len(decimals)
     capacity = len(out)
-    pow10 = np.empty(23)
-    tens = np.empty(17, dtype=np.int64)
-    p = 1.0
-    for k in range(23):  # exact: every power up to 1e22 is a double
-        pow10[k] = p
-        if k < 17:
-            tens[k] = 10**k
-        p *= 10.0
+    pow10, tens = powers()
     longest = 0
     for t in range(len(tail_ends)):
         longest = max(longest, tail_ends[t] - (tail_ends[t - 1] if t > 0 else 0))
@@ -82,57 +144,10 @@ def format_rows(
             for k in range(text_ends[c], text_ends[c + 1]):
                 out[pos] = text[k]
                 pos += 1
-            v = float(values[row, c])
-            d = decimals[c]
-            scale = float(pow10[d])
-            x = v * scale
-            if not abs(x) < LIMIT:
+            pos = write_number(out, pos, float(values[row, c]), decimals[c], modes[c], pow10,
+                               tens)
+            if pos < 0:
                 return row, start, STATUS_RANGE
-            n = int(np.rint(x))  # ties to even, as np.round
-            mode = modes[c]
-            if mode != ROUNDED:
-                half = x - n
-                if half == 0.5 or half == -0.5:
-                    # x is at a half: the exact v * scale = x + y decides (Dekker)
-                    cv = SPLIT * v
-                    vh = cv - (cv - v)
-                    vl = v - vh
-                    cs = SPLIT * scale
-                    sh = cs - (cs - scale)
-                    sl = scale - sh
-                    y = ((vh * sh - x) + vh * sl + vl * sh) + vl * sl
-                    if half == 0.5 and y > 0.0:
-                        n += 1
-                    elif half == -0.5 and y < 0.0:
-                        n -= 1
-            negative = n < 0
-            if mode == PLAIN:
-                negative = v < 0.0 or (v == 0.0 and math.copysign(1.0, v) < 0.0)
-            if n < 0:
-                n = -n
-            if negative:
-                out[pos] = 45
-                pos += 1
-            width = 1  # digits of n, at least d + 1, and the point
-            while width < DIGITS and n >= tens[width]:
-                width += 1
-            if width < d + 1:
-                width = d + 1
-            if d > 0:
-                width += 1
-            k = pos + width - 1
-            for _ in range(d):
-                out[k] = 48 + n % 10
-                n //= 10
-                k -= 1
-            if d > 0:
-                out[k] = 46
-                k -= 1
-            while k >= pos:
-                out[k] = 48 + n % 10
-                n //= 10
-                k -= 1
-            pos += width
         tail = tail_of_row[row]
         if tail >= 0:
             for k in range(tail_ends[tail - 1] if tail > 0 else 0, tail_ends[tail]):

@@ -20,6 +20,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from subtraj.core.batch.pieces import PieceTable
 from subtraj.core.errors import UsageError
 from subtraj.core.job import Job
 from subtraj.core.stream import Piece
@@ -33,7 +34,8 @@ from subtraj.gcode.profiles import Profile, Writing, check_line
 from subtraj.gcode.safe_text import comment_safe
 
 __all__ = ["GcodeWriter", "GcodeFormat", "GCODE", "BlockDigits", "header_lines",
-           "header_parameters", "format_moves", "path_mode_line"]
+           "header_parameters", "format_moves", "path_mode_line", "path_mode_text",
+           "blend_step"]
 
 if TYPE_CHECKING:  # the settings name their format: imported for the annotations only
     from subtraj.gcode.settings import Settings
@@ -170,8 +172,18 @@ def path_mode_line(template: str, blend_mm: float, unit_mm: float) -> str:
     """The profile's path mode line, its ``{band}`` filled in with ``blend_mm`` in program
     units, rounded down to 1e-6 mm or 1e-7 in (to float precision: 0.01 stays 0.01), so the
     planner never gets more."""
-    step = 1e-6 if unit_mm == 1.0 else 1e-7
-    value = max(math.floor(blend_mm / unit_mm / step * (1.0 + 1e-12)), 1) * step
+    step = blend_step(unit_mm)
+    return path_mode_text(template, max(math.floor(blend_mm / unit_mm / step * (1.0 + 1e-12)),
+                                        1) * step, unit_mm)
+
+
+def blend_step(unit_mm: float) -> float:
+    """The resolution of a path mode's ``{band}``: 1e-6 in mm programs, 1e-7 in inches."""
+    return 1e-6 if unit_mm == 1.0 else 1e-7
+
+
+def path_mode_text(template: str, value: float, unit_mm: float) -> str:
+    """The path mode line of a ``{band}`` already rounded down to :func:`blend_step`."""
     text = fixed(value, 6 if unit_mm == 1.0 else 7)
     return template.replace("{band}", text.rstrip("0").rstrip("."))
 
@@ -291,6 +303,14 @@ class GcodeWriter:
             self._one_block(piece, scale)  # most pieces of a program of short runs
         else:
             self._blocks(piece, scale)
+
+    def piece_table(self, table: PieceTable) -> None:
+        """The runs of a table of pieces (:class:`~subtraj.core.batch.pieces.PieceTable`):
+        what :meth:`run_start`, :meth:`piece` and :meth:`run_end` write for them, in one
+        compiled call (:mod:`subtraj.gcode.table_writer`)."""
+        from subtraj.gcode.table_writer import write_piece_table
+
+        write_piece_table(self, table)
 
     def _blocks(self, piece: Piece, scale: float) -> None:
         """:meth:`piece` by arrays and the formatting kernel."""

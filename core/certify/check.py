@@ -44,7 +44,8 @@ from subtraj.core.toolpath import FloatArray, IntArray
 from subtraj.core.walk import blocks
 from subtraj.core.walk.sampler import chord_per_vertex, walk_until
 
-__all__ = ["Verdict", "certify", "refine", "straight", "DENSIFY_ROUNDS", "KEEP_STEPS"]
+__all__ = ["Verdict", "certify", "refine", "straight", "DENSIFY_ROUNDS", "KEEP_STEPS",
+           "BLOCK_SAFETY", "DENSE_MM"]
 
 #: Rounds of point insertion tried on a window before it is split.
 DENSIFY_ROUNDS = 2
@@ -53,6 +54,9 @@ KEEP_STEPS = 1 << 17
 #: G-code blocks keep the polyline within this share of what the band leaves them (rounding
 #: in the distance test must not make the band proof fail).
 BLOCK_SAFETY = 0.999
+#: Intervals at least this long get points inserted by :func:`refine` (never closer than the
+#: repeat limit of 1e-9 mm).
+DENSE_MM = 1e-6
 
 
 @dataclass(frozen=True)
@@ -375,7 +379,7 @@ def _densify(
     """
     extra = np.zeros(len(points) - 1, dtype=np.int64)
     length = np.sqrt(((points[bad + 1] - points[bad]) ** 2).sum(axis=1))
-    extra[bad[length > 1e-6]] = 3  # never closer than the repeat limit of 1e-9 mm
+    extra[bad[length > DENSE_MM]] = 3
     counts = extra + 1
     seg = np.repeat(np.arange(len(points) - 1), counts)
     first = np.cumsum(counts) - counts

@@ -20,7 +20,7 @@ carries its own ends across its seam as context (``Run.context``).  Each run is
 from __future__ import annotations
 
 import math
-from collections.abc import Generator, Iterable, Iterator
+from collections.abc import Iterable, Iterator
 from dataclasses import dataclass
 from functools import cached_property
 
@@ -34,12 +34,15 @@ from subtraj.core.prepare.moves import polyline_of
 from subtraj.core.prepare.spacing import graded_points
 from subtraj.core.toolpath import FloatArray, IntArray, Run, Verbatim
 
-__all__ = ["Window", "RunEnd", "Preparer", "WINDOW_POINTS", "OVERLAP_POINTS"]
+__all__ = ["Window", "RunEnd", "Preparer", "PartWindows", "WINDOW_POINTS", "OVERLAP_POINTS",
+           "STRAIGHT_MM"]
 
 #: Points a window owns (about; the last windows of a run share the rest evenly).
 WINDOW_POINTS = 4096
 #: Points of context fitted on each side of a window.
 OVERLAP_POINTS = 48
+#: A window is straight where its owned points lie this close to the chord of its ends.
+STRAIGHT_MM = 1e-9
 
 
 @dataclass(frozen=True)
@@ -75,10 +78,10 @@ class Window:
         if len(pts) == 2:
             return True
         if not _off_chord(pts[len(pts) // 2].tolist(), pts[0].tolist(),
-                          pts[-1].tolist()) <= 1e-9:
+                          pts[-1].tolist()) <= STRAIGHT_MM:
             return False  # most windows curve: one point off the line says so
         dist, t = point_segment_distance(pts, pts[0], pts[-1])
-        return bool(dist.max() <= 1e-9 and np.all(np.diff(t) >= 0))
+        return bool(dist.max() <= STRAIGHT_MM and np.all(np.diff(t) >= 0))
 
 
 def _off_chord(p: list[float], a: list[float], b: list[float]) -> float:
@@ -118,6 +121,28 @@ class _Tail:
     error_mm: float
 
 
+_NO_RANGES = np.zeros((0, 4), dtype=np.int64)
+
+
+@dataclass
+class PartWindows:
+    """The windows of one run part before grading (:meth:`Preparer.part`).
+
+    points (N, D), lines (N,) : the part's polyline (with the tail of the part before,
+    repeats dropped); ranges : (K, 4) int64 its open windows, rows (first, last, a, b): the
+    points first..last fitted, owning a..b of them; whole : closed windows, as (points,
+    lines, own, closed); error_mm : the reference error; starts : the first window starts
+    its run; ends : the run ends with this part (a RunEnd follows its windows)."""
+
+    points: FloatArray
+    lines: IntArray
+    ranges: IntArray
+    whole: list[tuple[FloatArray, IntArray, tuple[int, int], bool]]
+    error_mm: float
+    starts: bool
+    ends: bool
+
+
 class Preparer:
     """Items in, windows (and the verbatim blocks between them) out, in order."""
 
@@ -127,6 +152,11 @@ class Preparer:
         self.graded = job.source.programmed
         self._tail: _Tail | None = None
         self._started = False  # a window of the current run has been given out
+
+    @property
+    def idle(self) -> bool:
+        """Nothing of a run's earlier part is pending: the next run starts afresh."""
+        return self._tail is None and not self._started
 
     def windows(self, items: Iterable[Run | Verbatim]) -> Iterator[Window | RunEnd | Verbatim]:
         """Every verbatim block as it is, every run as its windows."""
@@ -143,6 +173,22 @@ class Preparer:
         that carries the ring's end as context before its start and the ring's start as
         context after its end (``Run.context``); one that ends before any window was due is
         windowed whole, as a closed run that came in one piece."""
+        windows = self.part(part)
+        first = windows.starts
+        for lo, hi, a, b in windows.ranges.tolist():
+            yield _window(windows.points[lo : hi + 1], windows.lines[lo : hi + 1], (a, b),
+                          False, windows.error_mm, part, first, self.graded)
+            first = False
+        for points, lines, own, closed in windows.whole:
+            yield _window(points, lines, own, closed, windows.error_mm, part, first,
+                          self.graded)
+            first = False
+        if windows.ends:
+            yield RunEnd(part)
+
+    def part(self, part: Run) -> PartWindows:
+        """The windows of one run part as :meth:`run` gives them, before grading: index
+        ranges into the part's polyline (open windows), or whole windows (a closed run)."""
         points, lines, joins, error = polyline_of(part, self.arc_error_mm)
         context, trail = part.context
         tail, self._tail = self._tail, None
@@ -157,26 +203,32 @@ class Preparer:
         points, lines, joins, context, trail = _without_repeats(points, lines, joins, context,
                                                                 trail)
         final = not part.continues
+        whole: list[tuple[FloatArray, IntArray, tuple[int, int], bool]] = []
+        ranges = _NO_RANGES
         if part.closed and not ring:
-            spans = self._closed_spans(points, lines, joins)
+            whole = list(self._closed_spans(points, lines, joins))
         elif ring and final and not self._started:  # all of the ring is here: as one piece
             stop = len(points) - 1 - trail  # the first point again
-            spans = self._closed_spans(points[context:stop], lines[context:stop],
-                                       joins[context:stop])
+            whole = list(self._closed_spans(points[context:stop], lines[context:stop],
+                                            joins[context:stop]))
         else:
-            spans = self._open_spans(points, lines, joins, context, trail, final, error)
-        for window in spans:
-            yield _window(*window, error, part, not self._started, self.graded)
-            self._started = True
-        if final and self._started:
+            points, lines, ranges = self._open_ranges(points, lines, joins, context, trail,
+                                                      final, error)
+        some = bool(len(ranges) or whole)
+        starts = some and not self._started
+        self._started = self._started or some
+        ends = final and self._started
+        if ends:
             self._started = False
-            yield RunEnd(part)
+        return PartWindows(points, lines, ranges, whole, error, starts, ends)
 
-    def _open_spans(
+    def _open_ranges(
         self, points: FloatArray, lines: IntArray, joins: IntArray, context: int, trail: int,
         final: bool, error: float,
-    ) -> Generator[tuple[FloatArray, IntArray, tuple[int, int], bool], None, None]:
-        """Windows between corners; with more to come, the unfinished end becomes the tail.
+    ) -> tuple[FloatArray, IntArray, IntArray]:
+        """Windows between corners, as (points, lines, ranges): rows ``(first, last, a, b)``
+        of ``ranges`` (K, 4) fit points first..last, owning a..b of them; with more to come,
+        the unfinished end becomes the tail.
 
         context : leading points that are context only; trail : trailing points that are
         context only (a ring's start after its end; its last part only).  A corner is a wall
@@ -192,22 +244,25 @@ class Preparer:
         if stop - context < 1:
             if not final:
                 self._tail = _Tail(points, lines, joins, context, error)
-            return
+            return points, lines, _NO_RANGES
         walls = corners[corners >= stop]
         end = int(walls[0]) if trail and len(walls) else last  # context after stops at one
-        cuts = [context, *corners[(corners > context) & (corners < stop)].tolist(), stop]
-        spans = list(zip(cuts[:-1], cuts[1:], strict=True))
-        for index, (a, b) in enumerate(spans):
-            lead = 0 if index else a  # context before the first span only: a corner is a wall
-            is_last = index == len(spans) - 1
-            if is_last and not final:
-                keep = yield from _windows(points, lines, a - lead, a, b, b, final=False)
-                start = max(a - lead, keep - OVERLAP_POINTS)
-                self._tail = _Tail(points[start:].copy(), lines[start:].copy(),  # not views:
-                                   joins[start:].copy(), keep - start, error)  # the part goes
-            else:
-                yield from _windows(points, lines, a - lead, a, b, end if is_last else b,
-                                    final=True)
+        cuts = np.concatenate([[context], corners[(corners > context) & (corners < stop)],
+                               [stop]]).astype(np.int64)
+        a, b = cuts[:-1], cuts[1:]
+        start = a.copy()  # context before the first span only: a corner is a wall
+        start[0] = 0
+        reach = b.copy()
+        reach[-1] = end
+        if final:
+            return points, lines, _span_ranges(start, a, b, reach)
+        # the last span's whole windows only; the rest of it becomes the tail
+        keep, unfinished = _unfinished_ranges(int(start[-1]), int(a[-1]), int(b[-1]))
+        begin = max(int(start[-1]), keep - OVERLAP_POINTS)
+        self._tail = _Tail(points[begin:].copy(), lines[begin:].copy(),  # not views: the
+                           joins[begin:].copy(), keep - begin, error)  # part goes
+        return points, lines, np.concatenate([_span_ranges(start[:-1], a[:-1], b[:-1],
+                                                           reach[:-1]), unfinished])
 
     def _closed_spans(
         self, points: FloatArray, lines: IntArray, joins: IntArray,
@@ -224,7 +279,7 @@ class Preparer:
             cut_at = np.concatenate([(corners - corners[0]) % count, [count]])
             pts, lns = points[loop], lines[loop]
             for a, b in zip(cut_at[:-1].tolist(), cut_at[1:].tolist(), strict=True):
-                yield from _windows(pts, lns, a, a, b, b, final=True)
+                yield from _windows(pts, lns, a, a, b, b)
             return
         if count <= 2 * WINDOW_POINTS:
             yield points, lines, (0, count - 1), True
@@ -234,31 +289,59 @@ class Preparer:
         loop = np.concatenate([np.arange(count - lead, count), np.arange(count),
                                np.arange(lead + 1)])
         pts, lns = points[loop], lines[loop]
-        yield from _windows(pts, lns, 0, lead, lead + count, len(loop) - 1, final=True)
+        yield from _windows(pts, lns, 0, lead, lead + count, len(loop) - 1)
+
+
+def _span_ranges(start: IntArray, a: IntArray, b: IntArray, end: IntArray) -> IntArray:
+    """The windows of spans owning points a..b (each (S,)), with context reaching back to
+    ``start`` and on to ``end``: rows (first, last, a, b) as in :meth:`Preparer.part`, (K, 4)
+    int64.  A span of up to about 1.5 windows is one window; a longer one is cut evenly."""
+    count = b - a
+    single = np.rint(count / WINDOW_POINTS) <= 1.0  # round(count / WINDOW_POINTS) <= 1
+    first = np.maximum(start, a - OVERLAP_POINTS)
+    last = np.minimum(end, b + OVERLAP_POINTS)
+    rows = np.column_stack([first, last, a - first, b - first]).astype(np.int64)
+    if single.all():
+        return rows
+    parts = []
+    done = 0
+    for index in np.flatnonzero(~single).tolist():
+        parts.append(rows[done:index])
+        pieces = round(int(count[index]) / WINDOW_POINTS)
+        bounds = np.linspace(a[index], b[index], pieces + 1).round().astype(int).tolist()
+        parts.append(_bounded_ranges(int(start[index]), bounds, int(end[index])))
+        done = index + 1
+    parts.append(rows[done:])
+    return np.concatenate(parts)
+
+
+def _unfinished_ranges(start: int, a: int, b: int) -> tuple[int, IntArray]:
+    """(where the unfinished part begins, the windows before it) of a span a..b whose end is
+    still to come: only whole windows, leaving at least one window's worth."""
+    bounds = [a]
+    while bounds[-1] + 2 * WINDOW_POINTS + OVERLAP_POINTS <= b:
+        bounds.append(bounds[-1] + WINDOW_POINTS)
+    return bounds[-1], _bounded_ranges(start, bounds, b)
+
+
+def _bounded_ranges(start: int, bounds: list[int], end: int) -> IntArray:
+    """The windows between consecutive ``bounds``, with context back to ``start`` and on to
+    ``end``, as :func:`_span_ranges` rows."""
+    rows = []
+    for lo, hi in zip(bounds[:-1], bounds[1:], strict=True):
+        fit_lo, fit_hi = max(start, lo - OVERLAP_POINTS), min(end, hi + OVERLAP_POINTS)
+        rows.append((fit_lo, fit_hi, lo - fit_lo, hi - fit_lo))
+    return np.array(rows, dtype=np.int64).reshape(-1, 4)
 
 
 def _windows(
-    points: FloatArray, lines: IntArray, start: int, a: int, b: int, end: int, *, final: bool,
-) -> Generator[tuple[FloatArray, IntArray, tuple[int, int], bool], None, int]:
-    """Windows owning points a..b, with context reaching back to ``start`` and on to ``end``.
-
-    final : b is the end of the span; otherwise only whole windows are given out, leaving at
-    least one window's worth, and the return value is where the unfinished part begins.
-    """
-    count = b - a
-    if final:
-        pieces = max(1, round(count / WINDOW_POINTS))
-        bounds = [a, b] if pieces == 1 else np.linspace(a, b, pieces + 1).round().astype(
-            int).tolist()
-    else:
-        bounds = [a]
-        while bounds[-1] + 2 * WINDOW_POINTS + OVERLAP_POINTS <= b:
-            bounds.append(bounds[-1] + WINDOW_POINTS)
-    for lo, hi in zip(bounds[:-1], bounds[1:], strict=True):
-        fit_lo, fit_hi = max(start, lo - OVERLAP_POINTS), min(end, hi + OVERLAP_POINTS)
-        own = (lo - fit_lo, hi - fit_lo)
-        yield points[fit_lo : fit_hi + 1], lines[fit_lo : fit_hi + 1], own, False
-    return bounds[-1]
+    points: FloatArray, lines: IntArray, start: int, a: int, b: int, end: int,
+) -> Iterator[tuple[FloatArray, IntArray, tuple[int, int], bool]]:
+    """The windows of a span owning points a..b, with context back to ``start`` and on to
+    ``end``, as (points, lines, own, closed)."""
+    ranges = _span_ranges(np.array([start]), np.array([a]), np.array([b]), np.array([end]))
+    for lo, hi, own_a, own_b in ranges.tolist():
+        yield points[lo : hi + 1], lines[lo : hi + 1], (own_a, own_b), False
 
 
 def _window(
