@@ -3,23 +3,26 @@
 The scan (:func:`subtraj.gcode.scan.scan_gcode`) reads the whole program first, so that a
 program that will be refused is refused before any curve is fitted; its items wait in an
 anonymous temporary file (pickled a batch at a time, about 32 bytes a point), never in
-memory.  The file has no name on disk: nothing is left behind, whatever stops the process.
+memory beyond a batch.  The file has no name on disk: nothing is left behind, whatever stops
+the process.
 """
 
 from __future__ import annotations
 
-import dataclasses
 import pickle
 from collections.abc import Iterator
 from types import TracebackType
 
 from subtraj.cli.scratch import scratch_file
-from subtraj.core.toolpath import Arcs, Item, Run, frozen
+from subtraj.core.toolpath import Item, Run, frozen
 
 __all__ = ["Spool"]
 
-#: Verbatim blocks pickled together.
+#: Items pickled together, at most (a CAM program's many short runs and the lines between
+#: them go in few pickles) ...
 BATCH_ITEMS = 2048
+#: ... and points of runs.
+BATCH_POINTS = 65536
 
 
 class Spool:
@@ -28,6 +31,7 @@ class Spool:
     def __init__(self) -> None:
         self._file = scratch_file()  # its errors name the temporary folder
         self._batch: list[Item] = []
+        self._points = 0
 
     def __enter__(self) -> Spool:
         return self
@@ -39,13 +43,16 @@ class Spool:
     def keep(self, item: Item) -> None:
         """Add ``item`` (after the ones before it)."""
         self._batch.append(item)
-        if isinstance(item, Run) or len(self._batch) >= BATCH_ITEMS:
+        if isinstance(item, Run):
+            self._points += len(item.points_mm)
+        if self._points >= BATCH_POINTS or len(self._batch) >= BATCH_ITEMS:
             self._flush()
 
     def _flush(self) -> None:
         if self._batch:
             pickle.dump(self._batch, self._file, protocol=pickle.HIGHEST_PROTOCOL)
             self._batch = []
+            self._points = 0
 
     def items(self) -> Iterator[Item]:
         """Every item kept, in order (read-only arrays, as the reader made them)."""
@@ -61,10 +68,12 @@ class Spool:
 
 
 def _refrozen(run: Run) -> Run:
-    """``run`` with its arrays read-only again (pickling does not keep the flag)."""
+    """``run`` with its arrays read-only again (pickling does not keep the flag; the arrays
+    are the unpickled ones, the run's own)."""
+    frozen(run.points_mm)
+    frozen(run.lines)
     arcs = run.arcs
     if arcs is not None:
-        arcs = Arcs(direction=frozen(arcs.direction), centre_mm=frozen(arcs.centre_mm),
-                    turns=frozen(arcs.turns), plane=arcs.plane)
-    return dataclasses.replace(run, points_mm=frozen(run.points_mm), lines=frozen(run.lines),
-                               arcs=arcs)
+        for array in (arcs.direction, arcs.centre_mm, arcs.turns):
+            frozen(array)
+    return run

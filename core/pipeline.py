@@ -213,7 +213,7 @@ def convert(items: Iterable[Item], job: Job, sink: Sink, *,
     batched : G-code blocks into a sink that takes tables go through the batch stage
         (:mod:`subtraj.core.batch`: windows in groups, the same output); False: window by
         window."""
-    if batched and window_map is None:
+    if batched:
         from subtraj.core.batch.stage import batchable, convert_batched
 
         if batchable(job, sink):

@@ -1,13 +1,15 @@
-"""The G1 blocks of a table of pieces in one call: :func:`write_table`.
+"""The lines of a table of pieces in one call: :func:`write_table`.
 
-What :class:`~subtraj.gcode.gcode_writer.GcodeWriter` writes for each piece of a
-:class:`~subtraj.core.batch.pieces.PieceTable` (its ``run_start``, ``piece`` and ``run_end``),
-in the same bytes: the path mode line where a piece's differs from the one in force, one
-``G1`` block per point after the first with the axes that move within the piece (all the
-run's axes, and the last point alone, where none does), its numbers rounded as ``np.round``
-does (:func:`~subtraj.gcode.format_kernel.write_number`), the F word on a run's first block,
-``G90`` / ``G91`` around an incremental program's runs.  The texts (line end, ``G90``,
-``G91``, path mode lines, F words) come made, as bytes.
+What :class:`~subtraj.gcode.gcode_writer.GcodeWriter` writes for a
+:class:`~subtraj.core.batch.pieces.PieceTable` (its runs' ``run_start``, ``piece`` and
+``run_end``, and the verbatim blocks between them), in the same bytes: the path mode line
+where a piece's differs from the one in force, one ``G1`` block per point after the first
+with the axes that move within the piece (all the run's axes, and the last point alone,
+where none does), its numbers rounded as ``np.round`` does
+(:func:`~subtraj.gcode.format_kernel.write_number`), the F word on the first block that
+changes it, ``G90`` / ``G91`` around an incremental program's runs, and before a verbatim
+block that moves the tool, the program's own path mode where a run changed it.  The texts
+(line end, ``G90``, ``G91``, path mode lines, F words, verbatim lines) come made, as bytes.
 
 Plain Python that numba compiles unchanged; it imports nothing of subtraj but other kernels,
 so that the build compiles it from the source tree (:mod:`subtraj.core.jit`).
@@ -23,18 +25,19 @@ from .format_kernel import DIGITS, ROUNDED, powers, write_number
 
 __all__ = ["write_table", "piece_bytes", "T_NEWLINE", "T_G90", "T_G91", "F_BEGINS", "F_ENDS",
            "F_INCREMENTAL", "FLAGS", "S_RUN", "S_PIECE", "S_PHASE", "S_MODE", "S_FEED",
-           "S_BLOCKS", "STATE", "TABLE_DONE", "TABLE_FULL", "TABLE_RANGE"]
+           "S_RESTORE", "S_VERBATIM", "S_BLOCKS", "STATE", "TABLE_DONE", "TABLE_FULL",
+           "TABLE_RANGE"]
 
 # the fixed texts: the line end, then G90 and G91
 T_NEWLINE, T_G90, T_G91 = range(3)
 # the columns of ``run_flags``: the table holds the run's start, its end; the run is in G91
 F_BEGINS, F_ENDS, F_INCREMENTAL = range(3)
 FLAGS = 3
-# the entries of ``state``: the next run, its next piece, whether its start is written, the
-# path mode line in force (a text; -1: none of ours, -2: one not among the texts), the F word
-# in force (a text; -1: none), blocks written
-S_RUN, S_PIECE, S_PHASE, S_MODE, S_FEED, S_BLOCKS = range(6)
-STATE = 6
+# the entries of ``state``: the next run, its next piece, whether its start is written; the
+# path mode line in force, the F word in force, the path mode to restore before the next
+# verbatim block that moves (each a text; -1: none); the next verbatim block; blocks written
+S_RUN, S_PIECE, S_PHASE, S_MODE, S_FEED, S_RESTORE, S_VERBATIM, S_BLOCKS = range(8)
+STATE = 8
 #: write_table's results: all written; the buffer is full (write it out, call again); a
 #: number the kernel does not write (nothing of that piece is written).
 TABLE_DONE, TABLE_FULL, TABLE_RANGE = range(3)
@@ -57,24 +60,49 @@ def piece_bytes(rows: int, dims: int, decimals: int, longest_text: int) -> int:
     return rows * row + 2 * longest_text
 
 
-def write_table(points: np.ndarray, starts: np.ndarray, piece_run: np.ndarray,
-                decimals: np.ndarray, mode: np.ndarray, steps: np.ndarray,
-                run_first: np.ndarray, run_scale: np.ndarray, run_axes: np.ndarray,
-                run_flags: np.ndarray, run_feed: np.ndarray, texts: Any, text_ends: np.ndarray,
-                state: np.ndarray, run_mode: np.ndarray, out: Any) -> tuple[int, int]:
-    """Write the table's runs from ``state`` on into ``out`` from byte 0; returns (bytes
-    written, TABLE_DONE / TABLE_FULL / TABLE_RANGE); ``state`` (STATE,) int64 is read and
-    advanced (the ``S_*`` entries), so a call after TABLE_FULL goes on where this one stopped.
+def _verbatims(until: int, verbatim_at: np.ndarray, verbatim_text: np.ndarray,
+               verbatim_moves: np.ndarray, texts: Any, ends: np.ndarray, longest: int,
+               state: np.ndarray, out: Any, pos: int) -> tuple[int, bool]:
+    """The verbatim blocks placed before run ``until`` (all that are left: ``until`` past the
+    last run) from ``state[S_VERBATIM]`` on; (the byte after them, whether all went)."""
+    capacity = len(out)
+    while state[S_VERBATIM] < verbatim_at.shape[0] and verbatim_at[state[S_VERBATIM]] <= until:
+        if pos + 4 * longest > capacity:
+            return pos, False
+        v = state[S_VERBATIM]
+        if state[S_RESTORE] >= 0 and verbatim_moves[v]:
+            pos = _text(out, pos, texts, ends, state[S_RESTORE])
+            pos = _text(out, pos, texts, ends, T_NEWLINE)
+            state[S_RESTORE] = -1
+            state[S_MODE] = -1
+        pos = _text(out, pos, texts, ends, verbatim_text[v])
+        pos = _text(out, pos, texts, ends, T_NEWLINE)
+        state[S_VERBATIM] = v + 1
+    return pos, True
+
+
+def write_table(points: np.ndarray, starts: np.ndarray, decimals: np.ndarray,
+                mode: np.ndarray, steps: np.ndarray, run_first: np.ndarray,
+                run_scale: np.ndarray, run_axes: np.ndarray, run_flags: np.ndarray,
+                run_feed: np.ndarray, run_restore: np.ndarray, verbatim_at: np.ndarray,
+                verbatim_text: np.ndarray, verbatim_moves: np.ndarray, texts: Any,
+                text_ends: np.ndarray, state: np.ndarray, out: Any) -> tuple[int, int]:
+    """Write the table from ``state`` on into ``out`` from byte 0; returns (bytes written,
+    TABLE_DONE / TABLE_FULL / TABLE_RANGE); ``state`` (STATE,) int64 is read and advanced
+    (the ``S_*`` entries), so a call after TABLE_FULL goes on where this one stopped.
 
     points : (Q, D) float64 mm, piece i's at ``starts[i] .. starts[i + 1] - 1`` (starts
-    (N + 1,)); piece_run (N,) its run; decimals (N,) its digits; mode (N,) its path mode line
-    (a text; -1: none); steps : (23,) ``10.0 ** -d`` for each d.  run_first (R + 1,) each
-    run's first piece; run_scale (R,) output units per mm; run_axes (R, D) uint8, 1 where
-    the run may write the axis; run_flags (R, FLAGS) int64; run_feed (R,) its F word (a
-    text, ``" F600.0"``).  texts : (T,) uint8 (``bytes`` for plain Python), text t ending at
-    ``text_ends[t]``.  Into run_mode (R,): the path mode in force after each run's pieces.
-    out : (B,) uint8 buffer (``bytearray`` for plain Python), room for the largest piece
-    (:func:`piece_bytes`) and its lines."""
+    (N + 1,)); decimals (N,) its digits; mode (N,) its path mode line (a text; -1: none);
+    steps : (23,) ``10.0 ** -d`` for each d.  run_first (R + 1,) each run's first piece;
+    run_scale (R,) output units per mm; run_axes (R, D) uint8, 1 where the run may write
+    the axis; run_flags (R, FLAGS) int64; run_feed (R,) its F word (a text, ``" F600.0"``;
+    -1 for a run without pieces here); run_restore (R,) the path mode to restore after it
+    (a text; -1: none).  verbatim_at (V,) the run each verbatim block comes before (R: after
+    the last), non-decreasing; verbatim_text (V,) its line (a text); verbatim_moves (V,)
+    uint8, 1 where it moves the tool.  texts : (T,) uint8 (``bytes`` for plain Python),
+    text t ending at ``text_ends[t]``.  out : (B,) uint8 buffer (``bytearray`` for plain
+    Python) with room for the largest piece (:func:`piece_bytes`) and four of the longest
+    text."""
     pow10, tens = powers()
     dims = points.shape[1]
     capacity = len(out)
@@ -84,14 +112,17 @@ def write_table(points: np.ndarray, starts: np.ndarray, piece_run: np.ndarray,
     runs = run_first.shape[0] - 1
     moved = np.zeros(dims, dtype=np.uint8)
     pos = 0
-    r = state[S_RUN]
-    while r < runs:
+    while state[S_RUN] < runs:
+        r = state[S_RUN]
         flags = run_flags[r]
         if state[S_PHASE] == 0:
-            if pos + 2 * longest > capacity:
+            pos, done = _verbatims(r, verbatim_at, verbatim_text, verbatim_moves, texts,
+                                   text_ends, longest, state, out, pos)
+            if not done or pos + 2 * longest > capacity:
                 return pos, TABLE_FULL
             if flags[F_BEGINS]:
                 state[S_FEED] = -1
+                state[S_RESTORE] = -1
                 if flags[F_INCREMENTAL]:
                     pos = _text(out, pos, texts, text_ends, T_G90)
                     pos = _text(out, pos, texts, text_ends, T_NEWLINE)
@@ -143,19 +174,22 @@ def write_table(points: np.ndarray, starts: np.ndarray, piece_run: np.ndarray,
                         return begin, TABLE_RANGE
                 if k == first_row and feed != state[S_FEED]:
                     pos = _text(out, pos, texts, text_ends, feed)
-                    state[S_FEED] = feed
                 pos = _text(out, pos, texts, text_ends, T_NEWLINE)
+            state[S_FEED] = feed
             if m >= 0:
                 state[S_MODE] = m
             state[S_BLOCKS] += hi - first_row
             state[S_PIECE] = i + 1
-        if flags[F_ENDS] and flags[F_INCREMENTAL]:
-            if pos + 2 * longest > capacity:
-                return pos, TABLE_FULL
-            pos = _text(out, pos, texts, text_ends, T_G91)
-            pos = _text(out, pos, texts, text_ends, T_NEWLINE)
-        run_mode[r] = state[S_MODE]
-        r += 1
-        state[S_RUN] = r
+        if flags[F_ENDS]:
+            if flags[F_INCREMENTAL]:
+                if pos + 2 * longest > capacity:
+                    return pos, TABLE_FULL
+                pos = _text(out, pos, texts, text_ends, T_G91)
+                pos = _text(out, pos, texts, text_ends, T_NEWLINE)
+            if state[S_MODE] != -1:
+                state[S_RESTORE] = run_restore[r]
+        state[S_RUN] = r + 1
         state[S_PHASE] = 0
-    return pos, TABLE_DONE
+    pos, done = _verbatims(runs, verbatim_at, verbatim_text, verbatim_moves, texts,
+                           text_ends, longest, state, out, pos)
+    return pos, TABLE_DONE if done else TABLE_FULL

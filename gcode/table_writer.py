@@ -1,12 +1,12 @@
 """A table of pieces written by the G-code writer in one compiled call.
 
 :func:`write_piece_table` writes a :class:`~subtraj.core.batch.pieces.PieceTable` as
-:class:`~subtraj.gcode.gcode_writer.GcodeWriter` writes its runs piece by piece
-(``run_start``, ``piece``, ``run_end``), with the same bytes and the same writer state
-after (F word and path mode in force, the program's path mode to restore, blocks written):
-the texts (F words, path mode lines) are made once per table, the blocks by
+:class:`~subtraj.gcode.gcode_writer.GcodeWriter` writes it entry by entry (``verbatim``,
+``run_start``, ``piece``, ``run_end``), with the same bytes and the same writer state after
+(the F word and path mode in force, the program's path mode to restore, blocks written):
+the texts (F words, path mode lines, verbatim lines) are made once per table, the lines by
 :func:`~subtraj.gcode.table_kernel.write_table`.  A table whose numbers the kernel does not
-write (coordinates beyond 10^15 output steps) is written piece by piece instead.
+write (coordinates beyond 10^15 output steps) is written entry by entry instead.
 """
 
 from __future__ import annotations
@@ -19,8 +19,10 @@ import numpy as np
 from subtraj.core.batch.pieces import PieceTable
 from subtraj.core.jit import compiled
 from subtraj.core.stream import Piece
+from subtraj.core.toolpath import Verbatim
 from subtraj.gcode.format_kernel import LIMIT
 from subtraj.gcode.gcode_writer import blend_step, path_mode_text
+from subtraj.gcode.profiles import check_line
 from subtraj.gcode.table_kernel import (
     F_BEGINS,
     F_ENDS,
@@ -29,10 +31,8 @@ from subtraj.gcode.table_kernel import (
     S_BLOCKS,
     S_FEED,
     S_MODE,
+    S_RESTORE,
     STATE,
-    T_G90,
-    T_G91,
-    T_NEWLINE,
     TABLE_DONE,
     TABLE_FULL,
     piece_bytes,
@@ -51,62 +51,99 @@ _STEPS = np.array([10.0 ** (-d) for d in range(23)])
 _STEPS.setflags(write=False)
 
 
+class _Texts:
+    """The texts of one table, each once: the line end, G90 and G91 first."""
+
+    def __init__(self, newline: str) -> None:
+        self.texts = [newline, "G90", "G91"]
+        self.index = {text: k for k, text in enumerate(self.texts)}
+
+    def of(self, text: str | None) -> int:
+        """The index of ``text`` (-1 for None)."""
+        if text is None:
+            return -1
+        found = self.index.get(text)
+        if found is None:
+            found = self.index[text] = len(self.texts)
+            self.texts.append(text)
+        return found
+
+
 def write_piece_table(writer: GcodeWriter, table: PieceTable) -> None:
     """Write ``table`` into ``writer`` (a converted program's: not standalone)."""
     assert not writer.standalone
-    writer._header()
+    verbatims = list(table.verbatims)
+    at = table.verbatim_at
+    if not writer._header_done:  # a leading '%' goes before the header, as verbatim() puts it
+        if verbatims and at[0] == 0:
+            writer.verbatim(verbatims.pop(0))
+            at = at[1:]
+        writer._header()
     kernel = compiled(write_table, check=False)
-    if kernel is None or not _in_range(table):
-        _piece_by_piece(writer, table)
+    if kernel is None or not table.runs or not _in_range(table):  # (verbatim blocks alone:
+        # the writer's own calls are as fast)
+        _entry_by_entry(writer, table, verbatims, at)
         return
-    texts = [writer.newline, "G90", "G91"]
+    texts = _Texts(writer.newline)
     runs = table.runs
     scale = np.array([1.0 / run.unit_mm for run in runs])
     run_first = np.searchsorted(table.run, np.arange(len(runs) + 1)).astype(np.int64)
-    feed_text: dict[tuple[float, float], int] = {}
-    words: dict[str, int] = {}
     run_feed = np.full(len(runs), -1, dtype=np.int64)
+    words: dict[tuple[float, float], int] = {}
     for r in np.flatnonzero(np.diff(run_first)).tolist():  # the runs with pieces here
         key = (float(table.feed_mm_min[r]), float(scale[r]))
-        if key not in feed_text:
-            word = writer._feed_word(key[0] * key[1])
-            if word not in words:
-                words[word] = len(texts)
-                texts.append(" F" + word)
-            feed_text[key] = words[word]
-        run_feed[r] = feed_text[key]
-    mode, mode_texts = _modes(writer, table, texts)
+        if key not in words:
+            words[key] = texts.of(" F" + writer._feed_word(key[0] * key[1]))
+        run_feed[r] = words[key]
     dims = table.points_mm.shape[1]
     axes = np.ones((len(runs), dims), dtype=np.uint8)
     flags = np.zeros((len(runs), FLAGS), dtype=np.int64)
+    restore = np.empty(len(runs), dtype=np.int64)
+    default = writer.writing.default_mode
     for r, run in enumerate(runs):
         for axis in run.skip_axes:
             axes[r, axis] = 0
         flags[r, F_INCREMENTAL] = run.incremental
+        restore[r] = texts.of(run.path_mode or default)
     flags[:, F_BEGINS] = table.begins
     flags[:, F_ENDS] = table.ends
-    encoded = [text.encode("ascii") for text in texts]
+    mode = _modes(writer, table, texts)
+    verbatim_text = np.empty(len(verbatims), dtype=np.int64)
+    verbatim_moves = np.empty(len(verbatims), dtype=np.uint8)
+    for v, block in enumerate(verbatims):
+        text = block.text[:-1] if block.text.endswith("\r") else block.text
+        check_line(writer.profile, text, file=writer.name, line=block.line, codes=block.codes)
+        verbatim_text[v] = texts.of(text)
+        verbatim_moves[v] = block.moves
+    state = np.zeros(STATE, dtype=np.int64)
+    state[S_MODE] = texts.of(writer._mode)
+    state[S_FEED] = texts.of(None if writer._feed is None else " F" + writer._feed)
+    state[S_RESTORE] = texts.of(writer._restore)
+    encoded = [text.encode("latin-1") for text in texts.texts]
     blob = np.frombuffer(b"".join(encoded), dtype=np.uint8)
     ends = np.cumsum([len(text) for text in encoded]).astype(np.int64)
-    state = np.zeros(STATE, dtype=np.int64)
-    state[S_MODE] = _mode_index(writer._mode, mode_texts)
-    state[S_FEED] = _mode_index(writer._feed, words)
     longest = int(np.diff(table.starts).max()) if table.pieces else 0
+    widest = int(np.diff(ends, prepend=0).max())
     room = max(BUFFER_BYTES, 2 * piece_bytes(longest, dims, int(table.decimals.max(initial=0)),
-                                             int(np.diff(ends, prepend=0).max())))
+                                             widest), 8 * widest)
     out = np.empty(room, dtype=np.uint8)
-    run_mode = np.empty(len(runs), dtype=np.int64)
     points = np.ascontiguousarray(table.points_mm, dtype=np.float64)
+    at = np.ascontiguousarray(at, dtype=np.int64)
     while True:
-        size, status = kernel(points, table.starts, table.run, table.decimals, mode, _STEPS,
-                              run_first, scale, axes, flags, run_feed, blob, ends, state,
-                              run_mode, out)
-        writer.out.write(out[:size].tobytes().decode("ascii"))
+        size, status = kernel(points, table.starts, table.decimals, mode, _STEPS, run_first,
+                              scale, axes, flags, run_feed, restore, at, verbatim_text,
+                              verbatim_moves, blob, ends, state, out)
+        writer.out.write(out[:size].tobytes().decode("latin-1"))
         if status == TABLE_DONE:
             break
         assert status == TABLE_FULL, "a number out of the kernel's range"
     writer.blocks += int(state[S_BLOCKS])
-    _after(writer, table, texts, run_mode, state)
+    last = texts.texts
+    writer._mode = last[state[S_MODE]] if state[S_MODE] >= 0 else None
+    writer._feed = last[state[S_FEED]][2:] if state[S_FEED] >= 0 else None
+    writer._restore = last[state[S_RESTORE]] if state[S_RESTORE] >= 0 else None
+    if table.pieces:
+        writer._at = table.points_mm[-1] * (1.0 / runs[int(table.run[-1])].unit_mm)
 
 
 def _in_range(table: PieceTable) -> bool:
@@ -117,67 +154,35 @@ def _in_range(table: PieceTable) -> bool:
     return math.isfinite(largest) and largest * 10.0 ** int(table.decimals.max()) < 0.5 * LIMIT
 
 
-def _modes(writer: GcodeWriter, table: PieceTable,
-           texts: list[str]) -> tuple[np.ndarray, dict[str, int]]:
-    """Each piece's path mode line as a text index (-1: none), its texts appended to
-    ``texts``; and the texts by line.  The ``{band}`` is rounded down as
+def _modes(writer: GcodeWriter, table: PieceTable, texts: _Texts) -> np.ndarray:
+    """Each piece's path mode line as a text (-1: none), its ``{band}`` rounded down as
     :func:`~subtraj.gcode.gcode_writer.path_mode_line` rounds it."""
     mode = np.full(table.pieces, -1, dtype=np.int64)
     template = writer.writing.path_mode
-    index: dict[str, int] = {}
-    if template is None:
-        return mode, index
+    if template is None or not table.pieces:
+        return mode
     has = ~np.isnan(table.blend_mm)
-    if not has.any():
-        return mode, index
     unit = np.array([run.unit_mm for run in table.runs])[table.run]
-    step = np.where(unit == 1.0, blend_step(1.0), blend_step(25.4))
-    value = np.maximum(np.floor(table.blend_mm / unit / step * (1.0 + 1e-12)), 1.0) * step
-    pairs, which = np.unique(np.column_stack([value[has], unit[has]]), axis=0,
-                             return_inverse=True)
-    text_of = np.empty(len(pairs), dtype=np.int64)
-    for k, (band, unit_mm) in enumerate(pairs.tolist()):
-        line = path_mode_text(template, band, unit_mm)
-        if line not in index:
-            index[line] = len(texts)
-            texts.append(line)
-        text_of[k] = index[line]
-    mode[has] = text_of[which.ravel()]
-    return mode, index
+    for unit_mm in np.unique(unit[has]).tolist():
+        chosen = has & (unit == unit_mm)
+        step = blend_step(unit_mm)
+        value = np.maximum(np.floor(table.blend_mm[chosen] / unit_mm / step * (1.0 + 1e-12)),
+                           1.0) * step
+        found, which = np.unique(value, return_inverse=True)
+        text_of = np.array([texts.of(path_mode_text(template, band, unit_mm))
+                            for band in found.tolist()], dtype=np.int64)
+        mode[chosen] = text_of[which.ravel()]
+    return mode
 
 
-def _mode_index(text: str | None, texts: dict[str, int]) -> int:
-    """The path mode (or F word) in force as the kernel sees it: a text, -1 (none) or -2
-    (one that is none of the table's)."""
-    if text is None:
-        return -1
-    return texts.get(text, -2)
-
-
-def _after(writer: GcodeWriter, table: PieceTable, texts: list[str], run_mode: np.ndarray,
-           state: np.ndarray) -> None:
-    """The writer's state after the table, as its runs one by one would leave it."""
-    final = int(state[S_MODE])
-    if final >= 0:
-        writer._mode = texts[final]
-    feed = int(state[S_FEED])
-    if feed >= 0:
-        writer._feed = texts[feed][2:]
-    elif feed == -1:
-        writer._feed = None
-    for r, run in enumerate(table.runs):
-        if table.begins[r]:
-            writer._restore = None
-        if table.ends[r] and int(run_mode[r]) != -1:
-            writer._restore = run.path_mode or writer.writing.default_mode
-    if table.pieces:
-        last = table.points_mm[-1] * (1.0 / table.runs[int(table.run[-1])].unit_mm)
-        writer._at = last
-
-
-def _piece_by_piece(writer: GcodeWriter, table: PieceTable) -> None:
+def _entry_by_entry(writer: GcodeWriter, table: PieceTable, verbatims: list[Verbatim],
+                    at: np.ndarray) -> None:
     """``table`` through the writer's own calls (numbers the kernel does not write)."""
+    v = 0
     for r, run in enumerate(table.runs):
+        while v < len(verbatims) and at[v] <= r:
+            writer.verbatim(verbatims[v])
+            v += 1
         if table.begins[r]:
             writer.run_start(run)
         for i in np.flatnonzero(table.run == r).tolist():
@@ -190,3 +195,5 @@ def _piece_by_piece(writer: GcodeWriter, table: PieceTable) -> None:
                                stream=None, blend_mm=None if math.isnan(blend) else blend))
         if table.ends[r]:
             writer.run_end(run)
+    for block in verbatims[v:]:
+        writer.verbatim(block)

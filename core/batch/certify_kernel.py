@@ -372,8 +372,9 @@ def certify_windows(points: np.ndarray, starts: np.ndarray, own: np.ndarray,
     points (the first where the tool is) at ``out_points[out_records[r, R_START] ..
     out_records[r + 1, R_START] - 1]`` (the record after the last is left open: its start is
     ``used[0]``), the window ``R_WINDOW``, its levels ``R_LOW``, ``R_HIGH``, its proven bound
-    and blend (NaN: none) in ``out_values[r]``.  used (2,) int64: the points and records
-    written so far, read and advanced (a call that stops early keeps what it finished)."""
+    and blend (NaN: none) in ``out_values[r]``.  used (4,) int64: the points and records
+    written so far, read and advanced (a call that stops early keeps what it finished), and
+    the windows and parts of windows tried and refined (counted, redone ones included)."""
     dim = points.shape[1]
     max_level = int(limits[L_MAX_LEVEL])
     max_vertices = int(limits[L_MAX_VERTICES])
@@ -417,6 +418,7 @@ def certify_windows(points: np.ndarray, starts: np.ndarray, own: np.ndarray,
             a = stack[depth, 2]
             b = stack[depth, 3]
             rounds = stack[depth, 4]
+            used[2] += 1
             low = 0
             high = 0
             bound = 0.0
@@ -490,6 +492,7 @@ def certify_windows(points: np.ndarray, starts: np.ndarray, own: np.ndarray,
                 used[1] = records + 1
                 continue
             # out of the band: refine (check.refine)
+            used[3] += 1
             if b - a <= 1:
                 outcome = FALLBACK
                 break

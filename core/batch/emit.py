@@ -1,8 +1,8 @@
-"""A group's certified windows into the sink, in the program's order.
+"""A group's certified windows and verbatim blocks into the sink, in the program's order.
 
-Every stretch of runs with nothing between them (no verbatim block, no window the
-per-window path does) goes to the sink as one :class:`~subtraj.core.batch.pieces.PieceTable`;
-verbatim blocks go as they are; a window the kernels left alone goes through
+Every stretch of the program without a window the per-window path does goes to the sink as
+one :class:`~subtraj.core.batch.pieces.PieceTable` (its runs' pieces and the verbatim blocks
+between them); a window the kernels left alone goes through
 :func:`~subtraj.core.pipeline.certify_window` in its place, its pieces one by one.  The
 summary gets what :func:`subtraj.core.pipeline.convert` would count.
 """
@@ -16,7 +16,7 @@ from typing import Any
 import numpy as np
 
 from subtraj.core.batch.certify_kernel import DONE, P_REFERENCE, P_ROUNDING
-from subtraj.core.batch.group import Group, Part
+from subtraj.core.batch.group import GROUP_EVENTS, Group, Part
 from subtraj.core.batch.pieces import PieceTable
 from subtraj.core.job import Job
 from subtraj.core.prepare.windows import Window
@@ -49,7 +49,7 @@ class Records:
     """The certified windows (and parts of windows, in order) of a group: status (K,) of each
     window; points (Q, D), record r's at starts[r] .. starts[r + 1] - 1 (starts (N + 1,));
     window (N,), low / high (N,) its levels, bound (N,) its proven bound, blend (N,) its
-    blend (NaN: none)."""
+    blend (NaN: none); tried, refined : windows and parts of windows tried and refined."""
 
     status: IntArray
     points: FloatArray
@@ -59,6 +59,8 @@ class Records:
     high: IntArray
     bound: FloatArray
     blend: FloatArray
+    tried: int = 0
+    refined: int = 0
 
 
 class _Stretch:
@@ -71,7 +73,13 @@ class _Stretch:
         self.ends: list[bool] = []
         self.feeds: list[float] = []
         self.first: list[int] = []  # each run's first record
+        self.verbatims: list[Verbatim] = []
+        self.verbatim_at: list[int] = []  # the run entry each comes before
         self.lo = self.hi = record
+
+    @property
+    def empty(self) -> bool:
+        return not self.runs and not self.verbatims
 
     def run(self, run: Run, begins: bool, feed: float) -> None:
         """Go on with ``run`` (a new entry unless it is the last one, not ended)."""
@@ -93,11 +101,16 @@ class Emitter:
         self.sink = sink
         self.summary = summary
         self.stretch = _Stretch(0)
+        self._records = _NO_RECORDS
+        self._decimals = np.zeros(0, dtype=np.int64)
 
     def verbatim(self, block: Verbatim) -> None:
         """A verbatim block, after the pieces before it."""
-        self._flush()
-        self.sink.verbatim(block)
+        stretch = self.stretch
+        stretch.verbatims.append(block)
+        stretch.verbatim_at.append(len(stretch.runs))
+        if len(stretch.verbatims) >= GROUP_EVENTS:
+            self.flush()
         summary = self.summary
         summary.verbatim += 1
         summary.lines = max(summary.lines, block.line)
@@ -109,6 +122,7 @@ class Emitter:
               decimals: IntArray, feeds: list[float]) -> None:
         """Every event of ``group`` in order (``params``, ``decimals``: each window's
         budget; ``feeds``: each source's feed, NaN where refused)."""
+        self.flush()  # what an earlier group left (verbatim blocks)
         self._records, self._decimals = records, decimals
         self.stretch = _Stretch(0)
         self._count(windows, records, params)
@@ -134,7 +148,7 @@ class Emitter:
             else:
                 for w in range(lo, hi):
                     if status[w] != DONE:
-                        self._flush()
+                        self.flush()
                         source = int(windows.source[w])
                         window = group.closed.get(source) or windows.window(
                             w, run, group.errors[source])
@@ -146,7 +160,7 @@ class Emitter:
                 self.stretch.run(run, False, feed)
                 self.stretch.ends[-1] = True
                 self.summary.runs += 1
-        self._flush()
+        self.flush()
 
     def _count(self, windows: Windows, records: Records, params: FloatArray) -> None:
         """What the group's certified records add to the summary (the per-window path's
@@ -178,10 +192,10 @@ class Emitter:
         for piece in done.pieces:
             self.sink.piece(piece)
 
-    def _flush(self) -> None:
+    def flush(self) -> None:
         """The stretch so far to the sink, as one table."""
         stretch = self.stretch
-        if not stretch.runs:
+        if stretch.empty:
             return
         self.stretch = _Stretch(stretch.hi)
         records, decimals = self._records, self._decimals
@@ -207,8 +221,15 @@ class Emitter:
             feed_mm_min=np.array(stretch.feeds, dtype=np.float64), points_mm=points,
             starts=piece_starts.astype(np.int64), run=owner.astype(np.int64),
             decimals=decimals[records.window[chosen]].astype(np.int64),
-            blend_mm=records.blend[chosen])
+            blend_mm=records.blend[chosen], verbatims=tuple(stretch.verbatims),
+            verbatim_at=np.array(stretch.verbatim_at, dtype=np.int64))
         for array in (table.begins, table.ends, table.feed_mm_min, table.points_mm,
-                      table.starts, table.run, table.decimals, table.blend_mm):
+                      table.starts, table.run, table.decimals, table.blend_mm,
+                      table.verbatim_at):
             array.setflags(write=False)
         self.sink.piece_table(table)
+
+
+_NO_RECORDS = Records(np.zeros(0, dtype=np.int64), np.zeros((0, 3)), np.zeros(1, dtype=np.int64),
+                      np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64),
+                      np.zeros(0, dtype=np.int64), np.zeros(0), np.zeros(0))

@@ -1,18 +1,19 @@
-"""What the batch stage gives a writer: the certified pieces of consecutive runs as one table.
+"""What the batch stage gives a writer: the certified pieces of consecutive runs, and the
+verbatim blocks between them, as one table.
 
 A :class:`PieceTable` stands for the calls a :class:`~subtraj.core.pipeline.Sink` would get
-one by one (``run_start``, ``piece`` ..., ``run_end``) for a stretch of runs with nothing
-between them; a writer that takes tables (:class:`TableSink`) writes it in one call.
+one by one (``verbatim``, ``run_start``, ``piece`` ..., ``run_end``) for a stretch of the
+program; a writer that takes tables (:class:`TableSink`) writes it in one call.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Protocol, runtime_checkable
 
 import numpy as np
 
-from subtraj.core.toolpath import FloatArray, IntArray, Run
+from subtraj.core.toolpath import FloatArray, IntArray, Run, Verbatim
 
 __all__ = ["PieceTable", "TableSink"]
 
@@ -29,7 +30,8 @@ class PieceTable:
     more, the first where the tool is).  run : (N,) int64 each piece's run (index into
     ``runs``, non-decreasing).  decimals : (N,) int64 the digits each is written with (output
     units); blend_mm : (N,) float64 how far the planner may round its joins (NaN: no path
-    mode is set for it).
+    mode is set for it).  verbatims : the V verbatim blocks, in order; verbatim_at : (V,)
+    int64 the run each comes before (R: after the last run), non-decreasing.
     """
 
     runs: tuple[Run, ...]
@@ -41,6 +43,8 @@ class PieceTable:
     run: IntArray
     decimals: IntArray
     blend_mm: FloatArray
+    verbatims: tuple[Verbatim, ...] = ()
+    verbatim_at: IntArray = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
 
     @property
     def pieces(self) -> int:
@@ -52,5 +56,5 @@ class TableSink(Protocol):
     """A sink that writes a :class:`PieceTable` as the calls it stands for."""
 
     def piece_table(self, table: PieceTable) -> None:
-        """``run_start`` (where ``begins``), the pieces, ``run_end`` (where ``ends``) of every
-        run of ``table``, in order."""
+        """The verbatim blocks and, for every run, ``run_start`` (where ``begins``), the
+        pieces and ``run_end`` (where ``ends``) of ``table``, in order."""

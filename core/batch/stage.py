@@ -53,7 +53,7 @@ from subtraj.core.batch.certify_kernel import (
     VALUES,
     certify_windows,
 )
-from subtraj.core.batch.emit import Emitter, Records, Windows
+from subtraj.core.batch.emit import _NO_RECORDS, Emitter, Records, Windows
 from subtraj.core.batch.group import Group
 from subtraj.core.batch.pieces import TableSink
 from subtraj.core.batch.prepare_kernel import (
@@ -119,6 +119,7 @@ def convert_batched(items: Iterable[Item], job: Job, sink: Any) -> Any:
             _pass(group, job, emitter, prepare, certify)
             group = Group()
     _pass(group, job, emitter, prepare, certify)
+    emitter.flush()
     return summary
 
 
@@ -126,7 +127,7 @@ def _pass(group: Group, job: Job, emitter: Emitter, prepare: Callable[..., int],
           certify: Callable[..., int]) -> None:
     """One group through the stages into the sink."""
     if not group.count:  # verbatim blocks, and the ends of runs whose windows went before
-        emitter.group(group, _NO_WINDOWS, _no_records(), np.zeros((0, 1)),
+        emitter.group(group, _NO_WINDOWS, _NO_RECORDS, np.zeros((0, 1)),
                       np.zeros(0, dtype=np.int64), [])
         return
     windows = _prepared(group, job, prepare)
@@ -211,7 +212,7 @@ def _certified(windows: Windows, params: FloatArray, fallback: np.ndarray,
     out_points = np.empty((len(windows.points) + 64, windows.points.shape[1]))
     out_records = np.empty((count + 16, RECORD), dtype=np.int64)
     out_values = np.empty((count + 16, VALUES))
-    used = np.zeros(2, dtype=np.int64)
+    used = np.zeros(4, dtype=np.int64)
     limits = _limits()
     first = 0
     while True:
@@ -226,15 +227,10 @@ def _certified(windows: Windows, params: FloatArray, fallback: np.ndarray,
     values = out_values[: used[1]]
     return Records(status, out_points[: used[0]], np.append(table[:, R_START], used[0]),
                    table[:, R_WINDOW].copy(), table[:, R_LOW].copy(), table[:, R_HIGH].copy(),
-                   values[:, V_BOUND].copy(), values[:, V_BLEND].copy())
+                   values[:, V_BOUND].copy(), values[:, V_BLEND].copy(), int(used[2]),
+                   int(used[3]))
 
 
 _NO_WINDOWS = Windows(np.zeros((0, 3)), np.zeros(0, dtype=np.int64),
                       np.zeros(1, dtype=np.int64), np.zeros((0, 2), dtype=np.int64),
                       np.zeros(0, dtype=np.int64))
-
-
-def _no_records() -> Records:
-    return Records(np.zeros(0, dtype=np.int64), np.zeros((0, 3)), np.zeros(1, dtype=np.int64),
-                   np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64),
-                   np.zeros(0, dtype=np.int64), np.zeros(0), np.zeros(0))
