@@ -1,7 +1,7 @@
 """A run's moves as one polyline: arcs sampled inside their share of the band.
 
 Straight moves are their end points; an arc becomes points whose polyline stays within
-``arc_error_mm`` of it (:func:`~subtraj.core.prepare.arcs.sample_arc`).  Every vertex says
+``arc_error_mm`` of it (:func:`~subtraj.core.prepare.arcs.sample_arcs`).  Every vertex says
 whether it joins two moves (a corner may only be there, never inside a sampled arc).
 """
 
@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 from subtraj.core.errors import GeometryError
-from subtraj.core.prepare.arcs import ArcMove, sample_arc
+from subtraj.core.prepare.arcs import sample_arcs
 from subtraj.core.toolpath import FloatArray, IntArray, Run
 
 __all__ = ["polyline_of"]
@@ -30,34 +30,25 @@ def polyline_of(run: Run, arc_error_mm: float) -> tuple[FloatArray, IntArray, In
     arcs = run.arcs
     if arcs is None or not arcs.direction.any():
         return points, lines, joins, 0.0
-    parts_p: list[FloatArray] = []
-    parts_l: list[IntArray] = []
-    parts_j: list[IntArray] = []
-    error = 0.0
-    done = 0  # points[: done + 1] are in the parts
-    parts_p.append(points[:1])
-    parts_l.append(lines[:1])
-    parts_j.append(joins[:1])
-    for move in np.flatnonzero(arcs.direction).tolist():
-        parts_p.append(points[done + 1 : move + 1])  # the straight moves before the arc
-        parts_l.append(lines[done + 1 : move + 1])
-        parts_j.append(joins[done + 1 : move + 1])
-        try:
-            sampled, err = sample_arc(
-                ArcMove(points[move], points[move + 1], arcs.centre_mm[move], arcs.plane,
-                        bool(arcs.direction[move] < 0), int(arcs.turns[move])),
-                max_error_mm=arc_error_mm,
-            )
-        except GeometryError as exc:
-            raise exc.located(line=int(lines[move + 1]), col=1) from None
-        error = max(error, err)
-        inner = np.zeros(len(sampled), dtype=np.int64)
-        inner[-1] = joins[move + 1]
-        parts_p.append(sampled)
-        parts_l.append(np.full(len(sampled), lines[move + 1], dtype=np.int64))
-        parts_j.append(inner)
-        done = move + 1
-    parts_p.append(points[done + 1 :])
-    parts_l.append(lines[done + 1 :])
-    parts_j.append(joins[done + 1 :])
-    return np.vstack(parts_p), np.concatenate(parts_l), np.concatenate(parts_j), error
+    moves = np.flatnonzero(arcs.direction)
+    sampled, counts, error = sample_arcs(points, arcs, moves, lines, max_error_mm=arc_error_mm)
+    # point 0, then each move's: a line its end, an arc its samples (the last its end)
+    sizes = np.ones(count - 1, dtype=np.int64)
+    sizes[moves] = counts
+    at = np.cumsum(sizes) - sizes + 1  # where each move's points start
+    total = int(sizes.sum()) + 1
+    out_points = np.empty((total, points.shape[1]))
+    out_lines = np.empty(total, dtype=np.int64)
+    out_joins = np.zeros(total, dtype=np.int64)
+    out_points[0], out_lines[0], out_joins[0] = points[0], lines[0], joins[0]
+    straight = np.flatnonzero(arcs.direction == 0)
+    out_points[at[straight]] = points[straight + 1]
+    out_lines[at[straight]] = lines[straight + 1]
+    out_joins[at[straight]] = joins[straight + 1]
+    inner = np.repeat(at[moves], counts) + (np.arange(len(sampled)) - np.repeat(
+        np.cumsum(counts) - counts, counts))
+    out_points[inner] = sampled
+    out_lines[inner] = np.repeat(lines[moves + 1], counts)
+    ends = at[moves] + counts - 1
+    out_joins[ends] = joins[moves + 1]
+    return out_points, out_lines, out_joins, error
