@@ -7,8 +7,10 @@ the results back in the same order, so the writer and the output are exactly tho
 conversion in one process.  Windows go in batches of about :data:`BATCH_POINTS` points (a
 CAM program's many short runs make many small windows, which cost more to send one by one
 than to certify), and at most :data:`AHEAD` batches per worker are out at a time: memory
-stays a few batches'.  A worker reads what it is sent in a thread of its own, so the parent
-never waits on a worker that waits on the parent.
+stays a few batches'.  The batch stage (:mod:`subtraj.core.batch`) sends its groups as
+tasks instead (:meth:`WindowWorkers.ordered`): a group's windows as flat arrays in one
+message, their certified records back in another.  A worker reads what it is sent in a
+thread of its own, so the parent never waits on a worker that waits on the parent.
 
 Workers share nothing but what they are sent.  They ignore SIGINT (the parent handles it and
 stops them), and on Linux die with the parent however it dies, so a stopped or killed
@@ -27,7 +29,7 @@ import queue
 import signal
 import sys
 import threading
-from collections.abc import Iterable, Iterator
+from collections.abc import Callable, Iterable, Iterator
 from types import TracebackType
 from typing import Any
 
@@ -191,6 +193,54 @@ class WindowWorkers:
         while ahead:
             yield self._back(ahead.popleft(), taken, count)
 
+    def ordered(self, function: Callable[..., Any],
+                tasks: Iterable[tuple[Any, tuple[Any, ...] | None]]
+                ) -> Iterator[tuple[Any, Any]]:
+        """``(key, function(*arguments))`` for each ``(key, arguments)`` of ``tasks``, in
+        order, the calls made by the workers in turn (a
+        :class:`~subtraj.core.batch.stage.TaskMap`; ``function`` is sent by name, the
+        arguments as arrays).  At most :data:`AHEAD` tasks per worker are out at a time;
+        a key without arguments waits behind them (at most :data:`MAX_WAITING`)."""
+        count = self.count
+        ahead: collections.deque[tuple[Any, int | None]] = collections.deque()
+        sent = 0
+        for key, arguments in tasks:
+            if arguments is None:
+                if not ahead:
+                    yield key, None
+                    continue
+                ahead.append((key, None))
+                while len(ahead) > MAX_WAITING:
+                    yield self._task_back(ahead.popleft())
+                continue
+            if not self._workers:  # the first task: the workers start
+                self.start()
+            while ahead and (ahead[0][1] is None or sent - ahead[0][1] >= AHEAD * count):
+                yield self._task_back(ahead.popleft())
+            process, conn = self._workers[sent % count]
+            try:
+                conn.send(("call", function, arguments))
+            except OSError:  # a broken pipe: it died
+                raise self._died(process) from None
+            ahead.append((key, sent))
+            sent += 1
+        while ahead:
+            yield self._task_back(ahead.popleft())
+
+    def _task_back(self, entry: tuple[Any, int | None]) -> tuple[Any, Any]:
+        """A task's result, from its worker (each gives its results in the order sent)."""
+        key, number = entry
+        if number is None:
+            return key, None
+        process, conn = self._workers[number % self.count]
+        try:
+            done = conn.recv()
+        except (EOFError, OSError):
+            raise self._died(process) from None
+        if isinstance(done, BaseException):  # a bug in the worker: raised here, as it was
+            raise done
+        return key, done
+
     def _send(self, worker: int, windows: list[Window]) -> None:
         process, conn = self._workers[worker]
         try:
@@ -249,9 +299,17 @@ def _serve(conn: Any, parent: int, job: Job) -> None:
     for signum in (signal.SIGTERM, signal.SIGHUP, signal.SIGQUIT):
         signal.signal(signum, signal.SIG_DFL)
     die_with(parent, signal.SIGKILL)  # it holds nothing to clean up
-    batches: queue.SimpleQueue[list[Window] | None] = queue.SimpleQueue()
+    batches: queue.SimpleQueue[Any] = queue.SimpleQueue()
     threading.Thread(target=_read, args=(conn, batches), daemon=True).start()
     while (batch := batches.get()) is not None:
+        if isinstance(batch, tuple):  # a task: ("call", function, arguments)
+            _, function, arguments = batch
+            try:
+                result = function(*arguments)
+            except Exception as error:  # noqa: BLE001 - the parent raises it at its task
+                result = error
+            conn.send(result)
+            continue
         done: list[Certified | BaseException] = []
         for window in batch:
             try:
@@ -265,7 +323,7 @@ def _serve(conn: Any, parent: int, job: Job) -> None:
                       * len(batch))
 
 
-def _read(conn: Any, batches: queue.SimpleQueue[list[Window] | None]) -> None:
+def _read(conn: Any, batches: queue.SimpleQueue[Any]) -> None:
     """Read what the parent sends as it comes (so its sends never wait on this worker's)."""
     try:
         while True:

@@ -211,13 +211,14 @@ def convert(items: Iterable[Item], job: Job, sink: Sink, *,
     window_map : certify the windows elsewhere, a whole window at a time (the output is the
         same); None: here, piece by piece as they are made (memory stays one piece's).
     batched : G-code blocks into a sink that takes tables go through the batch stage
-        (:mod:`subtraj.core.batch`: windows in groups, the same output); False: window by
-        window."""
+        (:mod:`subtraj.core.batch`: windows in groups, the same output; a window_map that
+        runs tasks certifies the groups); False: window by window."""
     if batched:
-        from subtraj.core.batch.stage import batchable, convert_batched
+        from subtraj.core.batch.stage import TaskMap, batchable, convert_batched
 
         if batchable(job, sink):
-            summary: Summary = convert_batched(items, job, sink)
+            tasks = window_map if isinstance(window_map, TaskMap) else None
+            summary: Summary = convert_batched(items, job, sink, tasks=tasks)
             return summary
     summary = Summary()
     events: Iterable[Window | Verbatim | RunEnd] = Preparer(job).windows(items)

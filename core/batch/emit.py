@@ -22,7 +22,7 @@ from subtraj.core.job import Job
 from subtraj.core.prepare.windows import Window
 from subtraj.core.toolpath import FloatArray, IntArray, Run, Verbatim
 
-__all__ = ["Emitter", "Windows", "Records"]
+__all__ = ["Emitter", "Windows", "Records", "NO_RECORDS"]
 
 
 @dataclass
@@ -101,7 +101,7 @@ class Emitter:
         self.sink = sink
         self.summary = summary
         self.stretch = _Stretch(0)
-        self._records = _NO_RECORDS
+        self._records = NO_RECORDS
         self._decimals = np.zeros(0, dtype=np.int64)
 
     def verbatim(self, block: Verbatim) -> None:
@@ -230,6 +230,6 @@ class Emitter:
         self.sink.piece_table(table)
 
 
-_NO_RECORDS = Records(np.zeros(0, dtype=np.int64), np.zeros((0, 3)), np.zeros(1, dtype=np.int64),
+NO_RECORDS = Records(np.zeros(0, dtype=np.int64), np.zeros((0, 3)), np.zeros(1, dtype=np.int64),
                       np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64),
                       np.zeros(0, dtype=np.int64), np.zeros(0), np.zeros(0))

@@ -10,6 +10,7 @@ program's order.
 
 from __future__ import annotations
 
+from collections.abc import Generator
 from dataclasses import dataclass
 
 import numpy as np
@@ -64,9 +65,11 @@ class Group:
     def full(self) -> bool:
         return self.size >= GROUP_POINTS or len(self.events) >= GROUP_EVENTS
 
-    def add(self, run: Run, preparer: Preparer, graded: bool) -> None:
+    def add(self, run: Run, preparer: Preparer, graded: bool) -> Generator[Group, None, Group]:
         """``run`` as sources: whole by the prepare kernel where it can, else by the
-        Preparer (raises its errors, located)."""
+        Preparer (which raises its errors, located), its windows spread over groups of
+        about :data:`GROUP_POINTS`: yields each group it fills, and returns the one that
+        goes on."""
         if (not run.continues and not run.closed and run.context == (0, 0)
                 and run.dims == DIMS and (run.arcs is None or not run.arcs.direction.any())
                 and preparer.idle):
@@ -75,29 +78,52 @@ class Group:
                         np.array([[RUN, 0, len(run.points_mm), 0, 0]], dtype=np.int64),
                         run, 0.0)
             self.events.append(Part(run, first, self.count, True, True, True))
-            return
+            return self
         windows = preparer.part(run)
-        first = self.count
         ranges = windows.ranges
-        if len(ranges):
-            rows = np.empty((len(ranges), SOURCE), dtype=np.int64)
-            rows[:, 0] = RANGE
-            rows[:, 1] = ranges[:, 0]
-            rows[:, 2] = ranges[:, 1] + 1
-            rows[:, 3] = ranges[:, 2]
-            rows[:, 4] = ranges[:, 3]
-            self._block(windows.points[:, : run.dims], windows.lines, rows, run,
-                        windows.error_mm)
+        group = self
+        done = 0
+        starts = windows.starts
+        while True:  # the ranges, as many as a group takes at a time
+            if group.full:
+                yield group
+                group = Group()
+            take = _fitting(ranges[done:], GROUP_POINTS - group.size)
+            chunk = ranges[done : done + take]
+            done += take
+            last = done == len(ranges) and not windows.whole
+            first = group.count
+            if len(chunk):
+                lo, hi = int(chunk[0, 0]), int(chunk[-1, 1])
+                rows = np.empty((len(chunk), SOURCE), dtype=np.int64)
+                rows[:, 0] = RANGE
+                rows[:, 1] = chunk[:, 0] - lo
+                rows[:, 2] = chunk[:, 1] + 1 - lo
+                rows[:, 3] = chunk[:, 2]
+                rows[:, 4] = chunk[:, 3]
+                group._block(windows.points[lo : hi + 1, : run.dims],
+                             windows.lines[lo : hi + 1], rows, run, windows.error_mm)
+            group.events.append(Part(run, first, group.count, starts and bool(len(chunk)),
+                                     windows.ends and last, False))
+            starts = starts and not len(chunk)
+            if done == len(ranges):
+                break
         for index, (points, lines, own, closed) in enumerate(windows.whole):
+            if group.full:
+                yield group
+                group = Group()
             window = _window(points, lines, own, closed, windows.error_mm, run,
-                             windows.starts and index == 0, graded)
+                             starts and index == 0, graded)
+            first = group.count
             if closed:  # the per-window path certifies it
-                self.closed[self.count] = window
+                group.closed[group.count] = window
             a, b = window.own
-            self._block(window.points_mm, window.lines,
-                        np.array([[WINDOW, 0, len(window.points_mm), a, b]], dtype=np.int64),
-                        run, windows.error_mm)
-        self.events.append(Part(run, first, self.count, windows.starts, windows.ends, False))
+            group._block(window.points_mm, window.lines,
+                         np.array([[WINDOW, 0, len(window.points_mm), a, b]], dtype=np.int64),
+                         run, windows.error_mm)
+            group.events.append(Part(run, first, group.count, starts and index == 0,
+                                     windows.ends and index == len(windows.whole) - 1, False))
+        return group
 
     def _block(self, points: FloatArray, lines: IntArray, rows: IntArray, run: Run,
                error: float) -> None:
@@ -110,3 +136,12 @@ class Group:
         self.errors.extend([error] * len(rows))
         self.size += len(points)
         self.count += len(rows)
+
+
+def _fitting(ranges: IntArray, room: int) -> int:
+    """How many of the windows ``ranges`` (rows first, last, a, b) fit in ``room`` points
+    (at least one)."""
+    if not len(ranges):
+        return 0
+    reach = ranges[:, 1] + 1 - ranges[0, 0]  # the points up to each window's last
+    return max(1, int(np.searchsorted(reach, room, side="right")))

@@ -25,8 +25,9 @@ errors are raised where and as that path raises them.  The output is byte for by
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Iterable
-from typing import Any
+from collections.abc import Callable, Iterable, Iterator
+from dataclasses import dataclass
+from typing import Any, Protocol, TypeVar, runtime_checkable
 
 import numpy as np
 
@@ -43,6 +44,7 @@ from subtraj.core.batch.certify_kernel import (
     L_REPEAT,
     L_STRAIGHT,
     LIMITS,
+    PARAMS,
     R_HIGH,
     R_LOW,
     R_START,
@@ -53,7 +55,8 @@ from subtraj.core.batch.certify_kernel import (
     VALUES,
     certify_windows,
 )
-from subtraj.core.batch.emit import _NO_RECORDS, Emitter, Records, Windows
+from subtraj.core.batch.emit import NO_RECORDS as _NO_RECORDS
+from subtraj.core.batch.emit import Emitter, Records, Windows
 from subtraj.core.batch.group import Group
 from subtraj.core.batch.pieces import TableSink
 from subtraj.core.batch.prepare_kernel import (
@@ -74,9 +77,12 @@ from subtraj.core.jit import ahead_of_time, compiled
 from subtraj.core.job import MAX_LEVEL, Job
 from subtraj.core.prepare.spacing import GROWTH
 from subtraj.core.prepare.windows import OVERLAP_POINTS, STRAIGHT_MM, WINDOW_POINTS, Preparer
-from subtraj.core.toolpath import FloatArray, Item, Verbatim
+from subtraj.core.toolpath import FloatArray, IntArray, Item, Verbatim
 
-__all__ = ["convert_batched", "batchable"]
+__all__ = ["convert_batched", "batchable", "certify_arrays", "TaskMap"]
+
+_K = TypeVar("_K")
+_R = TypeVar("_R")
 
 
 def batchable(job: Job, sink: object) -> bool:
@@ -92,44 +98,98 @@ def batchable(job: Job, sink: object) -> bool:
             and isinstance(sink, TableSink) and ahead_of_time())
 
 
-def convert_batched(items: Iterable[Item], job: Job, sink: Any) -> Any:
-    """:func:`subtraj.core.pipeline.convert` of a :func:`batchable` job, in groups."""
+@runtime_checkable
+class TaskMap(Protocol):
+    """Runs tasks elsewhere (worker processes), giving their results back in order."""
+
+    def ordered(self, function: Callable[..., _R],
+                tasks: Iterable[tuple[_K, tuple[Any, ...] | None]]) -> Iterator[tuple[_K, _R | None]]:
+        """``(key, function(*arguments))`` for each ``(key, arguments)`` of ``tasks``, in
+        order (``(key, None)`` where the arguments are None); ``tasks`` is read ahead."""
+        ...
+
+
+@dataclass
+class _Ready:
+    """A group prepared and budgeted, its windows to certify (or the error that stopped the
+    items after it, raised in its place)."""
+
+    group: Group
+    windows: Windows
+    params: FloatArray
+    decimals: IntArray
+    fallback: np.ndarray
+    feeds: list[float]
+    error: SubtrajError | None = None
+
+    def task(self) -> tuple[Any, ...] | None:
+        """The arguments of :func:`certify_arrays` (None: nothing to certify)."""
+        if not len(self.windows.own):
+            return None
+        windows = self.windows
+        return (windows.points, windows.starts, windows.own, self.params, self.fallback)
+
+
+def convert_batched(items: Iterable[Item], job: Job, sink: Any, *,
+                    tasks: TaskMap | None = None) -> Any:
+    """:func:`subtraj.core.pipeline.convert` of a :func:`batchable` job, in groups; tasks :
+    where the groups' windows are certified (None: here)."""
     from subtraj.core.pipeline import Summary
 
     summary = Summary()
-    prepare = compiled(prepare_windows, check=False)
-    certify = compiled(certify_windows, check=False)
-    assert prepare is not None and certify is not None
-    preparer = Preparer(job)
     emitter = Emitter(job, sink, summary)
-    group = Group()
-    for item in items:
-        if type(item) is Verbatim:
-            if group.count:
-                group.events.append(item)
-            else:
-                emitter.verbatim(item)
-            continue
-        try:
-            group.add(item, preparer, job.source.programmed)
-        except SubtrajError:
-            _pass(group, job, emitter, prepare, certify)  # what came before goes first
-            raise
-        if group.full:
-            _pass(group, job, emitter, prepare, certify)
-            group = Group()
-    _pass(group, job, emitter, prepare, certify)
+    ready = ((prepared, prepared.task()) for prepared in _groups(items, job))
+    done: Iterator[tuple[_Ready, Records | None]]
+    if tasks is None:
+        done = ((prepared, None if task is None else certify_arrays(*task))
+                for prepared, task in ready)
+    else:
+        done = tasks.ordered(certify_arrays, ready)
+    for prepared, records in done:
+        emitter.group(prepared.group, prepared.windows,
+                      _NO_RECORDS if records is None else records, prepared.params,
+                      prepared.decimals, prepared.feeds)
+        if prepared.error is not None:
+            emitter.flush()
+            raise prepared.error
     emitter.flush()
     return summary
 
 
-def _pass(group: Group, job: Job, emitter: Emitter, prepare: Callable[..., int],
-          certify: Callable[..., int]) -> None:
-    """One group through the stages into the sink."""
+def _groups(items: Iterable[Item], job: Job) -> Iterator[_Ready]:
+    """The items in prepared groups, in order; an error of the Preparer ends the last group
+    (raised after what came before it)."""
+    prepare = compiled(prepare_windows, check=False)
+    assert prepare is not None
+    preparer = Preparer(job)
+    group = Group()
+    for item in items:
+        if type(item) is Verbatim:
+            group.events.append(item)
+        else:
+            adding = group.add(item, preparer, job.source.programmed)
+            try:
+                while True:
+                    yield _ready(next(adding), job, prepare)
+            except StopIteration as stop:
+                group = stop.value
+            except SubtrajError as error:
+                ready = _ready(group, job, prepare)
+                ready.error = error
+                yield ready
+                return
+        if group.full:
+            yield _ready(group, job, prepare)
+            group = Group()
+    if group.events:
+        yield _ready(group, job, prepare)
+
+
+def _ready(group: Group, job: Job, prepare: Callable[..., int]) -> _Ready:
+    """``group``'s windows and their budgets."""
     if not group.count:  # verbatim blocks, and the ends of runs whose windows went before
-        emitter.group(group, _NO_WINDOWS, _NO_RECORDS, np.zeros((0, 1)),
-                      np.zeros(0, dtype=np.int64), [])
-        return
+        return _Ready(group, _NO_WINDOWS, np.zeros((0, PARAMS)), np.zeros(0, dtype=np.int64),
+                      np.zeros(0, dtype=bool), [])
     windows = _prepared(group, job, prepare)
     feeds: list[float] = []
     known: dict[int, float] = {}
@@ -149,8 +209,7 @@ def _pass(group: Group, job: Job, emitter: Emitter, prepare: Callable[..., int],
         errors, max_abs)
     if group.closed:
         fallback |= np.isin(windows.source, np.fromiter(group.closed, dtype=np.int64))
-    records = _certified(windows, params, fallback, certify)
-    emitter.group(group, windows, records, params, decimals, feeds)
+    return _Ready(group, windows, params, decimals, fallback, feeds)
 
 
 def _limits() -> FloatArray:
@@ -203,21 +262,24 @@ def _prepared(group: Group, job: Job, kernel: Callable[..., int]) -> Windows:
                    np.ascontiguousarray(table[:, [W_OWN_A, W_OWN_B]]), table[:, W_SOURCE].copy())
 
 
-def _certified(windows: Windows, params: FloatArray, fallback: np.ndarray,
-               kernel: Callable[..., int]) -> Records:
-    """Every window certified by :func:`certify_windows`, or marked for the per-window
-    path."""
-    count = len(windows.own)
+def certify_arrays(points: FloatArray, starts: IntArray, own: IntArray, params: FloatArray,
+                   fallback: np.ndarray) -> Records:
+    """Every window of a batch certified by :func:`certify_windows` (the arrays of
+    :class:`~subtraj.core.batch.emit.Windows`, each window's budget ``params`` (K, PARAMS)),
+    or marked for the per-window path (``fallback`` (K,) bool, and what the kernel leaves)."""
+    kernel = compiled(certify_windows, check=False)
+    assert kernel is not None
+    count = len(own)
     status = np.where(fallback, FALLBACK, DONE).astype(np.int64)
-    out_points = np.empty((len(windows.points) + 64, windows.points.shape[1]))
+    out_points = np.empty((len(points) + 64, points.shape[1]))
     out_records = np.empty((count + 16, RECORD), dtype=np.int64)
     out_values = np.empty((count + 16, VALUES))
     used = np.zeros(4, dtype=np.int64)
     limits = _limits()
     first = 0
     while True:
-        first = kernel(windows.points, windows.starts, windows.own, params, limits, first,
-                       out_points, out_records, out_values, status, used)
+        first = kernel(points, starts, own, params, limits, first, out_points, out_records,
+                       out_values, status, used)
         if first == count:
             break
         out_points = _more(out_points, int(used[0]))
