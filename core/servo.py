@@ -24,6 +24,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from subtraj.core.budget import Budget
+from subtraj.core.certify import Verdict, curve_check, refine
 from subtraj.core.errors import GeometryError
 from subtraj.core.job import MAX_DECIMALS, Job
 from subtraj.core.motion.check import limit_ratios
@@ -149,15 +150,46 @@ class ServoRuns:
 
     # ------------------------------------------------------------------ the steps
     def _plan(self, window: Window) -> list[_Planned]:
-        """The window's owned stretch of polyline, in stretches of at most
-        :data:`STRETCH_ROWS` periods at the speed cap (a long move at a low feed)."""
+        """The window's owned stretch of polyline, proven inside the band where the input is
+        the programmed path, in stretches of at most :data:`STRETCH_ROWS` periods at the
+        speed cap (a long move at a low feed)."""
+        planned: list[_Planned] = []
+        for piece, stream, bound, budget, stops in self._proven(window):
+            planned.extend(self._stretches(piece, stream, bound, budget, stops))
+        return planned
+
+    def _proven(self, window: Window) -> Iterator[tuple[Window, Stream, float, Budget, bool]]:
+        """The window's curve, fitted fine enough for the stream; for the programmed path its
+        polyline proven inside the band (the rows lie on it), the window refined where it is
+        not (:func:`~subtraj.core.certify.refine`; a window split there stops at the split):
+        (window, stream, bound, budget, stops at its end) for each proven piece."""
         job = self.job
         run = window.run
         feed = job.run_feed_mm_min(run.feed_mm_min)
-        limits = run_limits(job, run.dims)
-        budget = self._budget_of(window, feed)
-        fit = min(budget.fit_mm, max(polyline_tolerance_mm(limits, job.period_s), 1e-9))
-        stream = self._curve_of(window, feed, fit)
+        tolerance = max(polyline_tolerance_mm(run_limits(job, run.dims), job.period_s), 1e-9)
+        ends_at_wall = window.closed or window.own[1] == len(window.points_mm) - 1
+        work = [(window, 0, ends_at_wall)]
+        while work:
+            piece, rounds, stops = work.pop()
+            budget = self._budget_of(piece, feed)
+            stream = self._curve_of(piece, feed, min(budget.fit_mm, tolerance))
+            bound = stream.curve.choice.bound_mm
+            if job.source.programmed and not piece.closed:
+                check = curve_check(piece, stream)
+                if not check.distance_mm <= budget.band_mm:
+                    verdict = Verdict(None, check.distance_mm, check.interval_mm)
+                    parts = refine(piece, verdict, budget, rounds)
+                    walls = [True] * (len(parts) - 1) + [stops]  # a split is a stop
+                    work.extend((p, rounds + 1, w) for p, w in
+                                zip(reversed(parts), reversed(walls), strict=True))
+                    continue
+                bound = check.distance_mm + piece.reference_error_mm
+            yield piece, stream, bound, budget, stops
+
+    def _stretches(self, window: Window, stream: Stream, bound: float, budget: Budget,
+                   stops: bool) -> list[_Planned]:
+        job = self.job
+        limits = run_limits(job, window.run.dims)
         curve = stream.curve
         x = curve.vertices_mm
         cap = np.asarray(stream.feed_mm_min_v, dtype=np.float64) / 60.0
@@ -173,17 +205,16 @@ class ServoRuns:
                                                               axis=1))])
         keep = np.concatenate([[True], np.diff(arc) > 0.0])  # a vertex on the data point
         vertices, arc, cap = vertices[keep], arc[keep], cap[v0:v1 + 1][keep]
-        stops = window.closed or window.own[1] == len(window.points_mm) - 1
         if len(vertices) < 2:  # nothing owned to move along
             return []
         cuts = _stretch_cuts(arc, np.minimum(cap, float(limits.velocity_mm_s.max())),
                              STRETCH_ROWS * job.period_s)
         if not cuts:
-            return [_Planned(window, vertices, arc, cap, window.closed, stops, stream,
-                             curve.choice.bound_mm, budget)]
+            return [_Planned(window, vertices, arc, cap, window.closed, stops, stream, bound,
+                             budget)]
         x_cut, s_cut, c_cut = _split(vertices, arc, cap, cuts)
         return [_Planned(window, xs, ss - ss[0], cs, False, stops and n == len(x_cut) - 1,
-                         stream, curve.choice.bound_mm, budget)
+                         stream, bound, budget)
                 for n, (xs, ss, cs) in enumerate(zip(x_cut, s_cut, c_cut, strict=True))]
 
     def _stream(self, planned: _Planned, following: _Planned | None

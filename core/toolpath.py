@@ -17,7 +17,7 @@ from numpy.typing import NDArray
 
 from subtraj.core.errors import GeometryError
 
-__all__ = ["FloatArray", "IntArray", "Verbatim", "Arcs", "Run", "Item", "frozen"]
+__all__ = ["FloatArray", "IntArray", "Move", "Verbatim", "Arcs", "Run", "Item", "frozen"]
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
@@ -31,6 +31,27 @@ def frozen(array: NDArray[_T]) -> NDArray[_T]:
 
 
 @dataclass(frozen=True)
+class Move:
+    """The motion of a block written back verbatim, for an output that streams every motion
+    (a servo table).
+
+    kind : 'rapid', 'line' or 'arc'; 'other' a move the stream cannot follow (a canned cycle,
+    a probe, G28/G30, a move in machine coordinates).  start_mm, end_mm : (x, y, z) program
+    coordinates, mm (NaN where unknown).  feed_mm_min : the feed in force (None for a rapid
+    or where none is).  centre_mm, clockwise, turns, plane : an arc's (see :class:`Arcs`).
+    """
+
+    kind: str
+    start_mm: tuple[float, float, float]
+    end_mm: tuple[float, float, float]
+    feed_mm_min: float | None = None
+    centre_mm: tuple[float, float, float] | None = None
+    clockwise: bool = False
+    turns: int = 1
+    plane: tuple[int, int, int] = (0, 1, 2)
+
+
+@dataclass(frozen=True)
 class Verbatim:
     """A block written back verbatim: its original text (no line ending), its input line, and
     whether it moves the tool (a rapid, a move the pipeline leaves alone).
@@ -40,7 +61,8 @@ class Verbatim:
     reason : why a feed move was left alone (a rotary axis moves, M codes on the line, ...);
     '' for every other block (rapids included).  position_mm : where the tool is after the
     block (program coordinates, mm; NaN for an axis the reader does not know; None where
-    it did not read the block).
+    it did not read the block).  move : its motion, where it moves (:class:`Move`).
+    dwell_s : the time it dwells (G4).
     """
 
     text: str
@@ -49,6 +71,8 @@ class Verbatim:
     codes: tuple[str, ...] | None = None
     reason: str = ""
     position_mm: tuple[float, float, float] | None = None
+    move: Move | None = None
+    dwell_s: float = 0.0
 
 
 @dataclass(frozen=True)

@@ -88,6 +88,10 @@ class Passthrough:
     codes : the line's G codes, then its M codes, as names ('G1', 'G59.1', 'M3'), for the
     profile check; None where the line was not read (after the program end).
     reason : why a feed move is left alone ('': not a feed move, or a rapid).
+    motion_code : for a line that moves, the motion mode that moved it (tenths: 0 a rapid,
+    10 G1, 20/30 an arc, others a cycle, a probe, G28...); arc : an arc's (centre (3,),
+    clockwise, turns).  dwell_s : a G4's dwell (s).  For an output that streams every
+    motion (a servo table).
     """
 
     line: int
@@ -97,6 +101,9 @@ class Passthrough:
     motion: bool = False
     codes: tuple[str, ...] | None = None
     reason: str = ""
+    motion_code: int | None = None
+    arc: tuple[Vec3, bool, int] | None = None
+    dwell_s: float = 0.0
 
 
 @dataclass(frozen=True)

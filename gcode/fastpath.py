@@ -169,19 +169,19 @@ def fast_move(machine: Machine, row: list[float], line: int, text: str) -> Event
     if motion == 0:  # a rapid, written back as it is
         end = machine.arrive(0, ex, ey, ez)
         return Passthrough(line, text, end, machine.modal, True,
-                           codes=("G0",) if g == g else ())
+                           codes=("G0",) if g == g else (), motion_code=0)
     if motion == 10:
         start = machine.position()
         end = machine.arrive(10, ex, ey, ez)
         if speed == speed:  # moves and sets the spindle speed: left as it is
             return Passthrough(line, text, end, machine.modal, True,
-                               codes=("G1",) if g == g else (), reason=_WITH_S)
+                               codes=("G1",) if g == g else (), reason=_WITH_S, motion_code=10)
         # an unknown axis that the line does not name stays unknown and is not touched
         if known or ((x != x or sx == sx) and (y != y or sy == sy) and (z != z or sz == sz)):
             return _line_feed(line, text, start, end, machine.modal)
         codes = ("G1",) if g == g else ()
         return Passthrough(line, text, end, machine.modal, True, codes=codes,
-                           reason=UNKNOWN_START)
+                           reason=UNKNOWN_START, motion_code=10)
     if not known:
         return None
     try:

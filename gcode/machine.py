@@ -89,6 +89,8 @@ class Machine:
         self._motion_handlers = self._handlers(dialect.motion)
         self._nonmodal_handlers = self._handlers(dialect.nonmodal)
         # per-line scratch, set by step()
+        self._dwell_s = 0.0
+        self._motion_code: int | None = None
         self._moved = False
         self._arc: tuple[Vec3, bool, int] | None = None
         self._extra_moved = False
@@ -136,8 +138,11 @@ class Machine:
     def _verbatim(self, block: Block, motion: bool, reason: str = "") -> Passthrough:
         codes = tuple(code_name("G", code) for code in block.g) + tuple(
             code_name("M", code) for code in block.m)
+        code = self._motion_code if motion else None
+        arc = self._arc if code in (20, 30) else None
         return Passthrough(block.line, block.text, self.position(), self.modal, motion,
-                        codes=codes, reason=reason)
+                           codes=codes, reason=reason, motion_code=code, arc=arc,
+                           dwell_s=self._dwell_s)
 
     def after_end(self, text: str, line: int) -> Passthrough:
         """Lines after M2/M30 or the closing '%': not executed, written back as they are."""
@@ -157,6 +162,7 @@ class Machine:
 
     def step(self, block: Block) -> Event:
         """The event of one line's block (the general path: every code, every check)."""
+        self._dwell_s = 0.0
         if block.empty:
             if block.percent:
                 if not self.seen_text:
@@ -190,6 +196,8 @@ class Machine:
         motion_before = self.motion
         self._moved = False
         self._arc = None
+        self._dwell_s = 0.0
+        self._motion_code = None
 
         # modes first (rs274ngc order: feed mode, F, S, T, M6, spindle, ..., plane, units)
         if "F" in words:  # before this line's G20/G21, as in rs274ngc (F is step 3, units 12)
@@ -230,6 +238,8 @@ class Machine:
         self._extra_moved = False
         if nonmodal is not None:
             self._nonmodal_handlers[nonmodal](block, nonmodal)
+            if self._moved:  # G28, G30: through a point to a stored one
+                self._motion_code = nonmodal
             if nonmodal in (100, 921, 922, 923):  # offsets changed: where is unknown
                 self.extra.forget()
             elif nonmodal in AXIS_USERS_0:
@@ -240,9 +250,11 @@ class Machine:
             if nonmodal == 530:
                 self._g53_motion(block, effective)
                 self.extra.forget(words)
+                self._motion_code = 530  # in machine coordinates
             else:
                 self._motion_handlers[effective](block, effective)
                 if self._moved:
+                    self._motion_code = effective
                     self._extra_moved = self.extra.move(
                         words, incremental=self.distance == "G91", scale=self.scale)
         if mgroups.get(4) in (20, 300):
@@ -444,6 +456,7 @@ class Machine:
             raise block.error("G40", "dwell time (P word) missing with G4")
         if block.words["P"] < 0:
             raise block.error("P", "negative dwell time with G4")
+        self._dwell_s = block.words["P"]  # seconds, as LinuxCNC reads P
 
     def cmd_G10(self, block: Block, code: int) -> None:
         """Tool table / coordinate system data: the active offsets may change."""

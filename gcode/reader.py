@@ -18,8 +18,8 @@ from collections.abc import Iterable, Iterator
 import numpy as np
 
 from subtraj.core.errors import InputError, quote
-from subtraj.core.toolpath import Arcs, Item, Run, Verbatim, frozen
-from subtraj.gcode.events import BatchedEvent, Feed, FeedLines, Modal, Passthrough
+from subtraj.core.toolpath import Arcs, Item, Move, Run, Verbatim, frozen
+from subtraj.gcode.events import BatchedEvent, Feed, FeedLines, Modal, Passthrough, Vec3, vec
 from subtraj.gcode.interpreter import interpret_chunks
 from subtraj.gcode.source import ByteStream, lexed_chunks
 
@@ -28,6 +28,7 @@ __all__ = ["read_gcode", "runs_of", "PLANE_AXES", "PART_MOVES"]
 #: A chain is given out in parts of this many moves.
 PART_MOVES = 32768
 MM_PER_INCH = 25.4
+NAN = float("nan")
 
 #: (u, v, normal) axis indices of each arc plane; G18's first axis is Z (LinuxCNC's ZX).
 PLANE_AXES: dict[str, tuple[int, int, int]] = {
@@ -75,8 +76,13 @@ class _Reader:
                     or any(unknown[axis] for axis in plane)):
                 # the move starts or ends where the controller decides (after G28, ...):
                 # nothing to smooth, keep the line
+                move = _move(10 if event.kind == "line" else (20 if event.clockwise else 30),
+                             event.start_mm, event.end_mm, event.modal,
+                             (event.centre_mm, event.clockwise, event.turns)
+                             if event.centre_mm is not None else None)
                 return [*self.flush(), Verbatim(text=event.text, line=event.line, moves=True,
-                                                position_mm=(end[0], end[1], end[2]))]
+                                                position_mm=(end[0], end[1], end[2]),
+                                                move=move)]
             # axes unknown at both ends are not moved by the line: 0 here, never written
             start = [0.0 if gone else value for gone, value in zip(unknown, start, strict=True)]
             end = [0.0 if gone else value for gone, value in zip(unknown, end, strict=True)]
@@ -195,6 +201,7 @@ def runs_of(events: Iterable[BatchedEvent], *, name: str = "<input>") -> Iterato
     """Runs and verbatim blocks, in program order, from the interpreter's events."""
     reader = _Reader(name)
     feed = reader.feed
+    at = vec(NAN, NAN, NAN)  # where the tool is (NaN: not known)
     for event in events:
         if type(event) is Feed:
             done = feed(event)
@@ -207,9 +214,34 @@ def runs_of(events: Iterable[BatchedEvent], *, name: str = "<input>") -> Iterato
         elif isinstance(event, Passthrough):
             yield from reader.flush()
             x, y, z = event.position_mm.tolist()
+            move = None
+            if event.motion and event.motion_code is not None:
+                move = _move(event.motion_code, at, event.position_mm, event.modal, event.arc)
             yield Verbatim(text=event.text, line=event.line, moves=event.motion,
-                           codes=event.codes, reason=event.reason, position_mm=(x, y, z))
+                           codes=event.codes, reason=event.reason, position_mm=(x, y, z),
+                           move=move, dwell_s=event.dwell_s)
+            at = event.position_mm
+            continue
+        else:
+            continue
+        at = event.end_mm if isinstance(event, Feed) else event.ends_mm[-1]
     yield from reader.flush()
+
+
+def _move(code: int, start: Vec3, end: Vec3, modal: Modal,
+          arc: tuple[Vec3, bool, int] | None) -> Move:
+    """The :class:`~subtraj.core.toolpath.Move` of a line moved by motion mode ``code``."""
+    kind = {0: "rapid", 10: "line", 20: "arc", 30: "arc"}.get(code, "other")
+    if kind == "arc" and arc is None:
+        kind = "other"
+    x0, y0, z0 = start.tolist()
+    x1, y1, z1 = end.tolist()
+    centre, clockwise, turns = (None, False, 1) if arc is None else (
+        tuple(arc[0].tolist()), arc[1], arc[2])
+    return Move(kind, (x0, y0, z0), (x1, y1, z1),
+                feed_mm_min=None if kind == "rapid" else modal.feed_mm_min,
+                centre_mm=centre, clockwise=clockwise, turns=turns,
+                plane=PLANE_AXES[modal.plane])
 
 
 def read_gcode(stream: ByteStream, *, name: str = "<input>", size: int = 0) -> Iterator[Item]:

@@ -33,6 +33,8 @@ def _expanded(lines: list[str]) -> list[Feed | Passthrough]:
 def _same_value(a: object, b: object) -> bool:
     if isinstance(a, np.ndarray) or isinstance(b, np.ndarray):
         return (a is None) == (b is None) and np.array_equal(a, b, equal_nan=True)
+    if isinstance(a, tuple) and isinstance(b, tuple):  # an arc: (centre, clockwise, turns)
+        return len(a) == len(b) and all(_same_value(x, y) for x, y in zip(a, b, strict=True))
     return a == b
 
 

@@ -44,7 +44,8 @@ from subtraj.core.toolpath import FloatArray, IntArray
 from subtraj.core.walk import blocks
 from subtraj.core.walk.sampler import chord_per_vertex, walk_until
 
-__all__ = ["Verdict", "certify", "refine", "straight", "DENSIFY_ROUNDS", "KEEP_STEPS"]
+__all__ = ["Verdict", "certify", "curve_check", "refine", "straight", "DENSIFY_ROUNDS",
+           "KEEP_STEPS"]
 
 #: Rounds of point insertion tried on a window before it is split.
 DENSIFY_ROUNDS = 2
@@ -100,7 +101,7 @@ def certify(window: Window, stream: Stream, budget: Budget) -> Verdict:
         return Verdict(_pieces([chunk], stream, budget, 0.0, window.reference_error_mm), 0.0,
                        None)
     if budget.against == "moves" and not window.closed:
-        check = _curve_check(window, stream)
+        check = curve_check(window, stream)
         if not check.distance_mm <= budget.band_mm:
             return Verdict(None, check.distance_mm, check.interval_mm)
         polyline, intervals = check.distance_mm, check.interval_mm
@@ -163,7 +164,7 @@ def _rounding_mm(points_mm: FloatArray, budget: Budget) -> float:
     return float(np.sqrt((moved**2).sum(axis=1)).max())
 
 
-def _curve_check(window: Window, stream: Stream) -> BandCheck:
+def curve_check(window: Window, stream: Stream) -> BandCheck:
     """Fréchet bound between the curve's polyline cut to the owned data points and the
     programmed polyline (or, for the NURBS baseline, its whole walk)."""
     a, b = window.own
