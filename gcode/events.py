@@ -57,6 +57,8 @@ class Feed:
     kind : 'line' (G1) or 'arc' (G2/G3).  start_mm, end_mm : (3,) float64 program coords, mm.
     centre_mm : (3,) arc centre (its axis-normal coordinate equals start's), None for lines.
     clockwise : G2.  turns : P word (1 = ordinary arc).  modal : state in force for the move.
+    modes : the plane, distance and units codes on the line ('G18', 'G91'), which the reader
+    writes back on a line of their own when the move is smoothed.
     """
 
     line: int
@@ -68,6 +70,7 @@ class Feed:
     centre_mm: Vec3 | None = None
     clockwise: bool = False
     turns: int = 1
+    modes: tuple[str, ...] = ()
 
     @property
     def position_mm(self) -> Vec3:

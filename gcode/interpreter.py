@@ -17,7 +17,8 @@ from collections.abc import Iterable, Iterator
 
 from subtraj.core.errors import InputError
 from subtraj.gcode import fastpath
-from subtraj.gcode.events import BatchedEvent, Event
+from subtraj.gcode.events import BatchedEvent, Event, FeedLines
+from subtraj.gcode.language.stage import Stage
 from subtraj.gcode.lexer import Chunk
 from subtraj.gcode.machine import Machine
 from subtraj.gcode.source import text_chunks
@@ -26,14 +27,16 @@ __all__ = ["interpret", "interpret_batched", "interpret_chunks"]
 
 
 def interpret(lines: Iterable[str], *, name: str) -> Iterator[Event]:
-    """Yield one event per input line (line endings stripped; CRLF is fine).
+    """Yield one event per input line (line endings stripped; CRLF is fine), every plain
+    line by the general path (a block, :meth:`~subtraj.gcode.machine.Machine.step`).
 
     A generator: it holds one line at a time.  Raises InputError (file ``name``, line,
     column) for anything it does not know or LinuxCNC would reject.
     """
-    machine = Machine(name)
-    for number, raw in enumerate(lines, start=1):
-        yield machine.line(raw, number)
+    stage = Stage(Machine(name), name=name, plain=_general_events)
+    for event in stage.events(text_chunks(lines, 1)):
+        assert not isinstance(event, FeedLines)
+        yield event
 
 
 def interpret_batched(lines: Iterable[str], *, name: str) -> Iterator[BatchedEvent]:
@@ -50,19 +53,51 @@ def interpret_chunks(chunks: Iterable[Chunk], *, name: str,
 
     refused : None, the first error is raised; a list, every line's error is appended to it
     and the line skipped (as if it were not there), for a scan that counts them.
-    machine : the state to run on (a new one if None), for a caller that reads it after."""
+    machine : the state to run on (a new one if None), for a caller that reads it after.
+    The language (parameters, expressions, O-words) is read by
+    :class:`~subtraj.gcode.language.stage.Stage`, which gives the runs of plain lines to the
+    fast paths here."""
     machine = Machine(name) if machine is None else machine
-    for chunk in chunks:
-        yield from _chunk_events(machine, chunk, name, refused)
+    stage = Stage(machine, name=name, plain=_FastPaths(), refused=refused)
+    return stage.events(chunks)
 
 
-def _chunk_events(machine: Machine, chunk: Chunk, name: str,
-                  refused: list[InputError] | None) -> Iterator[BatchedEvent]:
-    table = fastpath.MoveTable(chunk)
+def _general_events(machine: Machine, chunk: Chunk, name: str,
+                    refused: list[InputError] | None, start: int,
+                    stop: int) -> Iterator[BatchedEvent]:
+    """Lines ``start:stop`` of ``chunk`` by the general path, one block each."""
+    texts = chunk.texts()
+    for index in range(start, stop):
+        number = chunk.first_line + index
+        if machine.ended:
+            yield machine.after_end(texts[index], number)
+        else:
+            yield machine.step(chunk.block(index, name))
+
+
+class _FastPaths:
+    """Lines ``start:stop`` of a chunk by the fast paths where they apply (its
+    :class:`~subtraj.gcode.fastpath.MoveTable` made once per chunk)."""
+
+    def __init__(self) -> None:
+        self._chunk: Chunk | None = None
+        self._table: fastpath.MoveTable | None = None
+
+    def __call__(self, machine: Machine, chunk: Chunk, name: str,
+                 refused: list[InputError] | None, start: int,
+                 stop: int) -> Iterator[BatchedEvent]:
+        if chunk is not self._chunk or self._table is None:
+            self._chunk, self._table = chunk, fastpath.MoveTable(chunk)
+        return _chunk_events(machine, chunk, self._table, name, refused, start, stop)
+
+
+def _chunk_events(machine: Machine, chunk: Chunk, table: fastpath.MoveTable, name: str,
+                  refused: list[InputError] | None, start: int,
+                  stop: int) -> Iterator[BatchedEvent]:
     texts = chunk.texts()
     plain, fast, cells = table.plain, table.fast, table.cells
     first = chunk.first_line
-    index, count = 0, len(texts)
+    index, count = start, stop
     while index < count:
         number = first + index
         try:

@@ -7,14 +7,28 @@ conversion counts and reports (stderr, the metrics report).
 
 from __future__ import annotations
 
-from subtraj.gcode.codes import AXES, FEED_ARC_WORDS, FEED_LINE_WORDS, PLANE_AXES
+from subtraj.core.job import code_name
+from subtraj.gcode.codes import AXES, FEED_ARC_WORDS, FEED_LINE_WORDS, G_GROUP, PLANE_AXES
 from subtraj.gcode.events import UNKNOWN_START, Plane
 from subtraj.gcode.extra_axes import EXTRA_AXES
 from subtraj.gcode.lexer import Block
+from subtraj.gcode.nurbs import NURBS, NURBS_END
 
-__all__ = ["left_alone"]
+__all__ = ["left_alone", "mode_words", "MODE_GROUPS"]
 
 _PROBES = (382, 383, 384, 385)
+#: Modal groups whose codes may stand on a smoothed move's line: plane (G17-G19), distance
+#: (G90/G91) and units (G20/G21).  They set the state the move runs in; the reader writes
+#: them back on a line of their own (:func:`mode_words`).
+MODE_GROUPS = frozenset({2, 3, 6})
+
+
+def mode_words(block: Block) -> tuple[str, ...]:
+    """The plane, distance and units codes of a line ('G18', 'G91'), in line order."""
+    g = block.g
+    if not g or (len(g) == 1 and G_GROUP[g[0]] == 1):  # the common line: a motion code
+        return ()
+    return tuple(code_name("G", code) for code in g if G_GROUP[code] in MODE_GROUPS)
 
 
 def left_alone(block: Block, groups: dict[int, int], motion: int | None,
@@ -25,8 +39,10 @@ def left_alone(block: Block, groups: dict[int, int], motion: int | None,
     groups : the line's G codes by modal group (tenths); motion : the motion mode it ran in;
     start : (3,) where it started, mm (NaN unknown); plane : the plane after the line;
     extra_moved : it moved an axis beyond X Y Z (or named one not known)."""
-    if motion == 0:
+    if motion == 0 or motion == NURBS:  # never smoothed (G5.2: the tool goes at G5.3)
         return ""
+    if motion == NURBS_END:
+        return "a NURBS block (G5.2 ... G5.3): LinuxCNC makes its curve"
     if motion not in (10, 20, 30):
         return "a probe move" if motion in _PROBES else "a canned cycle"
     if groups.get(0) == 530:
@@ -35,7 +51,7 @@ def left_alone(block: Block, groups: dict[int, int], motion: int | None,
         return "a '/' block-delete line"
     if block.m or block.active:
         return "M codes or an active comment on the line"
-    if len(block.g) > (1 if 1 in groups else 0):
+    if sum(G_GROUP[code] not in MODE_GROUPS for code in block.g) > (1 if 1 in groups else 0):
         return "other G codes on the line"
     if extra_moved:
         return "it moves an axis beyond X Y Z (A B C U V W)"

@@ -108,6 +108,11 @@ class Block:
             self._spans = _one_line(self.text, self.line).spans(0)
         return self._spans.get(key, (1, self.text.strip()))
 
+    def set_spans(self, spans: dict[str, tuple[int, str]]) -> None:
+        """The columns and texts :meth:`where` gives, for a block not lexed from its text
+        (a line of the language stage, :mod:`subtraj.gcode.language`)."""
+        self._spans = spans
+
     def error(self, key: str, message: str) -> InputError:
         """An InputError at word ``key``, quoting it: ``'G41': cutter compensation ...``."""
         col, text = self.where(key)

@@ -40,9 +40,10 @@ from subtraj.gcode.codes import (
 from subtraj.gcode.cycles import canned_cycle
 from subtraj.gcode.events import Event, Feed, Modal, Plane, Vec3, Verbatim, vec
 from subtraj.gcode.extra_axes import ExtraAxes
-from subtraj.gcode.left_alone import left_alone
+from subtraj.gcode.left_alone import left_alone, mode_words
 from subtraj.gcode.lexer import Block, tokenize
 from subtraj.gcode.numbers import fixed
+from subtraj.gcode.nurbs import NURBS, NURBS_END, Nurbs, control_point, end_nurbs
 
 __all__ = ["Machine", "MM_PER_INCH"]
 
@@ -84,6 +85,7 @@ class Machine:
         self.cycle: dict[str, float] = {}  # sticky canned-cycle words, program units
         self.cycle_level = NAN  # Z where the current run of canned cycles started, mm
         self.extra = ExtraAxes()  # A B C U V W
+        self.nurbs = Nurbs()  # the control points of a G5.2 block
         self.ended = False
         self.tape = False
         self.seen_text = False
@@ -91,12 +93,13 @@ class Machine:
             0: self.cmd_G0, 10: self.cmd_G1, 20: self.cmd_G2, 30: self.cmd_G3,
             382: self.cmd_G38, 383: self.cmd_G38, 384: self.cmd_G38, 385: self.cmd_G38,
             800: self.cmd_G80, **{code: self.cmd_cycle for code in CYCLES},
+            NURBS: self.cmd_G5_2,
         }
         self._nonmodal_handlers: dict[int, Callable[[Block, int], None]] = {
             40: self.cmd_G4, 100: self.cmd_G10, 280: self.cmd_G28, 300: self.cmd_G28,
             281: self.cmd_nothing, 301: self.cmd_nothing, 520: self.cmd_G52,
             530: self.cmd_nothing, 920: self.cmd_G92, 921: self.cmd_forget,
-            922: self.cmd_forget, 923: self.cmd_forget,
+            922: self.cmd_forget, 923: self.cmd_forget, NURBS_END: self.cmd_G5_3,
         }
         # per-line scratch, set by step()
         self._moved = False
@@ -249,6 +252,8 @@ class Machine:
         if not self._moved:
             return self._verbatim(block, False)
         motion = groups.get(1, self.motion)
+        if groups.get(0) == NURBS_END:  # the NURBS curve: LinuxCNC's move
+            motion = NURBS_END
         reason = left_alone(block, groups, motion, start, plane=self.plane,
                             extra_moved=self._extra_moved)
         if reason is not None:
@@ -256,12 +261,14 @@ class Machine:
         start_mm = start_array
         if start_mm is None:
             start_mm = vec(*start)
+        modes = mode_words(block)
         if motion == 10:
-            return Feed(block.line, block.text, "line", start_mm, self.position(), self.modal)
+            return Feed(block.line, block.text, "line", start_mm, self.position(), self.modal,
+                        modes=modes)
         assert self._arc is not None
         centre, clockwise, turns = self._arc
         return Feed(block.line, block.text, "arc", start_mm, self.position(), self.modal,
-                    centre_mm=centre, clockwise=clockwise, turns=turns)
+                    centre_mm=centre, clockwise=clockwise, turns=turns, modes=modes)
 
     def _check_block_delete(self, block: Block, groups: dict[int, int]) -> None:
         """A '/' line may run or not (operator's switch): it may not change modal state."""
@@ -419,6 +426,14 @@ class Machine:
         col, _ = block.where(key)
         return InputError(f"{quote(block.text.strip())}: {message}", file=self.name,
                           line=block.line, col=col)
+
+    def cmd_G5_2(self, block: Block, code: int) -> None:
+        """G5.2 NURBS control points (:func:`subtraj.gcode.nurbs.control_point`)."""
+        control_point(self, block, code)
+
+    def cmd_G5_3(self, block: Block, code: int) -> None:
+        """G5.3: the NURBS curve runs (:func:`subtraj.gcode.nurbs.end_nurbs`)."""
+        end_nurbs(self, block, code)
 
     def cmd_cycle(self, block: Block, code: int) -> None:
         """Canned cycles G73/G74/G81-G89 (:func:`subtraj.gcode.cycles.canned_cycle`)."""

@@ -28,6 +28,9 @@ __all__ = ["read_gcode", "runs_of", "PLANE_AXES", "PART_MOVES"]
 
 #: A chain is given out in parts of this many moves.
 PART_MOVES = 32768
+#: A chain keeps the mode words of its moves in groups of equal words, in order, up to this
+#: many groups (then each goes with an earlier group of the same words).
+MODE_GROUPS_KEPT = 256
 MM_PER_INCH = 25.4
 
 #: (u, v, normal) axis indices of each arc plane; G18's first axis is Z (LinuxCNC's ZX).
@@ -42,7 +45,8 @@ _KNOWN = (False, False, False)
 class _Chain:
     """The moves collected so far, as flat arrays (compact, fast to append to)."""
 
-    __slots__ = ("modal", "xyz", "lines", "direction", "centres", "turns", "end", "unknown")
+    __slots__ = ("modal", "xyz", "lines", "direction", "centres", "turns", "end", "unknown",
+                 "modes")
 
     def __init__(self, modal: Modal, start: list[float], line: int,
                  unknown: tuple[bool, ...]) -> None:
@@ -54,6 +58,9 @@ class _Chain:
         self.centres = array("d")  # per arc move: cx cy cz
         self.turns = array("q")  # per arc move
         self.end = start
+        # the mode words of its moves after the first (which set nothing new): written
+        # after the run, as [words, first line, lines] groups
+        self.modes: list[list[object]] = []
 
     @property
     def moves(self) -> int:
@@ -82,6 +89,8 @@ class _Reader:
             end = [0.0 if gone else value for gone, value in zip(unknown, end, strict=True)]
         out, chain = self._chain_for(event.modal, start, unknown, event.line,
                                      f": {quote(event.text.strip())}")
+        if event.modes:
+            out = self._modes(chain, event, out)
         if event.kind == "arc":
             if event.centre_mm is None:
                 raise InputError("arc without a centre", file=self.name, line=event.line, col=1)
@@ -123,6 +132,24 @@ class _Reader:
             chain = self.chain = _Chain(modal, start, line, unknown)
         return out, chain
 
+    def _modes(self, chain: _Chain, event: Feed, out: list[Item] | None) -> list[Item] | None:
+        """The plane, distance and units words of a smoothed move, written back as a line of
+        their own: before the run for its first move (they may set its state), after the
+        run for the others (they set what is already set), so that the controller sets the
+        same modes as often as the program does."""
+        if chain.moves == 0:
+            line = Verbatim(text=" ".join(event.modes), line=event.line, codes=event.modes)
+            return [*(out or []), line]
+        groups = chain.modes
+        same = groups[-1] if groups and groups[-1][0] == event.modes else None
+        if same is None and len(groups) >= MODE_GROUPS_KEPT:  # (they all set nothing new)
+            same = next((group for group in groups if group[0] == event.modes), None)
+        if same is None:
+            groups.append([event.modes, event.line, 1])
+        else:
+            same[2] = int(same[2]) + 1  # type: ignore[call-overload]
+        return out
+
     def feed_lines(self, batch: FeedLines) -> list[Item] | None:
         """Add a batch of line moves: the same chains and runs as :meth:`feed` line by line.
 
@@ -150,8 +177,17 @@ class _Reader:
 
     def flush(self) -> Iterator[Item]:
         chain, self.chain = self.chain, None
-        if chain is not None and chain.moves > 0:
+        if chain is not None:
+            yield from self._flush_chain(chain)
+
+    def _flush_chain(self, chain: _Chain) -> Iterator[Item]:
+        """The chain's last part, then the mode lines of its moves."""
+        if chain.moves > 0:
             yield self._part(chain, continues=False)
+        for words, line, count in chain.modes:
+            assert isinstance(words, tuple) and isinstance(line, int)
+            for _ in range(int(count)):  # type: ignore[call-overload]
+                yield Verbatim(text=" ".join(words), line=line, codes=words)
 
     def _part(self, chain: _Chain, *, continues: bool) -> Run:
         """The chain's moves so far as a run; with ``continues`` the chain goes on from its

@@ -68,10 +68,10 @@ def test_crlf_cr_cr_lf_and_cr_only_files_read_as_lf(end: bytes) -> None:
 
 def test_errors_name_the_line_in_a_later_buffer(monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.setattr(source, "BUFFER_BYTES", 16)
-    data = b"G21 G90\n" + b"G0 X1\n" * 50 + b"G0 X#1\n"
+    data = b"G21 G90\n" + b"G0 X1\n" * 50 + b"G0 X1 X#1\n"
     with pytest.raises(InputError) as error:
         _from_bytes(data)
-    assert (error.value.line, error.value.col) == (52, 5)
+    assert (error.value.line, error.value.col) == (52, 7)
 
 
 def test_verbatim_items_carry_their_codes() -> None:

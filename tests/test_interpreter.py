@@ -71,7 +71,7 @@ def test_modal_motion_feed_and_incremental_moves() -> None:
         [1, 0, 0], [1, 1, 0], [2, 0.5, 0], [2.25, 0.5, 0], [0, 0.5, 0]]
     assert all(e.modal.feed_mm_min == 200 for e in events[1:])
     assert events[4].modal.distance == "G91" and isinstance(events[4], Feed)
-    assert isinstance(events[3], Verbatim) and events[3].motion  # G91 on the line
+    assert isinstance(events[3], Feed) and events[3].modes == ("G91",)  # G91 on the line
     assert isinstance(events[2], Feed) and np.array_equal(events[2].start_mm, [1, 0, 0])
 
 
@@ -197,7 +197,7 @@ def test_mixed_lines_are_verbatim_motion_and_feed_lines_are_feed() -> None:
         "N10 G1 X6 (plain comment)\nG1 X7 (MSG, hi)\nG1 X8 A10\nG1 F50\nG1 X9 F60\n")
     kinds = [(type(e).__name__, getattr(e, "motion", None)) for e in events[1:]]
     assert kinds == [("Feed", None), ("Verbatim", True), ("Verbatim", True),
-                     ("Verbatim", True), ("Verbatim", True), ("Feed", None),
+                     ("Verbatim", True), ("Feed", None), ("Feed", None),
                      ("Verbatim", True), ("Verbatim", True), ("Verbatim", False),
                      ("Feed", None)]
     assert pos(events[-1]) == [9, 0, 0] and events[-1].modal.feed_mm_min == 60

@@ -1,0 +1,460 @@
+"""The language stage: the rs274ngc language evaluated in front of the interpreter.
+
+Plain lines outside any O-word block go to the interpreter's own paths unchanged (its fast
+paths included), a chunk at a time: a program without parameters, expressions, O-words or
+polar words costs one look at each chunk's error column.  Every other line is read here
+(:mod:`~subtraj.gcode.language.reader`), its values evaluated, and the interpreter
+(:class:`~subtraj.gcode.machine.Machine`) runs the block of numbers it makes.  Each input
+line still gives exactly one event, in order:
+
+* a move outside any O-word block whose words use parameters or expressions is a move like
+  any other: its values are known, and it may be smoothed;
+* a line that assigns a parameter is written back as it is (the lines after it read it);
+* every line of a ``sub``, ``if``, loop body (and the O-word lines themselves) is written
+  back as it is: one text runs as often as the block runs.  It is run all the same, as
+  LinuxCNC runs it (a loop as often as it loops, a sub when it is called), so that the tool
+  position and the modal state after the block are known;
+* a value only the machine knows (a probe result, a HAL pin, an offset kept by the
+  controller) makes the axes it reaches unknown, and the line is written back as it is.
+
+The lines of subs and loops are kept in a :class:`~subtraj.gcode.language.store.LineStore`
+as they stream by, and read from there when the program runs them again.  A program that
+goes on running kept lines (an endless loop: LinuxCNC would never end it either) is stopped
+after :data:`MAX_REPEATED_LINES` lines run again for one input line.
+"""
+
+from __future__ import annotations
+
+import bisect
+import math
+from collections.abc import Callable, Iterable, Iterator
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from subtraj.core.errors import InputError
+from subtraj.core.job import code_name
+from subtraj.gcode import lex_kernel as k
+from subtraj.gcode.events import BatchedEvent, Event, Feed, Verbatim
+from subtraj.gcode.language.blocks import PolarState, block_of
+from subtraj.gcode.language.control import Control, OWord, Position, read_oword
+from subtraj.gcode.language.expressions import Value
+from subtraj.gcode.language.parameters import READ_ONLY, Parameters
+from subtraj.gcode.language.reader import Items, LineReader
+from subtraj.gcode.language.store import LineStore
+from subtraj.gcode.language.text import LineText
+from subtraj.gcode.lexer import Block, Chunk
+
+if TYPE_CHECKING:
+    from subtraj.gcode.machine import Machine
+
+__all__ = ["Stage", "LANGUAGE_ERRORS", "MAX_REPEATED_LINES", "IN_BLOCK", "ASSIGNS",
+           "MACHINE_VALUE"]
+
+#: The lexer's refusals that are the language: lines read by this stage.
+LANGUAGE_ERRORS = (k.ERR_O_WORD, k.ERR_PARAMETER, k.ERR_EXPRESSION, k.ERR_POLAR_DISTANCE,
+                   k.ERR_POLAR_ANGLE)
+_LANGUAGE = frozenset(LANGUAGE_ERRORS)
+#: What LinuxCNC still refuses in a line it skips (its comments, its length), and the
+#: control bytes subtraj refuses anywhere.
+_SKIPPED_ERRORS = frozenset({k.ERR_UNCLOSED_COMMENT, k.ERR_NESTED_COMMENT,
+                             k.ERR_COMMENT_CONTROL, k.ERR_CONTROL, k.ERR_LINE_TOO_LONG})
+#: Lines run again from the store (loops, calls) for one input line before the program is
+#: taken for an endless loop.
+MAX_REPEATED_LINES = 2_000_000
+
+#: Why a feed move is written back as it is (the left-alone report).
+IN_BLOCK = "inside an O-word block (sub, loop or if): its text runs as often as the block"
+ASSIGNS = "a parameter assignment on the line"
+MACHINE_VALUE = "it uses a value only the machine knows (a probe result, a HAL pin, an offset)"
+
+_LOOPS = frozenset({"sub", "do", "while", "repeat"})
+_NAN = math.nan
+
+#: The interpreter's plain path: (machine, chunk, name, refused, start, stop) -> events.
+PlainPath = Callable[["Machine", Chunk, str, "list[InputError] | None", int, int],
+                     Iterator[BatchedEvent]]
+
+
+@dataclass
+class _Line:
+    """A line as read: its O-word, or its items (None: a plain line for the lexer's
+    block), or skipped (not read: LinuxCNC is skipping)."""
+
+    skipped: bool = False
+    word: OWord | None = None
+    items: Items | None = None
+    text: LineText | None = None
+    delete: bool = False
+    number: int | None = None
+
+
+class Stage:
+    """The language stage of one program run (see the module doc).
+
+    machine : the interpreter; plain : its plain path for runs of plain lines; refused :
+    None, the first error is raised; a list, errors are appended and the line is dropped
+    (the control flow starts again from the main program)."""
+
+    def __init__(self, machine: Machine, *, name: str, plain: PlainPath,
+                 refused: list[InputError] | None = None) -> None:
+        self.machine = machine
+        self.name = name
+        self.plain = plain
+        self.refused = refused
+        self.parameters = Parameters(self._system, self._position)
+        self.control = Control(self.parameters, name)
+        self.store = LineStore()
+        self.blocks: list[tuple[str, str]] = []  # the O-word blocks open in the text
+        self.number = 0  # the line being read
+        self.budget = MAX_REPEATED_LINES
+
+    # ------------------------------------------------------------ the input
+    def events(self, chunks: Iterable[Chunk]) -> Iterator[BatchedEvent]:
+        """One event per line of ``chunks`` (consecutive, from line 1)."""
+        try:
+            for chunk in chunks:
+                yield from self._chunk(chunk)
+        finally:
+            self.store.close()
+
+    def _at_top(self) -> bool:
+        control = self.control
+        return not self.blocks and control.skipping is None and not control.defining_sub
+
+    def _chunk(self, chunk: Chunk) -> Iterator[BatchedEvent]:
+        errors = chunk.lines[:, k.L_ERROR]
+        language = np.flatnonzero(np.isin(errors, LANGUAGE_ERRORS)).tolist()
+        count = len(chunk)
+        index = 0
+        texts: list[str] | None = None
+        while index < count:
+            if self._at_top():
+                found = bisect.bisect_left(language, index)
+                stop = language[found] if found < len(language) else count
+                if stop > index:
+                    self.store.passed()
+                    yield from self.plain(self.machine, chunk, self.name, self.refused, index,
+                                          stop)
+                    index = stop
+                    continue
+            if texts is None:
+                texts = chunk.texts()
+            event = self._live(chunk, index, texts[index])
+            if event is not None:
+                yield event
+            index += 1
+
+    # ------------------------------------------------------------ one line
+    def _live(self, chunk: Chunk, index: int, text: str) -> Event | None:
+        """The event of input line ``index`` of ``chunk`` (None: refused and counted)."""
+        number = chunk.first_line + index
+        machine = self.machine
+        self.number = number
+        try:
+            if machine.ended:
+                self.store.passed()
+                return machine.after_end(text, number)
+            opened = bool(self.blocks)
+            skipping = self.control.skipping is not None
+            line = self._read(chunk, index, text, number)
+            kept_before = self._keeping()
+            if line.word is not None:
+                self._structure(line.word)
+            if kept_before or self._keeping():
+                offset = self.store.keep([text], number)[0]
+                here = Position(offset, number)
+                after = Position(offset + len(text) + 1, number + 1)
+            else:
+                self.store.passed()
+                here, after = Position(None, number), Position(None, number + 1)
+            in_block = opened or bool(self.blocks) or skipping
+            event = self._run(chunk, index, text, line, here, after, in_block)
+            if self.control.jump is not None:
+                self.budget = MAX_REPEATED_LINES
+                self._follow()
+            return event
+        except InputError as err:
+            if self.refused is None:
+                raise
+            self.refused.append(err)
+            self.control.reset()
+            return None
+
+    def _keeping(self) -> bool:
+        """Lines are kept while a sub or a loop is open in the text."""
+        return any(keyword in _LOOPS for keyword, _ in self.blocks)
+
+    def _structure(self, word: OWord) -> None:
+        """The O-word blocks open in the text, after O-word line ``word``."""
+        keyword, label = word.keyword, word.label
+        closes = {"endsub": "sub", "endwhile": "while", "endrepeat": "repeat", "endif": "if"}
+        if keyword in ("sub", "do", "repeat", "if"):
+            self.blocks.append((keyword, label))
+        elif keyword == "while":
+            if ("do", label) in self.blocks:
+                self._close(("do", label))
+            else:
+                self.blocks.append((keyword, label))
+        elif keyword in closes:
+            self._close((closes[keyword], label))
+
+    def _close(self, block: tuple[str, str]) -> None:
+        if block in self.blocks:
+            where = len(self.blocks) - 1 - self.blocks[::-1].index(block)
+            del self.blocks[where:]
+
+    def _read(self, chunk: Chunk, index: int, text: str, number: int) -> _Line:
+        """Read line ``index`` of ``chunk`` as LinuxCNC reads it in the current state."""
+        row = chunk.lines[index]
+        error, flags = int(row[k.L_ERROR]), int(row[k.L_FLAGS])
+        skipping = self.control.skipping is not None
+        if error and error not in _LANGUAGE:
+            if skipping and error not in _SKIPPED_ERRORS:
+                return _Line(skipped=True)
+            found = chunk.error(index, self.name)
+            assert found is not None
+            raise found
+        if error or flags & k.LF_PROGRAM:
+            line = LineText(text, name=self.name, line=number)
+            reader = LineReader(line, self)
+            delete, n_word = reader.prefix()
+            if reader.text.startswith("o", reader.pos):
+                if delete:
+                    raise line.error(reader.pos, "an O-word on a '/' block-delete line: "
+                                     "whether it runs depends on the operator")
+                return _Line(word=read_oword(reader, self.control), text=line)
+            if skipping:
+                return _Line(skipped=True)
+            return _Line(items=reader.items(), text=line, delete=delete, number=n_word)
+        return _Line(skipped=skipping)
+
+    def _run(self, chunk: Chunk, index: int, text: str, line: _Line, here: Position,
+             after: Position, in_block: bool) -> Event:
+        """Run a read line; its event (written back as it is where ``in_block``)."""
+        machine = self.machine
+        if line.word is not None:  # may run moves: the writer's path mode goes back first
+            self.control.oword(line.word, here, after)
+            return self._verbatim(here.line, text, (), "")
+        if line.skipped:
+            codes, feed = _codes_of(chunk, index)
+            return self._verbatim(here.line, text, codes, IN_BLOCK if feed else "")
+        event, block, assigns, unknown = self._execute(chunk, index, line)
+        if isinstance(event, Feed):
+            reason = IN_BLOCK if in_block else ASSIGNS if assigns else \
+                MACHINE_VALUE if unknown else None
+            if reason is None:
+                return event
+        elif in_block or (unknown and event.motion):
+            reason = event.reason or (MACHINE_VALUE if unknown and event.motion else "")
+        else:
+            return event
+        return Verbatim(event.line, event.text, machine.position(), machine.modal,
+                        in_block or event.motion or isinstance(event, Feed),
+                        codes=_codes(block), reason=reason)
+
+    def _verbatim(self, number: int, text: str, codes: tuple[str, ...],
+                  reason: str) -> Verbatim:
+        """A line of a block or an O-word line: written back as it is; it may run moves
+        (a call, a loop), so it counts as moving the tool for the writer."""
+        machine = self.machine
+        return Verbatim(number, text, machine.position(), machine.modal, True, codes=codes,
+                        reason=reason)
+
+    def _execute(self, chunk: Chunk, index: int, line: _Line
+                 ) -> tuple[Event, Block, bool, bool]:
+        """Execute a line that is not an O-word line: (its event, its block, whether it
+        assigns parameters, whether a value only the machine knows is in it)."""
+        machine = self.machine
+        if line.items is None:
+            block = chunk.block(index, self.name)
+            return machine.step(block), block, False, False
+        items, text = line.items, line.text
+        assert text is not None
+        polar = None
+        if items.radius is not None or items.theta is not None:
+            polar = PolarState(machine.plane, machine.distance == "G91", machine.scale,
+                               machine.x, machine.y, machine.motion)
+        block, unknown = block_of(text, items, delete=line.delete, number=line.number,
+                                  polar=polar)
+        parameters = self.parameters
+        settings = items.settings
+        for setting in [s for s in settings if isinstance(s.target, int)] + \
+                [s for s in settings if isinstance(s.target, str)]:
+            value = None if line.delete else setting.value  # the operator's switch decides
+            if isinstance(setting.target, int):
+                parameters.set_numbered(setting.target, value)
+            else:
+                parameters.set_named(setting.target, value)
+        return machine.step(block), block, bool(settings), unknown
+
+    # ------------------------------------------------------------ kept lines
+    def _follow(self) -> None:
+        """Run kept lines from where the control flow jumped, until it comes back to the
+        input line after the current one."""
+        control = self.control
+        while control.jump is not None:
+            jump, control.jump = control.jump, None
+            if jump.offset is None or jump.offset >= self.store.size:
+                self._back_to_input(jump)
+                return
+            self._run_kept(jump)
+
+    def _back_to_input(self, jump: Position) -> None:
+        following = self.number + 1
+        if jump.line != following or (jump.offset is not None and self.store.live != following):
+            raise InputError(f"the program jumps to line {jump.line}, which subtraj did not "
+                             "keep (an O-word label used out of its block?)", file=self.name,
+                             line=self.number, col=1)
+
+    def _run_kept(self, start: Position) -> None:
+        """Run kept lines from ``start`` until a jump leaves the store (or the program
+        ends)."""
+        assert start.offset is not None
+        offset, number = start.offset, start.line
+        control, machine, store = self.control, self.machine, self.store
+        live_line = self.number
+        try:
+            while True:
+                if offset >= store.size:
+                    self.number = live_line
+                    self._back_to_input(Position(offset, number))
+                    return
+                self.budget -= 1
+                if self.budget < 0:
+                    raise InputError(
+                        f"more than {MAX_REPEATED_LINES:,} lines run again in loops and "
+                        f"subroutines for line {live_line} (an endless loop?): subtraj stops "
+                        "here", file=self.name, line=number, col=1)
+                chunk, index, following = store.line_at(offset, number)
+                text = chunk.texts()[index]
+                self.number = number
+                line = self._read(chunk, index, text, number)
+                if line.word is not None:
+                    control.oword(line.word, Position(offset, number),
+                                  Position(following, number + 1))
+                elif not line.skipped:
+                    self._execute(chunk, index, line)
+                if machine.ended:
+                    return
+                jump = control.jump
+                if jump is not None:
+                    control.jump = None
+                    if jump.offset is None or jump.offset >= store.size:
+                        self.number = live_line
+                        self._back_to_input(jump)
+                        return
+                    offset, number = jump.offset, jump.line
+                else:
+                    offset, number = following, number + 1
+        finally:
+            self.number = live_line
+
+    # ------------------------------------------------------------ the scope
+    def read_numbered(self, index: int) -> Value:
+        return self.parameters.numbered(index)
+
+    def read_named(self, name: str) -> tuple[bool | None, Value]:
+        return self.parameters.named(name)
+
+    def assignable(self, index: int) -> bool:
+        return index not in READ_ONLY
+
+    def add_named(self, name: str) -> None:
+        if self.parameters.predefined(name) or name.startswith(("_hal[", "_ini[")):
+            raise InputError(f"cannot assign to read-only parameter #<{name}>",
+                             file=self.name, line=self.number, col=1)
+        self.parameters.add_named(name)
+
+    @property
+    def defining_sub(self) -> bool:
+        return self.control.defining_sub
+
+    def _position(self, axis: int) -> Value:
+        """``#5420 + axis``: the position in program units (None: unknown)."""
+        machine = self.machine
+        if axis < 3:
+            value = (machine.x, machine.y, machine.z)[axis] / machine.scale
+        else:
+            letter = "ABCUVW"[axis - 3]
+            value = machine.extra.values[letter]
+            if axis >= 6:
+                value /= machine.scale
+        return None if value != value else value
+
+    def _system(self, name: str) -> Value | type[Ellipsis]:
+        """A predefined named parameter (``...``: not one)."""
+        machine, control = self.machine, self.control
+        axis = _AXES.get(name)
+        if axis is not None:
+            return self._position(axis)
+        fixed = _FIXED.get(name, Ellipsis)
+        if fixed is not Ellipsis:
+            return fixed
+        if name in _MACHINE_ONLY:
+            return None
+        if name == "_line":
+            return float(self.number)
+        if name == "_motion_mode":
+            motion = machine.motion
+            return 800.0 if motion is None else None if motion < 0 else float(motion)
+        if name == "_plane":
+            return {"G17": 170.0, "G18": 180.0, "G19": 190.0}[machine.plane]
+        flags = {"_metric": machine.units == "G21", "_imperial": machine.units == "G20",
+                 "_absolute": machine.distance == "G90",
+                 "_incremental": machine.distance == "G91",
+                 "_ijk_absolute_mode": machine.arc_distance == "G90.1"}
+        if name in flags:
+            return float(flags[name])
+        if name in ("_retract_r_plane", "_retract_old_z"):
+            to_r = machine.retract_to_r
+            return None if to_r is None else float(to_r == (name == "_retract_r_plane"))
+        if name == "_feed":
+            feed = machine.feed_mm_min
+            return 0.0 if feed is None else feed / machine.scale
+        if name == "_value":
+            return control.returned[0]
+        if name == "_value_returned":
+            return float(control.returned[1])
+        if name == "_call_level":
+            return float(control.level)
+        return Ellipsis
+
+
+_AXES = {f"_{letter}": axis for axis, letter in enumerate("xyzabcuvw")}
+#: Predefined values that never change here (G93, G95, G96, G7, cutter compensation and
+#: remapping are not read by subtraj).
+_FIXED: dict[str, Value] = {
+    "_ccomp": 400.0, "_inverse_time": 0.0, "_units_per_minute": 1.0, "_units_per_rev": 0.0,
+    "_spindle_rpm_mode": 1.0, "_spindle_css_mode": 0.0, "_lathe_diameter_mode": 0.0,
+    "_lathe_radius_mode": 1.0, "_remap_level": 0.0,
+}
+#: Predefined values only the machine knows.
+_MACHINE_ONLY = frozenset({
+    "_vmajor", "_vminor", "_metric_machine", "_coord_system", "_tool_offset", "_spindle_on",
+    "_spindle_cw", "_mist", "_flood", "_speed_override", "_feed_override", "_adaptive_feed",
+    "_feed_hold", "_rpm", "_current_tool", "_current_pocket", "_selected_pocket",
+    "_selected_tool", "_abs_x", "_abs_y", "_abs_z", "_abs_a", "_abs_b", "_abs_c", "_task",
+})
+
+
+def _codes(block: Block) -> tuple[str, ...]:
+    return tuple(code_name("G", code) for code in block.g) + tuple(
+        code_name("M", code) for code in block.m)
+
+
+def _codes_of(chunk: Chunk, index: int) -> tuple[tuple[str, ...], bool]:
+    """The G and M codes the lexer read on line ``index`` of ``chunk`` (up to an error),
+    and whether the line looks like a feed move (an axis word or G1-G3, no G0)."""
+    row = chunk.lines[index]
+    first, count = int(row[k.L_FIRST_WORD]), int(row[k.L_WORDS])
+    letters = chunk.words[first:first + count, k.W_LETTER].tolist()
+    values = chunk.values[first:first + count].tolist()
+    g = [round(v * 10) for letter, v in zip(letters, values, strict=True)
+         if letter == 71 and v == v]
+    m = [round(v * 10) for letter, v in zip(letters, values, strict=True)
+         if letter == 77 and v == v]
+    feed = 0 not in g and (any(code in (10, 20, 30) for code in g)
+                           or any(chr(letter) in "XYZABCUVW" for letter in letters))
+    return tuple(code_name("G", c) for c in g) + tuple(code_name("M", c) for c in m), feed
