@@ -24,9 +24,9 @@ __all__ = [
 CYCLES = frozenset({730, 740, 810, 820, 830, 840, 850, 860, 870, 880, 890})
 
 G_GROUP: dict[int, int] = {
-    0: 1, 10: 1, 20: 1, 30: 1, 382: 1, 383: 1, 384: 1, 385: 1, 800: 1,
+    0: 1, 10: 1, 20: 1, 30: 1, 382: 1, 383: 1, 384: 1, 385: 1, 800: 1, 52: 1,
     **{code: 1 for code in CYCLES},
-    40: 0, 100: 0, 280: 0, 281: 0, 300: 0, 301: 0, 520: 0, 530: 0,
+    40: 0, 100: 0, 280: 0, 281: 0, 300: 0, 301: 0, 520: 0, 530: 0, 53: 0,
     920: 0, 921: 0, 922: 0, 923: 0,
     170: 2, 180: 2, 190: 2,
     900: 3, 910: 3,
@@ -45,8 +45,6 @@ G_GROUP: dict[int, int] = {
 REFUSED_G = {
     50: "G5 cubic splines are not supported",
     51: "G5.1 quadratic splines are not supported",
-    52: "G5.2 NURBS blocks are not supported",
-    53: "G5.3 NURBS blocks are not supported",
     70: "G7 lathe diameter mode is not supported",
     330: "G33 spindle-synchronized motion is not supported",
     331: "G33.1 rigid tapping is not supported",
@@ -102,7 +100,7 @@ def _r_used(motion: int | None, groups: dict[int, int], ms: list[int]) -> bool:
     return motion in (20, 30) or motion in CYCLES or groups.get(0) == 100 or 190 in ms
 
 def _p_used(motion: int | None, groups: dict[int, int], ms: list[int]) -> bool:
-    return (motion in (20, 30, 820, 860, 880, 890) or groups.get(0) in (40, 100)
+    return (motion in (20, 30, 52, 820, 860, 880, 890) or groups.get(0) in (40, 100)
             or groups.get(13) == 640
             or any(m in (190, 500, 510, 520, 530, 620, 630, 640, 650, 660) for m in ms))
 
@@ -111,7 +109,7 @@ def _q_used(motion: int | None, groups: dict[int, int], ms: list[int]) -> bool:
             or any(m in (190, 610, 660, 670, 680) for m in ms))
 
 def _l_used(motion: int | None, groups: dict[int, int], ms: list[int]) -> bool:
-    return motion in CYCLES or groups.get(0) == 100 or 660 in ms
+    return motion in CYCLES or motion == 52 or groups.get(0) == 100 or 660 in ms
 
 def _h_used(motion: int | None, groups: dict[int, int], ms: list[int]) -> bool:
     return groups.get(8) in (430, 432)
@@ -128,9 +126,10 @@ WORD_USERS: dict[str, tuple[_WordUse, str]] = {
     "J": (_ijk_used, "G2, G3, G10 or G87"),
     "K": (_ijk_used, "G2, G3, G10 or G87"),
     "R": (_r_used, "G2, G3, G10, M19 or a canned cycle"),
-    "P": (_p_used, "G2, G3, G4, G10, G64, G82, G86, G88, G89, M19, M50-M53 or M62-M66"),
+    "P": (_p_used, "G2, G3, G4, G5.2, G10, G64, G82, G86, G88, G89, M19, M50-M53 or "
+                   "M62-M66"),
     "Q": (_q_used, "G10, G64, G73, G83, M19, M61, M66, M67 or M68"),
-    "L": (_l_used, "G10, a canned cycle or M66"),
+    "L": (_l_used, "G5.2, G10, a canned cycle or M66"),
     "H": (_h_used, "G43 or G43.2"),
     "D": (_never, "cutter compensation (refused)"),
     "E": (_e_used, "M66, M67 or M68"),

@@ -1,8 +1,8 @@
 """G5.2/G5.3 NURBS blocks as LinuxCNC 2.9 runs them: ``G5.2`` (modal) gathers control
 points (X and Y, weight P, order L), ``G5.3`` moves the tool along the curve, which ends at
-the last control point (Z and the other axes stay).  Like
-:mod:`subtraj.gcode.cycles`, these handlers run on the machine's state.  The curve is LinuxCNC's to make: the
+the last control point (Z and the other axes stay).  The curve is LinuxCNC's to make: the
 lines are written back as they are; what the interpreter needs is where the tool ends.
+Like :mod:`subtraj.gcode.cycles`, these handlers run on the machine's state.
 
 Control points of a G91 block are relative to where the block started (the tool does not
 move until G5.3).  rs274ngc's checks and messages: X and Y together, a positive weight on

@@ -15,9 +15,9 @@ import math
 
 from subtraj.core.errors import InputError, quote
 from subtraj.gcode.codes import AXIS_USERS_0, CYCLES, G_GROUP
-from subtraj.gcode.language.polar import PolarProblem, polar_xy
-from subtraj.gcode.language.reader import Items, Word, integer
-from subtraj.gcode.language.text import LineText
+from subtraj.gcode.language.expressions import Value
+from subtraj.gcode.language.polar import PolarProblem, polar_cycle_xy, polar_xy
+from subtraj.gcode.language.reader import Items, integer
 from subtraj.gcode.lexer import Block
 
 __all__ = ["block_of", "UNKNOWN_ALLOWED", "PolarState"]
@@ -43,88 +43,94 @@ class PolarState:
         self.motion = motion
 
 
-def _g_code(word: Word, text: LineText) -> int:
+def _g_code(value: float, col: int, text: str, at: _Where) -> int:
     """A G word's code in tenths, as LinuxCNC's read_g rounds and checks it."""
-    assert word.value is not None
-    tenths = 10.0 * word.value
+    tenths = 10.0 * value
     code = math.floor(tenths)
     if tenths - code > 0.999:
         code = math.ceil(tenths)
     elif tenths - code > 0.001:
-        raise _at(word, text, "G code out of range")
+        raise at(col, text, "G code out of range")
     if code > 999:
-        raise _at(word, text, "G code out of range")
+        raise at(col, text, "G code out of range")
     if code < 0:
-        raise _at(word, text, "negative G code used")
+        raise at(col, text, "negative G code used")
     return int(code)
 
 
-def _m_code(word: Word, text: LineText) -> int:
+def _m_code(value: float, col: int, text: str, at: _Where) -> int:
     """An M word's code in tenths: an integer 0-199, as LinuxCNC's read_m checks it."""
-    assert word.value is not None
-    number = integer(word.value)
+    number = integer(value)
     if number is None:
-        raise _at(word, text, "non integer value for integer")
+        raise at(col, text, "non integer value for integer")
     if number < 0:
-        raise _at(word, text, "negative M code used")
+        raise at(col, text, "negative M code used")
     if number > 199:
-        raise _at(word, text, "M code greater than 199")
+        raise at(col, text, "M code greater than 199")
     return number * 10
 
 
-def _at(word: Word, text: LineText, message: str) -> InputError:
-    return InputError(f"{quote(word.text)}: {message}", file=text.name, line=text.line,
-                      col=word.col)
+class _Where:
+    """Errors of one line."""
+
+    def __init__(self, name: str, line: int) -> None:
+        self.name = name
+        self.line = line
+
+    def __call__(self, col: int, text: str, message: str) -> InputError:
+        return InputError(f"{quote(text)}: {message}", file=self.name, line=self.line, col=col)
 
 
-def block_of(text: LineText, items: Items, *, delete: bool, number: int | None,
-             polar: PolarState | None) -> tuple[Block, bool]:
-    """The block of a read line and whether a value only the machine knows is in it.
-    polar : the interpreter's state, where the line has polar words."""
-    block = Block(text.line, text.raw, text.name)
+def block_of(raw: str, items: Items, *, line: int, name: str, delete: bool,
+             number: int | None, polar: PolarState | None) -> tuple[Block, bool]:
+    """The block of an evaluated line (``raw``: its text, line ``line`` of ``name``) and
+    whether a value only the machine knows is in it.  polar : the interpreter's state,
+    where the line has polar words."""
+    at = _Where(name, line)
+    block = Block(line, raw, name)
     spans: dict[str, tuple[int, str]] = {}
     unknown = False
-    for word in items.words:
-        letter = word.letter
-        if word.value is None and letter not in UNKNOWN_ALLOWED:
-            raise _at(word, text, f"the {letter} word is a value only the machine knows (a "
-                                  "probe result, a HAL pin, an offset): subtraj cannot "
-                                  "follow the program from here")
+    for letter, value, col, text in items.words:
+        if value is None and letter not in UNKNOWN_ALLOWED:
+            raise at(col, text, f"the {letter} word is a value only the machine knows (a "
+                                "probe result, a HAL pin, an offset): subtraj cannot follow "
+                                "the program from here")
         if letter == "G":
-            code = _g_code(word, text)
+            assert value is not None
+            code = _g_code(value, col, text, at)
             block.g.append(code)
-            spans.setdefault(f"G{code}", (word.col, word.text))
+            spans.setdefault(f"G{code}", (col, text))
         elif letter == "M":
-            code = _m_code(word, text)
+            assert value is not None
+            code = _m_code(value, col, text, at)
             block.m.append(code)
-            spans.setdefault(f"M{code}", (word.col, word.text))
+            spans.setdefault(f"M{code}", (col, text))
         else:
-            value = word.value
             if value is None:
                 unknown = True
                 value = math.nan
             block.words[letter] = value
-            spans[letter] = (word.col, word.text)
+            spans[letter] = (col, text)
     block.comments = items.comments
     block.active = items.active
     block.block_delete = delete
     block.number = number
     if items.radius is not None or items.theta is not None:
         assert polar is not None
-        unknown = _polar(block, items, text, polar, spans) or unknown
+        unknown = _polar(block, items, polar, spans, at) or unknown
     block.set_spans(spans)
     return block, unknown
 
 
-def _polar(block: Block, items: Items, text: LineText, state: PolarState,
-           spans: dict[str, tuple[int, str]]) -> bool:
+def _polar(block: Block, items: Items, state: PolarState,
+           spans: dict[str, tuple[int, str]], at: _Where) -> bool:
     """Put the X and Y words of the line's polar words in ``block``; whether only the
     machine knows them."""
     first = items.radius if items.radius is not None else items.theta
     assert first is not None
 
     def refuse(message: str) -> InputError:
-        return _at(first, text, message)
+        return at(first[1], first[2], message)
 
     groups = {G_GROUP.get(code): code for code in block.g}
     if state.plane != "G17":
@@ -138,19 +144,21 @@ def _polar(block: Block, items: Items, text: LineText, state: PolarState,
         raise refuse("polar coordinates can only be used for motion")
     incremental = state.incremental if 3 not in groups else groups[3] == 910
     motion = groups.get(1, state.motion)
-    if incremental and motion in CYCLES:
-        raise refuse("polar words in an incremental (G91) canned cycle are not supported")
     scale = state.scale if 6 not in groups else (MM_PER_INCH if groups[6] == 200 else 1.0)
     x, y = state.x_mm / scale, state.y_mm / scale
     if 60 in block.m or 12 in groups:  # the tool change or offsets decide where it is
         x = y = math.nan
-    radius = False if items.radius is None else items.radius.value
-    theta = False if items.theta is None else items.theta.value
+    radius: Value | bool = False if items.radius is None else items.radius[0]
+    theta: Value | bool = False if items.theta is None else items.theta[0]
+    repeats = block.words.get("L", 1.0)
     try:
-        px, py = polar_xy(radius, theta, x=x, y=y, incremental=incremental)
+        if incremental and motion in CYCLES and repeats == repeats and repeats >= 1:
+            px, py = polar_cycle_xy(radius, theta, x=x, y=y, repeats=round(repeats))
+        else:
+            px, py = polar_xy(radius, theta, x=x, y=y, incremental=incremental)
     except PolarProblem as problem:
         raise refuse(str(problem)) from None
     block.words["X"], block.words["Y"] = px, py
-    shown = (first.col, " ".join(w.text for w in (items.radius, items.theta) if w))
+    shown = (first[1], " ".join(w[2] for w in (items.radius, items.theta) if w))
     spans["X"] = spans["Y"] = shown
     return radius is None or theta is None

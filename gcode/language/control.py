@@ -11,27 +11,26 @@ O-word line; a jump is left in :attr:`Control.jump` for the line source to follo
 
 Labels: ``sub``, ``endsub``, ``call`` and ``return`` labels are global, every other label is
 local to the sub it is in (LinuxCNC names it ``sub#label``).  Subroutines must be defined
-before they are called (LinuxCNC's manual asks so; called sooner, LinuxCNC fails at the
-definition); calls nest at most :data:`CALL_LEVELS` deep.
+before they are called, as LinuxCNC's manual asks: a sub called sooner is sought further on,
+as LinuxCNC seeks it, and the program is refused where LinuxCNC fails (at the definition, or
+at the end of the file: subroutine files are not read); calls nest at most
+:data:`CALL_LEVELS` deep.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from subtraj.core.errors import InputError, quote
+from subtraj.core.errors import InputError
 from subtraj.gcode.language.expressions import Value
-from subtraj.gcode.language.parameters import SUB_PARAMETERS, Parameters
-from subtraj.gcode.language.reader import LineReader
+from subtraj.gcode.language.parameters import Parameters
+from subtraj.gcode.language.reader import KEYWORDS, LineError, OLine, Scope, integer
 
 __all__ = ["Position", "OWord", "Control", "CALL_LEVELS", "KEYWORDS", "read_oword"]
 
 #: Subroutine calls nest at most this deep (LinuxCNC's INTERP_SUB_ROUTINE_LEVELS).
 CALL_LEVELS = 10
 
-#: O-word keywords in the order LinuxCNC tries them.
-KEYWORDS = ("sub", "endsub", "call", "do", "while", "repeat", "if", "elseif", "else", "endif",
-            "break", "continue", "endwhile", "endrepeat", "return")
 _GLOBAL = frozenset({"sub", "endsub", "call", "return", ""})
 _TESTED = ("while", "repeat", "if", "elseif")
 
@@ -75,73 +74,56 @@ class _Call:
     back: Position  # the line after the call
 
 
-def read_oword(reader: LineReader, control: Control) -> OWord:
-    """Read an O-word line (the reader is at its ``o``), evaluating only what LinuxCNC
-    evaluates in the state ``control`` is in."""
-    line = reader.line
-    start = reader.pos
-    reader.pos += 1
-    if reader._char() == "<":
-        label = reader.name()
-    else:
-        number = reader.integer_value()
+def read_oword(oline: OLine, scope: Scope, control: Control) -> OWord:
+    """Evaluate compiled O-word line ``oline`` as LinuxCNC reads it in the state
+    ``control`` is in: only what it evaluates there (raises LineError)."""
+    if oline.keyword == "?" or (oline.fail is not None and not oline.keyword):
+        assert oline.fail is not None
+        raise oline.fail
+    label = oline.label
+    if not isinstance(label, str):
+        number = label(scope)
         if number is None:
-            raise reader.error("an O-word label only the machine knows: subtraj cannot tell "
-                               "which block this is", start)
-        label = str(number)
-    text = reader.text
-    keyword = next((k for k in KEYWORDS if text.startswith(k, reader.pos)), None)
-    if keyword is None:
-        if reader._char() in ("", "(", ";"):
-            keyword = ""
-        else:
-            raise reader.error("unknown control command in o word: "
-                               f"{quote(line.written(start, len(text)))}", start)
-    else:
-        reader.pos += len(keyword)
+            raise LineError(oline.col, "an O-word label only the machine knows: subtraj "
+                                       "cannot tell which block this is")
+        whole = integer(number)
+        if whole is None:
+            raise LineError(oline.col, "non integer value for integer")
+        label = str(whole)
+    keyword = oline.keyword
     name = label if keyword in _GLOBAL else f"{control.scope_name()}#{label}"
-    word = OWord(keyword, label, name, line.col(start))
+    word = OWord(keyword, label, name, oline.col)
     skipping = control.skipping
     if keyword in ("sub", ""):
         if control.defining_sub:
-            raise reader.error("nested subroutine definition", start)
+            raise LineError(oline.col, "nested subroutine definition")
     elif keyword in ("endsub", "return"):
         if skipping is not None and skipping != name:
             word.act = False
             return word
-        if reader._char() == "[":
-            word.returned, word.returns = reader.expression(), True
+        if oline.returned is not None:
+            word.returned, word.returns = oline.returned(scope), True
     elif control.defining_sub:
         word.act = False
     elif keyword == "call":
         if skipping is not None:
             word.act = False
             return word
-        while reader._char() in ("[", "("):
-            if reader._char() == "(":
-                reader.pos = text.index(")", reader.pos) + 1
-                continue
-            if len(word.arguments) >= SUB_PARAMETERS:
-                raise reader.error("too many subroutine parameters")
-            word.arguments.append(reader.expression())
+        if oline.fail is not None:
+            raise oline.fail
+        word.arguments = [argument(scope) for argument in oline.arguments]
     elif keyword in _TESTED:
         if skipping is not None and skipping != name:
             word.act = False
             return word
-        if reader._char() != "[":
-            raise reader.error(f"left bracket missing after {keyword!r}")
-        word.test = reader.expression()
-    if skipping is not None:
-        return word  # the rest of the line is not read while skipping
-    while reader.pos < len(text):
-        char = reader._char()
-        if char == ";":
-            break
-        if char == "(":
-            reader.pos = text.index(")", reader.pos) + 1
-            continue
-        raise reader.error("unexpected character after O-word: "
-                           f"{quote(line.written(reader.pos, len(text)))}")
+        if oline.fail is not None:
+            raise oline.fail
+        assert oline.test is not None
+        word.test = oline.test(scope)
+    if oline.fail is not None:
+        raise oline.fail
+    if skipping is None and oline.trailing is not None:
+        raise oline.trailing  # the rest of the line is not read while skipping
     return word
 
 
@@ -155,7 +137,9 @@ class Control:
     def __init__(self, parameters: Parameters, name: str) -> None:
         self.parameters = parameters
         self.name = name
-        self.skipping: str | None = None  # the label being skipped to
+        self._skipping: str | None = None  # the label being skipped to
+        self.skipped_from = 0  # the line where skipping started
+        self._line = 0  # the line being run
         self.defining_sub = False
         self.sub_name: str | None = None  # the sub being defined, or the current call's
         self.labels: dict[str, _Label] = {}
@@ -165,6 +149,20 @@ class Control:
         self.doing_continue = False
         self.jump: Position | None = None
         self.returned: tuple[float, bool] = (0.0, False)
+        # a call of a sub not defined yet: (its label, the call's line); LinuxCNC reads on
+        # to find it, and fails there (or at the end of the file)
+        self.forward: tuple[str, int] | None = None
+
+    @property
+    def skipping(self) -> str | None:
+        """The name of the O-word line the program skips to (None: not skipping)."""
+        return self._skipping
+
+    @skipping.setter
+    def skipping(self, name: str | None) -> None:
+        if name is not None and self._skipping is None:
+            self.skipped_from = self._line
+        self._skipping = name
 
     @property
     def level(self) -> int:
@@ -176,6 +174,21 @@ class Control:
             return self.calls[-1].sub
         return self.sub_name or "" if self.defining_sub else ""
 
+    def end_of_input(self, line: int) -> None:
+        """The input ended (``line``: its last line): a sub called but never defined is
+        LinuxCNC's error there."""
+        if self.forward is not None:
+            label, called = self.forward
+            raise InputError(f"the file ends while seeking sub o{_shown(label)}, called in "
+                             f"line {called} (subroutine files are not read)", file=self.name,
+                             line=line, col=1)
+        if self.skipping is not None:
+            label = self.skipping.rpartition("#")[2]
+            what = (f"the definition of sub o{_shown(label)} has no endsub" if
+                    self.defining_sub else f"o{_shown(label)} is not closed")
+            raise InputError(f"{what}: the file ends before it", file=self.name,
+                             line=self.skipped_from, col=1)
+
     def reset(self) -> None:
         """After an error: back to the main program, nothing skipped (LinuxCNC's
         unwind_call)."""
@@ -186,16 +199,18 @@ class Control:
         self.defining_sub = False
         self.sub_name = None
         self.jump = None
+        self.forward = None
 
     # --------------------------------------------------------------- one line
     def oword(self, word: OWord, here: Position, after: Position) -> None:
         """Act on O-word line ``word`` at ``here`` (``after``: the line that follows)."""
+        self._line = here.line
         if word.keyword in ("endsub", "return") and word.act:
             self.returned = (word.returned, True) if word.returns else (0.0, False)
-        if self.skipping is not None and self.skipping != word.name:
+        if not word.act or (self.skipping is not None and self.skipping != word.name):
             return
-        if not word.act and self.skipping is None and self.defining_sub:
-            return
+        if self.forward is not None and word.keyword != "sub":
+            return  # seeking a sub: only its definition counts
         act = getattr(self, "_" + (word.keyword or "program"))
         act(word, here, after)
 
@@ -236,6 +251,11 @@ class Control:
         """A bare ``O123``: a program number (a Fanuc-style program start): nothing."""
 
     def _sub(self, word: OWord, here: Position, after: Position) -> None:
+        if self.forward is not None:
+            raise self._error(word, here, f"o{_shown(word.label)} sub: called in line "
+                              f"{self.forward[1]}, before it is defined (LinuxCNC runs it "
+                              "from there and then fails here: a sub found in an illegal "
+                              "location)")
         if self.calls:
             return  # read again at the start of a call
         if self.defining_sub:
@@ -269,10 +289,10 @@ class Control:
         if len(self.calls) + 1 >= CALL_LEVELS:
             raise self._error(word, here, "too many subroutine levels")
         target = self.labels.get(word.name)
-        if target is None or target.keyword != "sub":
-            raise self._error(word, here, f"o{_shown(word.label)} call: the subroutine is "
-                              "not defined before this line (subtraj reads only "
-                              "subroutines defined in the program before they are called)")
+        if target is None or target.keyword != "sub":  # read on to find it
+            self.skipping = word.name
+            self.forward = (word.label, here.line)
+            return
         self.skipping = None
         self.calls.append(_Call(word.name, after))
         self.parameters.enter(word.name, word.arguments)

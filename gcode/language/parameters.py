@@ -59,6 +59,7 @@ class Parameters:
     def __init__(self, system: Callable[[str], Value | type[Ellipsis]],
                  position: Callable[[int], Value]) -> None:
         self._numbered: dict[int, Value] = {}
+        self._locals: list[Value] = [0.0] * SUB_PARAMETERS  # #1-#30 of the current call
         self._globals: dict[str, Value] = {}
         self.frames: list[Frame] = [Frame()]
         self._system = system
@@ -67,6 +68,8 @@ class Parameters:
     # --------------------------------------------------------------- numbered
     def numbered(self, index: int) -> Value:
         """``#index`` (1 <= index < MAX_PARAMETERS)."""
+        if index <= SUB_PARAMETERS:
+            return self._locals[index - 1]
         if index in POSITION_PARAMETERS:
             return self._position(index - POSITION_PARAMETERS.start)
         if index in self._numbered:
@@ -74,7 +77,10 @@ class Parameters:
         return None if machine_only(index) else 0.0
 
     def set_numbered(self, index: int, value: Value) -> None:
-        self._numbered[index] = value
+        if index <= SUB_PARAMETERS:
+            self._locals[index - 1] = value
+        else:
+            self._numbered[index] = value
 
     # ------------------------------------------------------------------ named
     def _scope(self, name: str) -> dict[str, Value]:
@@ -111,16 +117,13 @@ class Parameters:
     # ------------------------------------------------------------------ calls
     def enter(self, sub: str, arguments: list[Value]) -> None:
         """A call of ``sub`` with ``arguments`` (#1.. ; the rest of #1-#30 are 0)."""
-        saved = [self.numbered(index) for index in range(1, SUB_PARAMETERS + 1)]
-        for index in range(1, SUB_PARAMETERS + 1):
-            self._numbered[index] = arguments[index - 1] if index <= len(arguments) else 0.0
+        saved = self._locals
+        self._locals = [*arguments, *[0.0] * (SUB_PARAMETERS - len(arguments))]
         self.frames.append(Frame(sub=sub, saved=saved))
 
     def leave(self) -> None:
         """The return of the innermost call: its locals go, #1-#30 come back."""
-        frame = self.frames.pop()
-        for index, value in enumerate(frame.saved, start=1):
-            self._numbered[index] = value
+        self._locals = self.frames.pop().saved
 
     @property
     def level(self) -> int:

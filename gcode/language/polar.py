@@ -5,7 +5,9 @@ distance.  Incremental (G91): ``@`` adds to the current distance, ``^`` to the c
 (both from the origin, so a G91 ``^90`` turns the tool a quarter round the origin).
 
 :func:`polar_xy` gives the X and Y words the line moves to, in the distance mode the move
-runs in (so the interpreter reads them as it reads X and Y).
+runs in (so the interpreter reads them as it reads X and Y); :func:`polar_cycle_xy` those of
+an incremental canned cycle, whose L repeats each turn (and stretch) the last position about
+the origin, as a bolt circle does (``G91 G81 ^60 ... L6``).
 """
 
 from __future__ import annotations
@@ -14,7 +16,7 @@ import math
 
 from subtraj.gcode.language.expressions import Value
 
-__all__ = ["polar_xy", "PolarProblem"]
+__all__ = ["polar_xy", "polar_cycle_xy", "PolarProblem"]
 
 
 def _radians(degrees: float) -> float:
@@ -72,3 +74,30 @@ def polar_xy(radius: Value | bool, theta: Value | bool, *, x: float, y: float,
     assert isinstance(theta, float)
     length = math.hypot(y, x)
     return length * math.cos(_radians(theta)), length * math.sin(_radians(theta))
+
+
+def polar_cycle_xy(radius: Value | bool, theta: Value | bool, *, x: float, y: float,
+                   repeats: int) -> tuple[float, float]:
+    """(X, Y) words of an incremental (G91) canned cycle with polar words and ``repeats``
+    L repeats: the interpreter moves a cycle by ``repeats`` times its X and Y words, so these
+    are the mean step that ends where LinuxCNC's last hole is (each repeat adds ``@`` to
+    the distance from the origin, then ``^`` to the angle)."""
+    if radius is None or theta is None or x != x or y != y:
+        return math.nan, math.nan
+    px, py = x, y
+    for _ in range(repeats):
+        if radius is not False and radius != 0.0:
+            if px == 0.0 and py == 0.0:
+                raise PolarProblem("incremental motion with polar coordinates is "
+                                   "indeterminate when at the origin")
+            assert isinstance(radius, float)
+            angle, length = math.atan2(py, px), math.hypot(py, px) + radius
+            px, py = length * math.cos(angle), length * math.sin(angle)
+        if theta is not False and theta != 0.0:
+            if px == 0.0 and py == 0.0:
+                raise PolarProblem("incremental motion with polar coordinates is "
+                                   "indeterminate when at the origin")
+            assert isinstance(theta, float)
+            angle, length = math.atan2(py, px) + _radians(theta), math.hypot(py, px)
+            px, py = length * math.cos(angle), length * math.sin(angle)
+    return (px - x) / repeats, (py - y) / repeats

@@ -1,47 +1,64 @@
-"""Reading one line of the rs274ngc language as LinuxCNC 2.9 reads it, left to right,
-evaluating as it goes: every parameter read and expression on a line is evaluated when the
-line is read, before anything on it is executed, and its first error is the one LinuxCNC
-meets first.
+"""Reading one line of the rs274ngc language as LinuxCNC 2.9 reads it.
 
-:class:`LineReader` reads a :class:`~subtraj.gcode.language.text.LineText` against a
-:class:`Scope` (the parameters): :meth:`LineReader.items` the words, parameter settings,
-comments and polar words of a line that is not an O-word line; :meth:`LineReader.value` and
-:meth:`LineReader.expression` the values the O-word reader needs.
+LinuxCNC evaluates a line as it reads it, left to right: every parameter read and
+expression on a line is evaluated when the line is read, before anything on it is executed,
+and its first error is the one met first.  Here a line is compiled once
+(:func:`compile_line`, cached by its text: a loop body is read once however often it runs)
+into items whose values are closures over the parameters, and :func:`evaluate_items`
+evaluates them in line order; an item the compiler could not read ends the line with its
+error, raised when the evaluation gets there (so an error in an earlier value comes
+first).  Expressions become trees built with LinuxCNC's precedence, evaluated in the order
+its value stack evaluates them.
+
+The O-word part of a line (:class:`OLine`) is evaluated by
+:func:`~subtraj.gcode.language.control.read_oword`, which evaluates only what LinuxCNC
+evaluates in the control state it is in.
 """
 
 from __future__ import annotations
 
 import math
+import re
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Protocol
 
-from subtraj.core.errors import InputError, quote
-from subtraj.gcode.lexer import ACTIVE_COMMENTS
+from subtraj.core.errors import quote
 from subtraj.gcode.language.expressions import (
+    BINARY,
     PRECEDENCE,
+    UNARY,
     Refusal,
     Value,
     atan,
     binary,
     checked,
-    unary,
 )
 from subtraj.gcode.language.text import LineText
+from subtraj.gcode.lexer import ACTIVE_COMMENTS
 
-__all__ = ["Scope", "Word", "Setting", "Items", "LineReader", "WORD_LETTERS", "integer"]
+__all__ = ["Scope", "Node", "LineError", "Word", "Setting", "Items", "OLine", "Compiled",
+           "compile_line", "evaluate_items", "integer", "WORD_LETTERS", "CACHE_LINES"]
 
 #: The letters that start a word (N and O are read apart).
 WORD_LETTERS = frozenset("abcdefghijklmpqrstuvwxyz")
+#: Distinct line texts kept compiled.
+CACHE_LINES = 4096
+_MAX = 5602  # numbered parameters are 1 .. _MAX - 1
 _OPERATORS = ("**", "*", "/", "+", "-", "]", "and", "mod", "or", "xor", "eq", "ne", "ge",
               "gt", "le", "lt")
 _FUNCTIONS = ("abs", "acos", "asin", "atan", "cos", "exp", "exists", "fix", "fup", "ln",
               "round", "sin", "sqrt", "tan")
 _ACTIVE = tuple(key.replace(" ", "") for key in ACTIVE_COMMENTS)
+_NUMBER = re.compile(r"[+-]?([0-9.]*)")
+#: O-word keywords in the order LinuxCNC tries them.
+KEYWORDS = ("sub", "endsub", "call", "do", "while", "repeat", "if", "elseif", "else", "endif",
+            "break", "continue", "endwhile", "endrepeat", "return")
+_TESTED = ("while", "repeat", "if", "elseif")
 
 
 class Scope(Protocol):
-    """What a line reader reads parameters from (:class:`~.parameters.Parameters` and the
-    O-word state)."""
+    """What a line is evaluated against (the parameters and the O-word state)."""
 
     def read_numbered(self, index: int) -> Value: ...
 
@@ -55,37 +72,83 @@ class Scope(Protocol):
     def defining_sub(self) -> bool: ...
 
 
-@dataclass
+#: A compiled value: evaluated against a scope.
+Node = Callable[[Scope], Value]
+
+
+class LineError(Exception):
+    """An error of a line at ``col`` (1-based, as written)."""
+
+    def __init__(self, col: int, message: str) -> None:
+        super().__init__(message)
+        self.col = col
+        self.message = message
+
+
+@dataclass(frozen=True)
 class Word:
-    """A word: its upper-case letter, value (None: only the machine knows it), 1-based
-    column and text as written."""
+    """A word: upper-case letter, value (a float, or a node to evaluate), 1-based column
+    and text as written."""
 
     letter: str
-    value: Value
+    value: float | Node
     col: int
     text: str
 
 
-@dataclass
+@dataclass(frozen=True)
 class Setting:
-    """A parameter setting ``#target = value``: target is an int (numbered) or a str
-    (named, as reduced)."""
+    """``#target = value``: target an int, a node (``#[expr]=``) or a str (named, as
+    reduced)."""
 
-    target: int | str
-    value: Value
+    target: int | str | Node
+    value: Node
     col: int
 
 
 @dataclass
 class Items:
-    """What a line that is not an O-word line holds, in line order per kind."""
+    """A line that is not an O-word line, evaluated: words (letter, value: None only the
+    machine knows it, column, text), settings (target, value), comments, active, polar
+    words (value, column, text; None: not given)."""
 
-    words: list[Word] = field(default_factory=list)
-    settings: list[Setting] = field(default_factory=list)
+    words: list[tuple[str, Value, int, str]] = field(default_factory=list)
+    settings: list[tuple[int | str, Value]] = field(default_factory=list)
     comments: list[str] = field(default_factory=list)
     active: bool = False
-    radius: Word | None = None  # '@'
-    theta: Word | None = None  # '^'
+    radius: tuple[Value, int, str] | None = None  # '@'
+    theta: tuple[Value, int, str] | None = None  # '^'
+
+
+@dataclass(frozen=True)
+class OLine:
+    """An O-word line, compiled: the label (a name, or a node for ``o[expr]``), keyword
+    ('' for a bare ``O123``), column; the condition or count, the call arguments, the
+    return value (nodes, None where not given); ``fail``: an error met reading the rest
+    (raised where LinuxCNC reads that far); ``trailing``: text after the O-word that is
+    not a comment (an error where LinuxCNC checks it: when not skipping)."""
+
+    label: str | Node
+    keyword: str
+    col: int
+    test: Node | None = None
+    arguments: tuple[Node, ...] = ()
+    returned: Node | None = None
+    fail: LineError | None = None
+    trailing: LineError | None = None
+
+
+@dataclass(frozen=True)
+class Compiled:
+    """One line, compiled: block delete, N number, and its O-word part or its items
+    (words, settings, comments, polar words, a final LineError)."""
+
+    delete: bool
+    number: int | None
+    oline: OLine | None
+    items: tuple[object, ...]
+    comments: tuple[str, ...] = ()
+    active: bool = False
 
 
 def integer(value: float) -> int | None:
@@ -99,82 +162,238 @@ def integer(value: float) -> int | None:
     return int(low)
 
 
-class LineReader:
-    """Reads values from one reduced line; ``pos`` is the index of the next character."""
+# ------------------------------------------------------------------ compiling
+_CACHE: dict[str, Compiled] = {}
 
-    def __init__(self, text: LineText, scope: Scope) -> None:
-        self.line = text
+
+def compile_line(raw: str, *, name: str, line: int) -> Compiled:
+    """The compiled form of line ``raw`` (cached by text; raises InputError for an unclosed
+    or nested comment, with ``name`` and ``line``)."""
+    found = _CACHE.get(raw)
+    if found is not None:
+        return found
+    compiled = _Compiler(LineText(raw, name=name, line=line)).line()
+    if len(_CACHE) >= CACHE_LINES:
+        _CACHE.clear()
+    _CACHE[raw] = compiled
+    return compiled
+
+
+class _Compiler:
+    """Compiles one reduced line; ``pos`` is the index of the next character."""
+
+    def __init__(self, text: LineText) -> None:
+        self.line_text = text
         self.text = text.text
-        self.scope = scope
         self.pos = 0
-
-    # ------------------------------------------------------------ errors
-    def error(self, message: str, at: int | None = None) -> InputError:
-        return self.line.error(self.pos if at is None else at, message)
 
     def _char(self, offset: int = 0) -> str:
         index = self.pos + offset
         return self.text[index] if index < len(self.text) else ""
 
+    def error(self, message: str, at: int | None = None) -> LineError:
+        return LineError(self.line_text.col(self.pos if at is None else at), message)
+
+    # ------------------------------------------------------------ the line
+    def line(self) -> Compiled:
+        try:
+            delete, number = self.prefix()
+        except LineError as err:
+            return Compiled(False, None, None, (err,))
+        if self._char() == "o":
+            return Compiled(delete, number, self.oline(), ())
+        items: list[object] = []
+        comments: list[str] = []
+        active = False
+        try:
+            active = self.items(items, comments)
+        except LineError as err:
+            items.append(err)
+        return Compiled(delete, number, None, tuple(items), tuple(comments), active)
+
+    def prefix(self) -> tuple[bool, int | None]:
+        """The ``/`` block delete and the ``N`` line number that may open a line."""
+        delete = self._char() == "/"
+        if delete:
+            self.pos += 1
+        number = None
+        if self._char() == "n":
+            self.pos += 1
+            number = self._digits()
+            if self._char() == ".":  # N12.5: the fraction is read and dropped
+                self.pos += 1
+                self._digits()
+        return delete, number
+
+    def _digits(self) -> int:
+        start = self.pos
+        while self._char().isdigit():
+            self.pos += 1
+        if self.pos == start:
+            raise self.error("bad format unsigned integer (after N)", start - 1)
+        return int(self.text[start:self.pos])
+
+    def items(self, items: list[object], comments: list[str]) -> bool:
+        """The items of a line that is not an O-word line; whether it has an active
+        comment."""
+        seen: set[str] = set()
+        text, line = self.text, self.line_text
+        active = False
+        while self.pos < len(text):
+            char = text[self.pos]
+            start = self.pos
+            if char == "(":
+                end = text.index(")", start)
+                comments.append(line.written(start + 1, end))
+                active = active or _is_active(text[start + 1:end])
+                self.pos = end + 1
+            elif char == ";":
+                comments.append(line.raw[line.col(start):])
+                self.pos = len(text)
+            elif char == "#":
+                items.append(self.setting())
+            elif char in "@^" or char in WORD_LETTERS:
+                letter = char.upper()
+                if letter in seen and letter not in "GM@^":
+                    raise self.error(f"{quote(letter)}: more than one {letter} word on the "
+                                     "line", start)
+                self.pos += 1
+                value = self.value()
+                seen.add(letter)
+                constant = _constant(value)
+                items.append(Word(letter, value if constant is None else constant,
+                                  line.col(start), line.written(start, self.pos)))
+            else:
+                raise self.error(_bad_character(line.written(start, start + 1) or char),
+                                 start)
+        return active
+
+    def setting(self) -> Setting:
+        """``#index = value`` or ``#<name> = value``."""
+        start = self.pos
+        col = self.line_text.col(start)
+        self.pos += 1
+        target: int | str | Node
+        if self._char() == "<":
+            target = self.name()
+        else:
+            index = self.value()
+            constant = _constant(index)
+            target = _setting_index(index, col) if constant is None else \
+                _checked_index(constant, col)
+        if self._char() != "=":
+            raise self.error("equal sign missing in parameter setting")
+        self.pos += 1
+        return Setting(target, self.value(), col)
+
+    def oline(self) -> OLine:
+        """An O-word line (the compiler is at its ``o``)."""
+        start = self.pos
+        col = self.line_text.col(start)
+        self.pos += 1
+        label: str | Node
+        try:
+            if self._char() == "<":
+                label = self.name()
+            else:
+                label = _label_of(self.value(), col)
+        except LineError as err:
+            return OLine("", "", col, fail=err)
+        text = self.text
+        keyword = next((k for k in KEYWORDS if text.startswith(k, self.pos)), None)
+        if keyword is None:
+            if self._char() not in ("", "(", ";"):
+                shown = self.line_text.written(start, len(text))
+                return OLine(label, "?", col, fail=LineError(
+                    col, f"unknown control command in o word: {quote(shown)}"))
+            keyword = ""
+        else:
+            self.pos += len(keyword)
+        test: Node | None = None
+        arguments: list[Node] = []
+        returned: Node | None = None
+        fail: LineError | None = None
+        try:
+            if keyword in ("endsub", "return"):
+                if self._char() == "[":
+                    returned = self.expression()
+            elif keyword == "call":
+                while self._char() in ("[", "("):
+                    if self._char() == "(":
+                        self.pos = text.index(")", self.pos) + 1
+                        continue
+                    if len(arguments) >= 30:
+                        raise self.error("too many subroutine parameters")
+                    arguments.append(self.expression())
+            elif keyword in _TESTED:
+                if self._char() != "[":
+                    raise self.error(f"left bracket missing after {keyword!r}")
+                test = self.expression()
+        except LineError as err:
+            fail = err
+        trailing = None
+        while fail is None and self.pos < len(text):
+            char = self._char()
+            if char == ";":
+                break
+            if char == "(":
+                self.pos = text.index(")", self.pos) + 1
+                continue
+            trailing = self.error("unexpected character after O-word: "
+                                  f"{quote(self.line_text.written(self.pos, len(text)))}")
+            break
+        return OLine(label, keyword, col, test, tuple(arguments), returned, fail, trailing)
+
     # ------------------------------------------------------------ values
-    def value(self) -> Value:
+    def value(self) -> Node:
         """A real value: a number, a parameter, a function, an expression, with a sign."""
         start = self.pos
         char, after = self._char(), self._char(1)
         if char == "" or char == ";":
             raise self.error("no characters found in reading real value")
         if char == "[":
-            value = self.expression()
-        elif char == "#":
-            value = self.parameter()
-        elif char in "+-" and after != "" and not after.isdigit() and after != ".":
+            return self.expression()
+        if char == "#":
+            return self.parameter()
+        if char in "+-" and after != "" and not after.isdigit() and after != ".":
             self.pos += 1
-            value = self.value()
-            if char == "-" and value is not None:
-                value = -value
-        elif "a" <= char <= "z":
-            value = self.function()
-        else:
-            value = self.number()
+            inner = self.value()
+            if char == "+":
+                return inner
+
+            def negative(scope: Scope) -> Value:
+                value = inner(scope)
+                return None if value is None else -value
+            return negative
+        if "a" <= char <= "z":
+            return self.function()
+        value = self.number()
         try:
-            return checked(value)
+            checked(value)
         except Refusal as refusal:
             raise self.error(str(refusal), start) from None
+        return _const(value)
 
     def number(self) -> float:
-        """An explicit number: signs, then digits and points."""
+        """An explicit number: a sign, then digits and points."""
         text, start = self.text, self.pos
-        end = start
-        while end < len(text) and text[end] in "+-":
-            end += 1
-        while end < len(text) and (text[end].isdigit() or text[end] == "."):
-            end += 1
-        written = text[start:end]
-        body = written.lstrip("+-")
-        signs = written[:len(written) - len(body)]
-        if (len(signs) > 1 or not any(c.isdigit() for c in body) or body.count(".") > 1):
-            shown = self.line.written(start, max(end, start + 1))
+        match = _NUMBER.match(text, start)
+        assert match is not None
+        end = match.end()
+        body = match.group(1)
+        if not body.strip(".") or body.count(".") > 1:
+            shown = self.line_text.written(start, max(end, start + 1))
             raise self.error(f"bad number format: {quote(shown)}", start)
         self.pos = end
-        return float(written)
+        return float(text[start:end])
 
-    def integer_value(self) -> int | None:
-        """A value that must be an integer (within 0.0001); None: only the machine knows."""
-        start = self.pos
-        value = self.value()
-        if value is None:
-            return None
-        whole = integer(value)
-        if whole is None:
-            raise self.error("non integer value for integer", start)
-        return whole
-
-    def expression(self) -> Value:
-        """``[ ... ]``, evaluated as LinuxCNC does: a value stack and an operator stack,
-        operators of one precedence applied left to right."""
+    def expression(self) -> Node:
+        """``[ ... ]``: a tree built with LinuxCNC's precedence (its value stack and
+        operator stack, operators of one precedence applied left to right)."""
         assert self._char() == "["
+        start = self.pos
         self.pos += 1
-        values: list[Value] = [self.value()]
+        values: list[Node] = [self.value()]
         operators: list[tuple[str, int]] = [self.operator()]
         while operators[0][0] != "]":
             values.append(self.value())
@@ -183,13 +402,10 @@ class LineReader:
                                           <= PRECEDENCE[operators[-2][0]]):
                 name, at = operators[-2]
                 right = values.pop()
-                try:
-                    values[-1] = binary(name, values[-1], right)
-                except Refusal as refusal:
-                    raise self.error(str(refusal), at) from None
+                values[-1] = _binary(name, values[-1], right, self.line_text.col(at))
                 last = operators.pop()
                 operators[-1] = last
-        return values[0]
+        return _checked(values[0], self.line_text.col(start))
 
     def operator(self) -> tuple[str, int]:
         """A binary operator or the closing ``]``, with its position."""
@@ -203,12 +419,13 @@ class LineReader:
             raise self.error("unclosed expression", start)
         if char in "amoxengl":
             raise self.error(f"unknown operation name starting with {char.upper()}", start)
-        raise self.error(f"unknown operation {quote(self.line.written(start, start + 1))}",
+        raise self.error(f"unknown operation {quote(self.line_text.written(start, start + 1))}",
                          start)
 
-    def function(self) -> Value:
+    def function(self) -> Node:
         """A function of a bracketed argument (``ATAN[y]/[x]``, ``EXISTS[#<name>]``)."""
         start = self.pos
+        col = self.line_text.col(start)
         name = next((f for f in _FUNCTIONS if self.text.startswith(f, start)), None)
         if name is None:
             raise self.error("unknown word where unary operation could be", start)
@@ -224,31 +441,49 @@ class LineReader:
             self.pos += 1
             if self._char() != "[":
                 raise self.error("left bracket missing after slash with atan")
-            return atan(argument, self.expression())
-        try:
-            return unary(name, argument)
-        except Refusal as refusal:
-            raise self.error(str(refusal), start) from None
+            second = self.expression()
+            return _checked(lambda scope: atan(argument(scope), second(scope)), col)
+        function = UNARY[name]
 
-    def exists(self) -> Value:
+        def apply(scope: Scope) -> Value:
+            value = argument(scope)
+            if value is None:
+                return None
+            try:
+                return function(value)
+            except Refusal as refusal:
+                raise LineError(col, str(refusal)) from None
+        return _checked(apply, col)
+
+    def exists(self) -> Node:
         """``EXISTS[#<name>]``: 1 if the named parameter exists, else 0."""
         self.pos += 1
         if self._char() != "#":
             raise self.error("expected # reading parameter")
         self.pos += 1
+        node: Node
         if self._char() == "<":
-            found, _ = self.scope.read_named(self.name())
-            result: Value = None if found is None else float(found)
+            name = self.name()
+
+            def named(scope: Scope) -> Value:
+                found, _ = scope.read_named(name)
+                return None if found is None else float(found)
+            node = named
         else:
-            index = self.integer_value()
-            result = None if index is None else float(1 <= index < _MAX)
+            index = self.value()
+            col = self.line_text.col(self.pos)
+
+            def numbered(scope: Scope) -> Value:
+                value = _index(index(scope), col)
+                return None if value is None else float(1 <= value < _MAX)
+            node = numbered
         if self._char() != "]":
             raise self.error("expected ] reading bracketed parameter")
         self.pos += 1
-        return result
+        return node
 
     def name(self) -> str:
-        """``<name>`` (the reader is at the ``<``); its reduced text."""
+        """``<name>`` (the compiler is at the ``<``); its reduced text."""
         start = self.pos
         end = self.text.find(">", start + 1)
         if end < 0:
@@ -256,117 +491,125 @@ class LineReader:
         self.pos = end + 1
         return self.text[start + 1:end]
 
-    def parameter(self) -> Value:
+    def parameter(self) -> Node:
         """``#index``, ``##index``, ``#[expr]`` or ``#<name>``."""
         start = self.pos
+        col = self.line_text.col(start)
         self.pos += 1
         if self._char() == "<":
             name = self.name()
-            found, value = self.scope.read_named(name)
-            if found is False:
-                if self.scope.defining_sub:
-                    return 0.0
-                raise self.error(f"named parameter #<{name}> not defined", start)
-            return value
-        index = self.integer_value()
-        if index is None:
-            raise self.error("a parameter number only the machine knows: subtraj cannot tell "
-                             "which parameter this is", start)
-        if not 1 <= index < _MAX:
-            raise self.error("parameter number out of range", start)
-        return self.scope.read_numbered(index)
 
-    # ------------------------------------------------------------ items
-    def prefix(self) -> tuple[bool, int | None]:
-        """The ``/`` block delete and the ``N`` line number that may open a line."""
-        delete = self._char() == "/"
-        if delete:
-            self.pos += 1
-        number = None
-        if self._char() == "n":
-            self.pos += 1
-            start = self.pos
-            while self._char().isdigit():
-                self.pos += 1
-            if self.pos == start:
-                raise self.error("bad format unsigned integer (after N)", start - 1)
-            number = int(self.text[start:self.pos])
-            if self._char() == ".":  # N12.5: the fraction is read and dropped
-                self.pos += 1
-                start = self.pos
-                while self._char().isdigit():
-                    self.pos += 1
-                if self.pos == start:
-                    raise self.error("bad format unsigned integer (after N)", start - 1)
-        return delete, number
+            def named(scope: Scope) -> Value:
+                found, value = scope.read_named(name)
+                if found is False:
+                    if scope.defining_sub:
+                        return 0.0
+                    raise LineError(col, f"named parameter #<{name}> not defined")
+                return value
+            return named
+        index = self.value()
+        constant = _constant(index)
+        if constant is not None:
+            number = _checked_index(constant, col)
+            return lambda scope: scope.read_numbered(number)
 
-    def items(self) -> Items:
-        """The rest of a line that is not an O-word line: words, parameter settings,
-        comments, polar words (``@`` distance, ``^`` angle)."""
-        out = Items()
-        seen: set[str] = set()
-        text = self.text
-        while self.pos < len(text):
-            char = text[self.pos]
-            start = self.pos
-            if char == "(":
-                end = text.index(")", start)
-                out.comments.append(self.line.written(start + 1, end))
-                out.active = out.active or _is_active(text[start + 1:end])
-                self.pos = end + 1
-            elif char == ";":
-                out.comments.append(self.line.raw[self.line.col(start):])
-                self.pos = len(text)
-            elif char == "#":
-                out.settings.append(self.setting())
-            elif char in "@^":
-                self.pos += 1
-                word = Word(char, self.value(), self.line.col(start), "")
-                word.text = self.line.written(start, self.pos)
-                if char == "@":
-                    out.radius = word
-                else:
-                    out.theta = word
-            elif char in WORD_LETTERS:
-                letter = char.upper()
-                if letter in seen and letter not in "GM":
-                    raise self.error(f"{quote(letter)}: more than one {letter} word on "
-                                     "the line", start)
-                self.pos += 1
-                value = self.value()
-                seen.add(letter)
-                out.words.append(Word(letter, value, self.line.col(start),
-                                      self.line.written(start, self.pos)))
-            else:
-                raise self.error(_bad_character(self.line.written(start, start + 1) or char),
-                                 start)
-        return out
-
-    def setting(self) -> Setting:
-        """``#index = value`` or ``#<name> = value``."""
-        start = self.pos
-        self.pos += 1
-        target: int | str
-        if self._char() == "<":
-            target = self.name()
-            self.scope.add_named(target)
-        else:
-            index = self.integer_value()
-            if index is None:
-                raise self.error("a parameter number only the machine knows: subtraj cannot "
-                                 "tell which parameter this sets", start)
-            if not 1 <= index < _MAX:
-                raise self.error("parameter number out of range", start)
-            if not self.scope.assignable(index):
-                raise self.error(f"parameter #{index} is read-only", start)
-            target = index
-        if self._char() != "=":
-            raise self.error("equal sign missing in parameter setting")
-        self.pos += 1
-        return Setting(target, self.value(), self.line.col(start))
+        def numbered(scope: Scope) -> Value:
+            which = _index(index(scope), col)
+            if which is None:
+                raise LineError(col, "a parameter number only the machine knows: subtraj "
+                                     "cannot tell which parameter this is")
+            return scope.read_numbered(_checked_index(which, col))
+        return numbered
 
 
-_MAX = 5602
+# ------------------------------------------------------------------ nodes
+def _const(value: float) -> Node:
+    def constant(scope: Scope) -> Value:
+        return value
+    constant.value = value  # type: ignore[attr-defined]
+    return constant
+
+
+def _constant(node: Node) -> float | None:
+    """The value of a constant node (None: not a constant)."""
+    return getattr(node, "value", None)
+
+
+def _checked(node: Node, col: int) -> Node:
+    """``node`` as LinuxCNC reads a value: it must be a finite number."""
+    constant = _constant(node)
+    if constant is not None:  # a constant expression is folded
+        try:
+            return _const(checked(constant))  # type: ignore[arg-type]
+        except Refusal as refusal:
+            raise LineError(col, str(refusal)) from None
+
+    def read(scope: Scope) -> Value:
+        try:
+            return checked(node(scope))
+        except Refusal as refusal:
+            raise LineError(col, str(refusal)) from None
+    return read
+
+
+def _binary(name: str, left: Node, right: Node, col: int) -> Node:
+    operation = BINARY[name][1]
+    a, b = _constant(left), _constant(right)
+    if a is not None and b is not None:
+        try:
+            return _const(operation(a, b))
+        except Refusal as refusal:
+            raise LineError(col, str(refusal)) from None
+
+    def apply(scope: Scope) -> Value:
+        x, y = left(scope), right(scope)
+        try:
+            if x is None or y is None:
+                return binary(name, x, y)
+            return operation(x, y)
+        except Refusal as refusal:
+            raise LineError(col, str(refusal)) from None
+    return apply
+
+
+def _index(value: Value, col: int) -> int | None:
+    if value is None:
+        return None
+    whole = integer(value)
+    if whole is None:
+        raise LineError(col, "non integer value for integer")
+    return whole
+
+
+def _checked_index(value: float | int, col: int) -> int:
+    whole = _index(float(value), col)
+    assert whole is not None
+    if not 1 <= whole < _MAX:
+        raise LineError(col, "parameter number out of range")
+    return whole
+
+
+def _setting_index(index: Node, col: int) -> Node:
+    """The target of ``#[expr] = ...``, evaluated as the line is read."""
+    def target(scope: Scope) -> Value:
+        which = _index(index(scope), col)
+        if which is None:
+            raise LineError(col, "a parameter number only the machine knows: subtraj "
+                                 "cannot tell which parameter this sets")
+        return float(_checked_index(which, col))
+    return target
+
+
+def _label_of(node: Node, col: int) -> str | Node:
+    """An O-word number: a str, or a node giving it (``o[#1]``)."""
+    constant = _constant(node)
+    if constant is not None:
+        number = _index(constant, col)
+        return str(number)
+
+    def label(scope: Scope) -> Value:
+        return node(scope)
+    return label
 
 
 def _is_active(body: str) -> bool:
@@ -382,3 +625,36 @@ def _bad_character(char: str) -> str:
     if code > 127:
         return f"character {char[0]!r} ({code:#04x}) outside a comment (only ASCII there)"
     return f"bad character {char[0]!r}"
+
+
+# ------------------------------------------------------------------ evaluating
+def evaluate_items(compiled: Compiled, scope: Scope) -> Items:
+    """The items of a compiled line that is not an O-word line, evaluated in line order
+    (raises LineError)."""
+    out = Items(comments=list(compiled.comments), active=compiled.active)
+    words = out.words
+    for item in compiled.items:
+        if type(item) is Word:
+            value = item.value
+            result: Value = value if type(value) is float else value(scope)  # type: ignore[operator]
+            if item.letter == "@":
+                out.radius = (result, item.col, item.text)
+            elif item.letter == "^":
+                out.theta = (result, item.col, item.text)
+            else:
+                words.append((item.letter, result, item.col, item.text))
+        elif type(item) is Setting:
+            target = item.target
+            if isinstance(target, str):
+                scope.add_named(target)
+            elif not isinstance(target, int):
+                whole = target(scope)
+                assert whole is not None
+                target = int(whole)
+            if isinstance(target, int) and not scope.assignable(target):
+                raise LineError(item.col, f"parameter #{target} is read-only")
+            out.settings.append((target, item.value(scope)))
+        else:
+            assert isinstance(item, LineError)
+            raise item
+    return out

@@ -41,9 +41,8 @@ from subtraj.gcode.language.blocks import PolarState, block_of
 from subtraj.gcode.language.control import Control, OWord, Position, read_oword
 from subtraj.gcode.language.expressions import Value
 from subtraj.gcode.language.parameters import READ_ONLY, Parameters
-from subtraj.gcode.language.reader import Items, LineReader
+from subtraj.gcode.language.reader import Compiled, Items, LineError, compile_line, evaluate_items
 from subtraj.gcode.language.store import LineStore
-from subtraj.gcode.language.text import LineText
 from subtraj.gcode.lexer import Block, Chunk
 
 if TYPE_CHECKING:
@@ -85,9 +84,7 @@ class _Line:
     skipped: bool = False
     word: OWord | None = None
     items: Items | None = None
-    text: LineText | None = None
-    delete: bool = False
-    number: int | None = None
+    compiled: Compiled | None = None
 
 
 class Stage:
@@ -113,9 +110,17 @@ class Stage:
     # ------------------------------------------------------------ the input
     def events(self, chunks: Iterable[Chunk]) -> Iterator[BatchedEvent]:
         """One event per line of ``chunks`` (consecutive, from line 1)."""
+        last = 0
         try:
             for chunk in chunks:
                 yield from self._chunk(chunk)
+                last = chunk.first_line + len(chunk) - 1
+            try:
+                self.control.end_of_input(last)
+            except InputError as err:
+                if self.refused is None:
+                    raise
+                self.refused.append(err)
         finally:
             self.store.close()
 
@@ -126,6 +131,9 @@ class Stage:
     def _chunk(self, chunk: Chunk) -> Iterator[BatchedEvent]:
         errors = chunk.lines[:, k.L_ERROR]
         language = np.flatnonzero(np.isin(errors, LANGUAGE_ERRORS)).tolist()
+        bad = np.flatnonzero(errors == k.ERR_BAD_NUMBER).tolist()
+        if bad:  # 'X-SIN[30]', 'X--1': values the lexer does not read
+            language = sorted(language + [row for row in bad if _computed(chunk, row)])
         count = len(chunk)
         index = 0
         texts: list[str] | None = None
@@ -208,27 +216,31 @@ class Stage:
     def _read(self, chunk: Chunk, index: int, text: str, number: int) -> _Line:
         """Read line ``index`` of ``chunk`` as LinuxCNC reads it in the current state."""
         row = chunk.lines[index]
-        error, flags = int(row[k.L_ERROR]), int(row[k.L_FLAGS])
+        error = int(row[k.L_ERROR])
         skipping = self.control.skipping is not None
-        if error and error not in _LANGUAGE:
+        if error and error not in _LANGUAGE and not (error == k.ERR_BAD_NUMBER
+                                                     and _computed(chunk, index)):
             if skipping and error not in _SKIPPED_ERRORS:
                 return _Line(skipped=True)
             found = chunk.error(index, self.name)
             assert found is not None
             raise found
-        if error or flags & k.LF_PROGRAM:
-            line = LineText(text, name=self.name, line=number)
-            reader = LineReader(line, self)
-            delete, n_word = reader.prefix()
-            if reader.text.startswith("o", reader.pos):
-                if delete:
-                    raise line.error(reader.pos, "an O-word on a '/' block-delete line: "
-                                     "whether it runs depends on the operator")
-                return _Line(word=read_oword(reader, self.control), text=line)
+        if not error and not int(row[k.L_FLAGS]) & k.LF_PROGRAM:
+            return _Line(skipped=skipping)
+        compiled = compile_line(text, name=self.name, line=number)
+        try:
+            if compiled.oline is not None:
+                if compiled.delete:
+                    raise LineError(compiled.oline.col, "an O-word on a '/' block-delete "
+                                    "line: whether it runs depends on the operator")
+                return _Line(word=read_oword(compiled.oline, self, self.control))
+            if compiled.items and isinstance(compiled.items[0], LineError):
+                raise compiled.items[0]  # the N word: read even while skipping
             if skipping:
                 return _Line(skipped=True)
-            return _Line(items=reader.items(), text=line, delete=delete, number=n_word)
-        return _Line(skipped=skipping)
+            return _Line(items=evaluate_items(compiled, self), compiled=compiled)
+        except LineError as err:
+            raise InputError(err.message, file=self.name, line=number, col=err.col) from None
 
     def _run(self, chunk: Chunk, index: int, text: str, line: _Line, here: Position,
              after: Position, in_block: bool) -> Event:
@@ -270,23 +282,25 @@ class Stage:
         if line.items is None:
             block = chunk.block(index, self.name)
             return machine.step(block), block, False, False
-        items, text = line.items, line.text
-        assert text is not None
+        items, compiled = line.items, line.compiled
+        assert compiled is not None
         polar = None
         if items.radius is not None or items.theta is not None:
             polar = PolarState(machine.plane, machine.distance == "G91", machine.scale,
                                machine.x, machine.y, machine.motion)
-        block, unknown = block_of(text, items, delete=line.delete, number=line.number,
-                                  polar=polar)
+        block, unknown = block_of(chunk.texts()[index], items, line=chunk.first_line + index,
+                                  name=self.name, delete=compiled.delete,
+                                  number=compiled.number, polar=polar)
         parameters = self.parameters
         settings = items.settings
-        for setting in [s for s in settings if isinstance(s.target, int)] + \
-                [s for s in settings if isinstance(s.target, str)]:
-            value = None if line.delete else setting.value  # the operator's switch decides
-            if isinstance(setting.target, int):
-                parameters.set_numbered(setting.target, value)
+        for target, value in [s for s in settings if isinstance(s[0], int)] + \
+                [s for s in settings if isinstance(s[0], str)]:
+            if compiled.delete:
+                value = None  # whether it runs is the operator's switch
+            if isinstance(target, int):
+                parameters.set_numbered(target, value)
             else:
-                parameters.set_named(setting.target, value)
+                parameters.set_named(target, value)
         return machine.step(block), block, bool(settings), unknown
 
     # ------------------------------------------------------------ kept lines
@@ -437,6 +451,18 @@ _MACHINE_ONLY = frozenset({
     "_feed_hold", "_rpm", "_current_tool", "_current_pocket", "_selected_pocket",
     "_selected_tool", "_abs_x", "_abs_y", "_abs_z", "_abs_a", "_abs_b", "_abs_c", "_task",
 })
+
+
+def _computed(chunk: Chunk, index: int) -> bool:
+    """Whether the word the lexer found no number in (line ``index``) holds a value it
+    does not read: a function (``X SIN[30]``) or a sign before a sign or an expression
+    (``X--1``, ``X-[1]``)."""
+    row = chunk.lines[index]
+    text = chunk.source[int(row[k.L_ERROR_START]) + 1:int(row[k.L_END])].lstrip(" \t")
+    if text[:1] in ("+", "-"):
+        text = text[1:].lstrip(" \t")
+        return text[:1] in ("+", "-", "[", "#") or text[:1].isalpha()
+    return text[:1].isalpha()
 
 
 def _codes(block: Block) -> tuple[str, ...]:
