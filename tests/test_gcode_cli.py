@@ -81,7 +81,7 @@ def test_g91_program_gets_absolute_blocks_wrapped(
 BAD = [
     ("G21\nG0 X0 Y0 Z0\nG1 X1..2 F100\n", r"bad\.nc:3:\d+: "),
     ("G21\nG0 X0 Y0 Z0\nG41 D1\n", r"bad\.nc:3:1: 'G41'"),
-    ("G21\nG0 X0 Y0 Z0\nG1 X#1 F100\n", r"bad\.nc:3:\d+: .*parameters"),
+    ("G21\nG0 X0 Y0 Z0\nG1 X#<nope> F100\n", r"bad\.nc:3:5: named parameter #<nope> not"),
     ("G21\nG0 X0 Y0 Z0\nG2 X5 Y0 I1 F100\n", r"bad\.nc:3:\d+: .*[Rr]adius"),
 ]
 

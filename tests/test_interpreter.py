@@ -281,7 +281,7 @@ REFUSED = [
     ("G0 X0\nG94 G41 D1 X1", 2, 5, "cutter radius compensation"),
     ("G42.1 D2", 1, 1, "cutter radius compensation"),
     ("G5 X1 I1 J1 P1 Q1", 1, 1, "G5 cubic splines"),
-    ("G5.2 X1 P1 L3", 1, 1, "NURBS"),
+    ("G1 F1\nG5.2 X1 P1 L3", 2, 1, "both X and Y coordinates"),
     ("G1 F1\nG0 X0 Y0\nG2 X1 Y1 F10", 3, 1, "R, I, J, K words all missing"),
     ("G1 F1\nG2", 2, 1, "R, I, J, K words all missing"),
     ("G0 X0 Y0\nG2 X1 R1 I1 F1", 2, 7, "mixed radius and IJK"),
