@@ -26,14 +26,17 @@ from subtraj.gcode.source import text_chunks
 __all__ = ["interpret", "interpret_batched", "interpret_chunks"]
 
 
-def interpret(lines: Iterable[str], *, name: str) -> Iterator[Event]:
-    """Yield one event per input line (line endings stripped; CRLF is fine), every plain
-    line by the general path (a block, :meth:`~subtraj.gcode.machine.Machine.step`).
+def interpret(lines: Iterable[str], *, name: str,
+              machine: Machine | None = None) -> Iterator[Event]:
+    """Yield one event per input line (line endings stripped; CRLF is fine), every line by
+    the general path (a block, :meth:`~subtraj.gcode.machine.Machine.step`); ``machine``:
+    the state to run on (a new one if None).
 
     A generator: it holds one line at a time.  Raises InputError (file ``name``, line,
     column) for anything it does not know or LinuxCNC would reject.
     """
-    stage = Stage(Machine(name), name=name, plain=_general_events)
+    machine = Machine(name) if machine is None else machine
+    stage = Stage(machine, name=name, plain=_general_events)
     for event in stage.events(text_chunks(lines, 1)):
         assert not isinstance(event, FeedLines)
         yield event

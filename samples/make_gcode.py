@@ -15,6 +15,11 @@
 * sheetcam_laser.ngc — SheetCam style for a laser or plasma table: no Z word anywhere (the Z
   position stays unknown, it is smoothed in X and Y only), M3/M5 at every pierce, a contour of
   short segments, a rounded rectangle of lines and G2 arcs, a full-circle G3 hole.
+* pycam_params.ngc — PyCAM style: safety height and depth in ``#1``/``#2``, read by every
+  plunge and retract; a contour of plain segments and one of ``[ ]`` expressions.
+* ocode_parts.ngc — LinuxCNC's own language: named parameters, an O-word sub called from a
+  repeat loop, a while loop, if/else, a polar bolt circle (``G91 G81 ^60 L6``), a G5.2 NURBS
+  curve, ``G17 G2`` arcs with their plane on every line.
 """
 
 from __future__ import annotations
@@ -280,6 +285,71 @@ def sheetcam_laser() -> str:
     return "\n".join(out) + "\n"
 
 
+def pycam_params() -> str:
+    """PyCAM style: the safety height and the depth in numbered parameters, every plunge
+    and retract reading them; a contour of plain segments and one written with
+    expressions."""
+    out = ["(PyCAM-style program: parameters for the safety height and depth)",
+           "G21 (metric)", "G90 (absolute)", "G40 G49 G54 G61", "#1=5.000 (safety height)",
+           "#2=-1.500 (cutting depth)", "#3=0.5 (step)", "T1 M6", "S8000 M3",
+           "G0 Z#1", "G0 X10.000 Y10.000", "G1 Z#2 F150"]
+    count = 240
+    for k in range(1, count + 1):
+        a = 2 * math.pi * k / count
+        r = 15.0 + 2.0 * math.sin(3 * a)
+        feed = " F600" if k == 1 else ""
+        out.append(f"G1 X{25 + r * math.cos(a) - 15:.4f} Y{10 + r * math.sin(a):.4f}{feed}")
+    out += ["G0 Z#1", "G0 X40.000 Y10.000", "G1 Z[#2 + #3] F150", "F600"]
+    for k in range(1, 121):  # the same contour, its points computed by the controller
+        out.append(f"G1 X[40 + 8 * COS[{3 * k}]] Y[10 + 8 * SIN[{3 * k}]]")
+    out += ["G0 Z#1", "M5", "M2"]
+    return "\n".join(out) + "\n"
+
+
+def ocode_parts() -> str:
+    """A hand-written LinuxCNC program: named parameters, a sub called for each pocket
+    depth from a repeat loop, a while loop engraving a spiral, if/else on a parameter, a
+    polar bolt circle of drilled holes, a NURBS curve, plane selects on arc lines and a
+    finishing contour written with expressions."""
+    out = ["(LinuxCNC program: O-word subs and loops, named parameters)",
+           "G21 G90 G17 G94", "#<_z_safe> = 5", "#<depth> = -0.5", "#<passes> = 3",
+           "#<_feed_xy> = 500", "T2 M6", "S9000 M3", "G0 Z#<_z_safe>", "",
+           "o<slot> sub (slot at depth #1, centre #2 #3)",
+           "  G0 X[#2 - 5] Y[#3 - 2]", "  G1 Z#1 F200",
+           "  G1 X[#2 + 5] F#<_feed_xy>", "  G17 G3 X[#2 + 5] Y[#3 + 2] I0 J2",
+           "  G1 X[#2 - 5]", "  G17 G3 X[#2 - 5] Y[#3 - 2] I0 J-2",
+           "  G0 Z#<_z_safe>", "o<slot> endsub", "",
+           "#<pass> = 1", "o100 repeat [#<passes>]",
+           "  o<slot> call [#<depth> * #<pass>] [20] [20]",
+           "  #<pass> = [#<pass> + 1]", "o100 endrepeat", "",
+           "(a spiral, evaluated by the controller)", "#<a> = 0",
+           "G0 X60 Y20", "G1 Z-0.2 F200",
+           "o110 while [#<a> LT 720]",
+           "  G1 X[60 + #<a> / 72 * COS[#<a>]] Y[20 + #<a> / 72 * SIN[#<a>]] F#<_feed_xy>",
+           "  #<a> = [#<a> + 15]", "o110 endwhile", "G0 Z#<_z_safe>", "",
+           "o120 if [#<passes> GT 2]", "  (MSG, deep slots: a spring pass)",
+           "  o<slot> call [#<depth> * #<passes>] [20] [20]", "o120 else",
+           "  G0 X0 Y0", "o120 endif", "",
+           "(six holes on a bolt circle of radius 12 about X80 Y20: a polar canned cycle)",
+           "G10 L2 P2 X80 Y20 (G55: the circle's centre)", "G55", "G0 X12 Y0 Z#<_z_safe>",
+           "G91 G98 G81 ^60 Z-3 R-4 L6 F150", "G90 G80", "G54", "G0 Z#<_z_safe>", "",
+           "(a NURBS curve)", "G0 X100 Y0", "G1 Z-0.2 F200",
+           "G5.2 X100 Y10 P1 L3", "X110 Y10 P1", "X110 Y0 P2", "X120 Y0 P1", "G5.3",
+           "G0 Z#<_z_safe>", "",
+           "(the finishing contour: arcs with their plane on every line, expressions)",
+           "G0 X20 Y40", "G1 Z#<depth> F200", "F#<_feed_xy>"]
+    x, y = 20.0, 40.0
+    for k in range(24):
+        r = 3.0 + k % 3
+        out.append(f"G17 G2 X{x + 2 * r:.3f} Y{y:.3f} I{r:.3f} J0")
+        x += 2 * r
+        out.append(f"G17 G1 X[{x:.3f} + 0.5] Y[{y:.3f} + SIN[{15 * k}]]")
+        x += 0.5
+        y += math.sin(math.radians(15 * k))
+    out += ["G0 Z#<_z_safe>", "M5", "M2"]
+    return "\n".join(out) + "\n"
+
+
 def main() -> None:
     files = {
         "fusion_flower.nc": fusion_flower(),
@@ -287,6 +357,8 @@ def main() -> None:
         "mach3_inch.tap": mach3_inch(),
         "pcb2gcode_iso.ngc": pcb2gcode_iso(),
         "sheetcam_laser.ngc": sheetcam_laser(),
+        "pycam_params.ngc": pycam_params(),
+        "ocode_parts.ngc": ocode_parts(),
     }
     for name, text in files.items():
         (HERE / name).write_bytes(text.encode("latin-1"))

@@ -92,6 +92,8 @@ def _arc_points(
     u, v, w = axes
     end = start.copy()
     end[u], end[v], end[w] = args[0], args[1], args[5]
+    if np.isnan(start).any():  # after a NURBS curve: the arc's end only
+        return end[None, :]
     cu, cv, rotation = args[2], args[3], int(args[4])
     a0 = math.atan2(start[v] - cv, start[u] - cu)
     a1 = math.atan2(end[v] - cv, end[u] - cu)
@@ -116,6 +118,8 @@ def _arc_points(
 
 
 def _line_points(start: np.ndarray, end: np.ndarray, step_mm: float) -> np.ndarray:
+    if np.isnan(start).any():  # after a NURBS curve: its end only
+        return end[None, :].copy()
     count = max(1, int(math.ceil(float(np.linalg.norm(end - start)) / step_mm)))
     t = np.linspace(0.0, 1.0, count + 1)[:, None]
     return start + t * (end - start)
@@ -143,6 +147,8 @@ def parse_canon(text: str, step_mm: float) -> Canon:
             canon.inch = canon.inch or scale != 1.0
         if name == "SELECT_PLANE":
             axes = _PLANES[args_text.strip()]
+        if name == "NURBS_FEED":  # rs274 prints no end point: the next move starts anew
+            position = np.full(3, np.nan)
         if name in _MOTION:
             args = [float(a) for a in args_text.replace(",", " ").split()]
             if name == "ARC_FEED":

@@ -46,6 +46,8 @@ class PolarState:
 def _g_code(value: float, col: int, text: str, at: _Where) -> int:
     """A G word's code in tenths, as LinuxCNC's read_g rounds and checks it."""
     tenths = 10.0 * value
+    if not math.isfinite(tenths):
+        raise at(col, text, "G code out of range")
     code = math.floor(tenths)
     if tenths - code > 0.999:
         code = math.ceil(tenths)

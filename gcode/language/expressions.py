@@ -38,21 +38,21 @@ def _divide(left: float, right: float) -> float:
 
 
 def _modulo(left: float, right: float) -> float:
-    if right == 0.0:
-        return math.nan  # fmod(x, 0): 'not a number' where the value is read
+    if right == 0.0 or math.isinf(left) or left != left or right != right:
+        return math.nan  # C's fmod: 'not a number' where the value is read
     result = math.fmod(left, right)
     return result + abs(right) if result < 0.0 else result
 
 
 def _power(left: float, right: float) -> float:
+    """C's pow (Python's raises where C gives an infinity)."""
     if left < 0.0 and math.floor(right) != right:
         raise Refusal("attempt to raise negative to non integer power")
     try:
         return math.pow(left, right)
-    except ZeroDivisionError:  # 0 ** negative: C's pow gives inf
-        return math.inf
-    except OverflowError:
-        return math.copysign(math.inf, left) if right % 2 == 1 else math.inf
+    except (ValueError, ZeroDivisionError, OverflowError):  # 0 ** -n, overflow
+        odd = math.isfinite(right) and right % 2 == 1
+        return math.copysign(math.inf, left) if odd else math.inf
 
 
 def _times(left: float, right: float) -> float:

@@ -258,12 +258,13 @@ class Stage:
                 MACHINE_VALUE if unknown else None
             if reason is None:
                 return event
-        elif in_block or (unknown and event.motion):
-            reason = event.reason or (MACHINE_VALUE if unknown and event.motion else "")
+            motion = True
+        elif in_block or (unknown and event.motion):  # a feed move's reason: its values
+            reason = MACHINE_VALUE if unknown and event.reason else event.reason
+            motion = True
         else:
             return event
-        return Verbatim(event.line, event.text, machine.position(), machine.modal,
-                        in_block or event.motion or isinstance(event, Feed),
+        return Verbatim(event.line, event.text, machine.position(), machine.modal, motion,
                         codes=_codes(block), reason=reason)
 
     def _verbatim(self, number: int, text: str, codes: tuple[str, ...],
