@@ -1,12 +1,14 @@
 """Benchmark: the G-code lexer + modal interpreter alone, lines per second, in one run.
 
-Three generated programs of N lines each (default 200,000): short ``G1 X.. Y..`` segments
-(the batch path), ``N.. G3 X.. Y.. I.. J.. (comment)`` arcs (the single-move fast path), and
-lines that need the general path (a G word and an M or S word on every line).  Each is read
+Generated programs of N lines each (default 200,000): short ``G1 X.. Y..`` segments (the
+batch path), ``N.. G3 X.. Y.. I.. J.. (comment)`` arcs (the single-move fast path), lines
+that need the general path (a G word and an M or S word on every line), moves written with
+parameters and expressions (the language stage, every line compiled), and a while loop whose
+4-line body runs N/4 times (lines counted as run).  Each is read
 as the CLI reads it, from bytes (``interpret_chunks`` over ``lexed_chunks``: the lexer kernel
 by the input's size, compiled for these; numba is loaded before the timing), best of three,
 wall and CPU time, and, where installed, by ``rs274 -g`` for the ratio.
-Usage: ``python benchmarks/bench_interpreter.py [--lines N] [--json FILE]``.
+Usage: ``python benchmarks/bench_interpreter.py [--lines N] [--json FILE] [--only A,B]``.
 """
 
 from __future__ import annotations
@@ -44,10 +46,26 @@ def _general(index: int) -> str:
     return f"G1 G17 X{index % 100 * 0.01:.4f} Y{index % 37 * 0.02:.4f} S{1000 + index % 9}"
 
 
+def _expressions(index: int) -> str:
+    """A move of the language outside any block (every line another text: each compiled)."""
+    return f"G1 X[#1 + {index % 1000 * 0.01:.2f}] Y[#2 * SIN[{index % 360}]]"
+
+
+def _loop(count: int) -> str:
+    """A while loop running ``count`` times a body of a move and a counter (4 lines)."""
+    return (f"#1 = 0\no100 while [#1 LT {count}]\n  G1 X[#1 * 0.001] Y[SIN[#1]]\n"
+            "  #1 = [#1 + 1]\no100 endwhile")
+
+
 PROGRAMS: dict[str, tuple[str, Callable[[int], str]]] = {
     "g1_lines": ("G21 G90 G17\nG0 X20 Y0 Z1\nG1 Z-1 F600", _g1),
     "arcs_with_comments": ("G21 G90 G17\nG0 X10 Y0 Z1\nG1 Z-1 F600", _arc),
     "general_path": ("G21 G90 G17\nG0 X0 Y0 Z1\nG1 Z-1 F600\nM3 S1000", _general),
+    "expressions": ("G21 G90 G17\n#1 = 10\n#2 = 5\nG0 X0 Y0 Z1\nG1 Z-1 F600", _expressions),
+}
+#: Programs of one loop: (head, the loop for N / 4 runs of its body); lines counted as run.
+LOOPS: dict[str, tuple[str, Callable[[int], str]]] = {
+    "while_loop": ("G21 G90 G17\nG0 X0 Y0 Z1\nG1 Z-1 F600", _loop),
 }
 
 
@@ -57,6 +75,10 @@ def write(path: Path, head: str, line: Callable[[int], str], count: int) -> None
         for index in range(count):
             out.write(line(index) + "\n")
         out.write("M30\n")
+
+
+def write_loop(path: Path, head: str, loop: Callable[[int], str], count: int) -> None:
+    path.write_text(f"{head}\n{loop(count // 4)}\nM30\n", encoding="latin-1")
 
 
 def time_interpret(path: Path) -> tuple[float, float, int]:
@@ -89,13 +111,20 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--lines", type=int, default=200_000)
     parser.add_argument("--json", type=Path)
+    parser.add_argument("--only", help="the programs to run, by name, comma-separated")
     args = parser.parse_args()
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
-        for name, (head, line) in PROGRAMS.items():
+        cases = [(name, head, line, write) for name, (head, line) in PROGRAMS.items()]
+        cases += [(name, head, loop, write_loop) for name, (head, loop) in LOOPS.items()]
+        for name, head, line, writer in cases:
+            if args.only and name not in args.only.split(","):
+                continue
             path = Path(tmp) / f"{name}.ngc"
-            write(path, head, line, args.lines)
+            writer(path, head, line, args.lines)
             wall, cpu, count = time_interpret(path)
+            if writer is write_loop:
+                count = args.lines // 4 * 4 + count  # the lines run, not read
             rs274_s = time_rs274(path)
             row = {"program": name, "lines": count, "wall_s": wall, "cpu_s": cpu,
                    "lines_per_s": count / wall, "rs274_s": rs274_s,

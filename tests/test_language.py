@@ -319,7 +319,8 @@ def test_labels_are_checked_as_linuxcnc_checks_them() -> None:
 def test_labels_are_local_to_their_sub_and_skipped_lines_are_not_read() -> None:
     program = ("o1 sub\no10 if [#1 GT 0]\nG0 X#1\no10 endif\no1 endsub\n"
                "o10 if [1]\nG0 Y1\no10 endif\no1 call [2]\n"
-               "o20 if [0]\nG0 X1 X2 (not read: no error)\nG12.3\no20 endif\nG0 Z1")
+               "o20 if [0]\nG0 X1 X2 (not read: no error)\nG12.3\n#31 = [1/0]\n"
+               "o20 endif\nG0 Z1")
     events = run(program)
     assert list(events[-1].position_mm) == [2.0, 1.0, 1.0]
 

@@ -20,7 +20,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 from test_rs274 import RS274, _convert, _one_way, needs_rs274, parse_canon, run_rs274
 
@@ -349,6 +349,7 @@ def _programs(draw: st.DrawFn) -> list[str]:
           suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])
 @given(_programs())
 def test_random_programs_agree_with_rs274(tmp_path: Path, lines: list[str]) -> None:
+    assume(all(len(line) < 240 for line in lines))  # rs274: 'Command too long' from 256
     agree(tmp_path, lines)
 
 

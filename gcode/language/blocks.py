@@ -17,7 +17,7 @@ from subtraj.core.errors import InputError, quote
 from subtraj.gcode.codes import AXIS_USERS_0, CYCLES, G_GROUP
 from subtraj.gcode.language.expressions import Value
 from subtraj.gcode.language.polar import PolarProblem, polar_cycle_xy, polar_xy
-from subtraj.gcode.language.reader import Items, integer
+from subtraj.gcode.language.reader import Items, Word, integer
 from subtraj.gcode.lexer import Block
 
 __all__ = ["block_of", "UNKNOWN_ALLOWED", "PolarState"]
@@ -43,33 +43,55 @@ class PolarState:
         self.motion = motion
 
 
-def _g_code(value: float, col: int, text: str, at: _Where) -> int:
+def _g_code(value: float, word: Word, at: _Where) -> int:
     """A G word's code in tenths, as LinuxCNC's read_g rounds and checks it."""
     tenths = 10.0 * value
     if not math.isfinite(tenths):
-        raise at(col, text, "G code out of range")
+        raise at(word.col, word.text, "G code out of range")
     code = math.floor(tenths)
     if tenths - code > 0.999:
         code = math.ceil(tenths)
     elif tenths - code > 0.001:
-        raise at(col, text, "G code out of range")
+        raise at(word.col, word.text, "G code out of range")
     if code > 999:
-        raise at(col, text, "G code out of range")
+        raise at(word.col, word.text, "G code out of range")
     if code < 0:
-        raise at(col, text, "negative G code used")
+        raise at(word.col, word.text, "negative G code used")
     return int(code)
 
 
-def _m_code(value: float, col: int, text: str, at: _Where) -> int:
+def _m_code(value: float, word: Word, at: _Where) -> int:
     """An M word's code in tenths: an integer 0-199, as LinuxCNC's read_m checks it."""
     number = integer(value)
     if number is None:
-        raise at(col, text, "non integer value for integer")
+        raise at(word.col, word.text, "non integer value for integer")
     if number < 0:
-        raise at(col, text, "negative M code used")
+        raise at(word.col, word.text, "negative M code used")
     if number > 199:
-        raise at(col, text, "M code greater than 199")
+        raise at(word.col, word.text, "M code greater than 199")
     return number * 10
+
+
+class _Spans(dict[str, tuple[int, str]]):
+    """A block's word columns and texts (:meth:`~subtraj.gcode.lexer.Block.where`), found
+    on the first look (only errors look)."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.words: list[tuple[str, Word]] = []
+        self.polar: tuple[int, str] | None = None
+
+    def get(self, key: str, default: object = None) -> object:  # type: ignore[override]
+        if self.words:
+            for name, word in self.words:
+                if name[0] in "GM":
+                    self.setdefault(name, (word.col, word.text))
+                else:
+                    self[name] = (word.col, word.text)
+            self.words = []
+            if self.polar is not None:
+                self["X"] = self["Y"] = self.polar
+        return super().get(key, default)
 
 
 class _Where:
@@ -90,29 +112,29 @@ def block_of(raw: str, items: Items, *, line: int, name: str, delete: bool,
     where the line has polar words."""
     at = _Where(name, line)
     block = Block(line, raw, name)
-    spans: dict[str, tuple[int, str]] = {}
+    spans = _Spans()
     unknown = False
-    for letter, value, col, text in items.words:
+    for letter, value, word in items.words:
         if value is None and letter not in UNKNOWN_ALLOWED:
-            raise at(col, text, f"the {letter} word is a value only the machine knows (a "
-                                "probe result, a HAL pin, an offset): subtraj cannot follow "
-                                "the program from here")
+            raise at(word.col, word.text, f"the {letter} word is a value only the machine "
+                     "knows (a probe result, a HAL pin, an offset): subtraj cannot follow "
+                     "the program from here")
         if letter == "G":
             assert value is not None
-            code = _g_code(value, col, text, at)
+            code = _g_code(value, word, at)
             block.g.append(code)
-            spans.setdefault(f"G{code}", (col, text))
+            spans.words.append((f"G{code}", word))
         elif letter == "M":
             assert value is not None
-            code = _m_code(value, col, text, at)
+            code = _m_code(value, word, at)
             block.m.append(code)
-            spans.setdefault(f"M{code}", (col, text))
+            spans.words.append((f"M{code}", word))
         else:
             if value is None:
                 unknown = True
                 value = math.nan
             block.words[letter] = value
-            spans[letter] = (col, text)
+            spans.words.append((letter, word))
     block.comments = items.comments
     block.active = items.active
     block.block_delete = delete
@@ -124,15 +146,15 @@ def block_of(raw: str, items: Items, *, line: int, name: str, delete: bool,
     return block, unknown
 
 
-def _polar(block: Block, items: Items, state: PolarState,
-           spans: dict[str, tuple[int, str]], at: _Where) -> bool:
+def _polar(block: Block, items: Items, state: PolarState, spans: _Spans,
+           at: _Where) -> bool:
     """Put the X and Y words of the line's polar words in ``block``; whether only the
     machine knows them."""
     first = items.radius if items.radius is not None else items.theta
     assert first is not None
 
     def refuse(message: str) -> InputError:
-        return at(first[1], first[2], message)
+        return at(first[1].col, first[1].text, message)
 
     groups = {G_GROUP.get(code): code for code in block.g}
     if state.plane != "G17":
@@ -161,6 +183,5 @@ def _polar(block: Block, items: Items, state: PolarState,
     except PolarProblem as problem:
         raise refuse(str(problem)) from None
     block.words["X"], block.words["Y"] = px, py
-    shown = (first[1], " ".join(w[2] for w in (items.radius, items.theta) if w))
-    spans["X"] = spans["Y"] = shown
+    spans.polar = (first[1].col, " ".join(w[1].text for w in (items.radius, items.theta) if w))
     return radius is None or theta is None

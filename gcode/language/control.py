@@ -148,7 +148,7 @@ class Control:
         self.doing_break = False
         self.doing_continue = False
         self.jump: Position | None = None
-        self.returned: tuple[float, bool] = (0.0, False)
+        self.returned: tuple[Value, bool] = (0.0, False)
         # a call of a sub not defined yet: (its label, the call's line); LinuxCNC reads on
         # to find it, and fails there (or at the end of the file)
         self.forward: tuple[str, int] | None = None

@@ -9,13 +9,16 @@ line reader adds the line and column.
 Precedence, lowest first: ``]``; ``AND OR XOR``; ``EQ NE GT GE LT LE``; ``+ -``;
 ``* / MOD``; ``**``.  Operators of one level are applied left to right.  Logic results are
 1.0 or 0.0 (any non-zero value is true); ``EQ`` and ``NE`` compare within 0.0001; ``MOD``
-is never negative; angles are in degrees.
+is never negative; angles are in degrees, converted (and SIN, COS, TAN computed) in long
+double as LinuxCNC computes them.
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Callable
+
+import numpy as np
 
 __all__ = ["Value", "Refusal", "BINARY", "UNARY", "PRECEDENCE", "binary", "unary", "atan",
            "TOLERANCE_EQUAL", "checked"]
@@ -24,7 +27,9 @@ Value = float | None
 
 #: Two values are equal when they differ by less than this (LinuxCNC's TOLERANCE_EQUAL).
 TOLERANCE_EQUAL = 0.0001
-_PI = math.pi
+#: LinuxCNC's M_PIl: pi in long double (its angle conversions are long double).
+_PI_L = np.longdouble("3.14159265358979323846264338327950288")
+_180 = np.longdouble(180.0)
 
 
 class Refusal(Exception):
@@ -118,16 +123,31 @@ def binary(name: str, left: Value, right: Value) -> Value:
     return BINARY[name][1](left, right)
 
 
+def _degrees(radians: float) -> float:
+    """LinuxCNC's ``radians * 180.0 / M_PIl``: in long double, then a double."""
+    return float(np.longdouble(radians) * _180 / _PI_L)
+
+
+def _trig(function: Callable[[np.longdouble], np.longdouble]) -> Callable[[float], float]:
+    """``function`` of degrees as LinuxCNC computes it: ``(degrees * M_PIl) / 180.0``, and
+    the function itself, in long double (so ``TAN[90]`` is -3.99e19, ``COS[90]`` -2.5e-20)."""
+    def apply(value: float) -> float:
+        if not math.isfinite(value):
+            return math.nan
+        return float(function(np.longdouble(value) * _PI_L / _180))
+    return apply
+
+
 def _acos(value: float) -> float:
     if not -1.0 <= value <= 1.0:
         raise Refusal("argument to acos out of range")
-    return math.acos(value) * 180.0 / _PI
+    return _degrees(math.acos(value))
 
 
 def _asin(value: float) -> float:
     if not -1.0 <= value <= 1.0:
         raise Refusal("argument to asin out of range")
-    return math.asin(value) * 180.0 / _PI
+    return _degrees(math.asin(value))
 
 
 def _ln(value: float) -> float:
@@ -156,26 +176,13 @@ def _round(value: float) -> float:
     return float(math.trunc(value + (-0.5 if value < 0.0 else 0.5)))
 
 
-def _finite(function: Callable[[float], float]) -> Callable[[float], float]:
-    """``function`` of a finite value; inf and NaN go through (they are refused where the
-    value is read)."""
-    def apply(value: float) -> float:
-        return function(value) if math.isfinite(value) else math.nan
-    return apply
-
-
 #: Functions of one bracketed argument (ATAN takes two: :func:`atan`; EXISTS reads a
 #: parameter name, in the line reader).
 UNARY: dict[str, Callable[[float], float]] = {
-    "abs": abs, "acos": _acos, "asin": _asin,
-    "cos": _finite(lambda v: math.cos(v * _PI / 180.0)),
-    "exp": _exp,
+    "abs": abs, "acos": _acos, "asin": _asin, "cos": _trig(np.cos), "exp": _exp,
     "fix": lambda v: float(math.floor(v)) if math.isfinite(v) else v,
     "fup": lambda v: float(math.ceil(v)) if math.isfinite(v) else v,
-    "ln": _ln, "round": _round,
-    "sin": _finite(lambda v: math.sin(v * _PI / 180.0)),
-    "sqrt": _sqrt,
-    "tan": _finite(lambda v: math.tan(v * _PI / 180.0)),
+    "ln": _ln, "round": _round, "sin": _trig(np.sin), "sqrt": _sqrt, "tan": _trig(np.tan),
 }
 
 
@@ -188,7 +195,7 @@ def atan(y: Value, x: Value) -> Value:
     """``ATAN[y]/[x]``: the four-quadrant inverse tangent, degrees in -180..180."""
     if y is None or x is None:
         return None
-    return math.atan2(y, x) * 180.0 / _PI
+    return _degrees(math.atan2(y, x))
 
 
 def checked(value: Value) -> Value:

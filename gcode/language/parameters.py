@@ -51,12 +51,12 @@ class Frame:
 class Parameters:
     """The parameter store of one program run.
 
-    system : the value of a predefined read-only name (``_x``, ``_metric``, ...), or
-    ``...`` (Ellipsis) for a name that is not one; position : the value of ``#5420 + i``.
+    system : (whether a name is a predefined read-only one: ``_x``, ``_metric``, ..., its
+    value); position : the value of ``#5420 + i``.
     Named parameters are kept with the names as LinuxCNC reduces them (lower case, no
     blanks)."""
 
-    def __init__(self, system: Callable[[str], Value | type[Ellipsis]],
+    def __init__(self, system: Callable[[str], tuple[bool, Value]],
                  position: Callable[[int], Value]) -> None:
         self._numbered: dict[int, Value] = {}
         self._locals: list[Value] = [0.0] * SUB_PARAMETERS  # #1-#30 of the current call
@@ -88,16 +88,15 @@ class Parameters:
 
     def predefined(self, name: str) -> bool:
         """A read-only name the interpreter computes (assigning it is an error)."""
-        return name.startswith("_") and self._system(name) is not Ellipsis
+        return name.startswith("_") and self._system(name)[0]
 
     def named(self, name: str) -> tuple[bool | None, Value]:
         """(exists, value) of ``#<name>``: exists None where only the machine knows
         (``_hal[...]``, ``_ini[...]``)."""
         if name.startswith("_"):
-            system = self._system(name)
-            if system is not Ellipsis:
-                assert not isinstance(system, type)
-                return True, system
+            predefined, value = self._system(name)
+            if predefined:
+                return True, value
             if name.startswith(("_hal[", "_ini[")):
                 return None, None
         scope = self._scope(name)

@@ -20,8 +20,8 @@ __all__ = ["polar_xy", "polar_cycle_xy", "PolarProblem"]
 
 
 def _radians(degrees: float) -> float:
-    """LinuxCNC's D2R: ``degrees * pi / 180``."""
-    return degrees * math.pi / 180.0
+    """LinuxCNC's D2R: ``degrees * (pi / 180)``."""
+    return degrees * (math.pi / 180.0)
 
 
 class PolarProblem(Exception):

@@ -51,6 +51,9 @@ _FUNCTIONS = ("abs", "acos", "asin", "atan", "cos", "exp", "exists", "fix", "fup
               "round", "sin", "sqrt", "tan")
 _ACTIVE = tuple(key.replace(" ", "") for key in ACTIVE_COMMENTS)
 _NUMBER = re.compile(r"[+-]?([0-9.]*)")
+_OPERATORS_BY_CHAR: dict[str, tuple[str, ...]] = {}
+for _name in _OPERATORS:
+    _OPERATORS_BY_CHAR[_name[0]] = (*_OPERATORS_BY_CHAR.get(_name[0], ()), _name)
 #: O-word keywords in the order LinuxCNC tries them.
 KEYWORDS = ("sub", "endsub", "call", "do", "while", "repeat", "if", "elseif", "else", "endif",
             "break", "continue", "endwhile", "endrepeat", "return")
@@ -85,15 +88,27 @@ class LineError(Exception):
         self.message = message
 
 
-@dataclass(frozen=True)
 class Word:
-    """A word: upper-case letter, value (a float, or a node to evaluate), 1-based column
-    and text as written."""
+    """A word: upper-case letter, value (a float, or a node to evaluate), and where it is
+    (its 1-based column and text as written, found when asked: for errors)."""
 
-    letter: str
-    value: float | Node
-    col: int
-    text: str
+    __slots__ = ("letter", "value", "_line", "_start", "_stop")
+
+    def __init__(self, letter: str, value: float | Node, line: LineText, start: int,
+                 stop: int) -> None:
+        self.letter = letter
+        self.value = value
+        self._line = line
+        self._start = start
+        self._stop = stop
+
+    @property
+    def col(self) -> int:
+        return self._line.col(self._start)
+
+    @property
+    def text(self) -> str:
+        return self._line.written(self._start, self._stop)
 
 
 @dataclass(frozen=True)
@@ -109,15 +124,15 @@ class Setting:
 @dataclass
 class Items:
     """A line that is not an O-word line, evaluated: words (letter, value: None only the
-    machine knows it, column, text), settings (target, value), comments, active, polar
-    words (value, column, text; None: not given)."""
+    machine knows it, the word), settings (target, value), comments, active, polar words
+    (value, the word; None: not given)."""
 
-    words: list[tuple[str, Value, int, str]] = field(default_factory=list)
+    words: list[tuple[str, Value, Word]] = field(default_factory=list)
     settings: list[tuple[int | str, Value]] = field(default_factory=list)
     comments: list[str] = field(default_factory=list)
     active: bool = False
-    radius: tuple[Value, int, str] | None = None  # '@'
-    theta: tuple[Value, int, str] | None = None  # '^'
+    radius: tuple[Value, Word] | None = None  # '@'
+    theta: tuple[Value, Word] | None = None  # '^'
 
 
 @dataclass(frozen=True)
@@ -149,6 +164,7 @@ class Compiled:
     items: tuple[object, ...]
     comments: tuple[str, ...] = ()
     active: bool = False
+    prefix: LineError | None = None  # a bad N word: LinuxCNC reads it even when skipping
 
 
 def integer(value: float) -> int | None:
@@ -199,7 +215,7 @@ class _Compiler:
         try:
             delete, number = self.prefix()
         except LineError as err:
-            return Compiled(False, None, None, (err,))
+            return Compiled(False, None, None, (err,), prefix=err)
         if self._char() == "o":
             return Compiled(delete, number, self.oline(), ())
         items: list[object] = []
@@ -261,8 +277,8 @@ class _Compiler:
                 value = self.value()
                 seen.add(letter)
                 constant = _constant(value)
-                items.append(Word(letter, value if constant is None else constant,
-                                  line.col(start), line.written(start, self.pos)))
+                items.append(Word(letter, value if constant is None else constant, line,
+                                  start, self.pos))
             else:
                 raise self.error(_bad_character(line.written(start, start + 1) or char),
                                  start)
@@ -271,7 +287,7 @@ class _Compiler:
     def setting(self) -> Setting:
         """``#index = value`` or ``#<name> = value``."""
         start = self.pos
-        col = self.line_text.col(start)
+        line = self.line_text
         self.pos += 1
         target: int | str | Node
         if self._char() == "<":
@@ -279,12 +295,12 @@ class _Compiler:
         else:
             index = self.value()
             constant = _constant(index)
-            target = _setting_index(index, col) if constant is None else \
-                _checked_index(constant, col)
+            target = _setting_index(index, line, start) if constant is None else \
+                _checked_index(constant, line, start)
         if self._char() != "=":
             raise self.error("equal sign missing in parameter setting")
         self.pos += 1
-        return Setting(target, self.value(), col)
+        return Setting(target, self.value(), line.col(start))
 
     def oline(self) -> OLine:
         """An O-word line (the compiler is at its ``o``)."""
@@ -296,7 +312,7 @@ class _Compiler:
             if self._char() == "<":
                 label = self.name()
             else:
-                label = _label_of(self.value(), col)
+                label = _label_of(self.value(), self.line_text, start)
         except LineError as err:
             return OLine("", "", col, fail=err)
         text = self.text
@@ -348,7 +364,11 @@ class _Compiler:
     def value(self) -> Node:
         """A real value: a number, a parameter, a function, an expression, with a sign."""
         start = self.pos
-        char, after = self._char(), self._char(1)
+        text = self.text
+        char = text[start] if start < len(text) else ""
+        if char.isdigit() or char == ".":  # the common value: a number
+            return self._number_node(start)
+        after = text[start + 1] if start + 1 < len(text) else ""
         if char == "" or char == ";":
             raise self.error("no characters found in reading real value")
         if char == "[":
@@ -367,6 +387,9 @@ class _Compiler:
             return negative
         if "a" <= char <= "z":
             return self.function()
+        return self._number_node(start)
+
+    def _number_node(self, start: int) -> Node:
         value = self.number()
         try:
             checked(value)
@@ -402,19 +425,19 @@ class _Compiler:
                                           <= PRECEDENCE[operators[-2][0]]):
                 name, at = operators[-2]
                 right = values.pop()
-                values[-1] = _binary(name, values[-1], right, self.line_text.col(at))
+                values[-1] = _binary(name, values[-1], right, self.line_text, at)
                 last = operators.pop()
                 operators[-1] = last
-        return _checked(values[0], self.line_text.col(start))
+        return _checked(values[0], self.line_text, start)
 
     def operator(self) -> tuple[str, int]:
         """A binary operator or the closing ``]``, with its position."""
         start = self.pos
-        for name in _OPERATORS:
+        char = self._char()
+        for name in _OPERATORS_BY_CHAR.get(char, ()):
             if self.text.startswith(name, start):
                 self.pos += len(name)
                 return name, start
-        char = self._char()
         if char == "" or char == ";":
             raise self.error("unclosed expression", start)
         if char in "amoxengl":
@@ -425,7 +448,7 @@ class _Compiler:
     def function(self) -> Node:
         """A function of a bracketed argument (``ATAN[y]/[x]``, ``EXISTS[#<name>]``)."""
         start = self.pos
-        col = self.line_text.col(start)
+        line = self.line_text
         name = next((f for f in _FUNCTIONS if self.text.startswith(f, start)), None)
         if name is None:
             raise self.error("unknown word where unary operation could be", start)
@@ -442,7 +465,7 @@ class _Compiler:
             if self._char() != "[":
                 raise self.error("left bracket missing after slash with atan")
             second = self.expression()
-            return _checked(lambda scope: atan(argument(scope), second(scope)), col)
+            return _checked(lambda scope: atan(argument(scope), second(scope)), line, start)
         function = UNARY[name]
 
         def apply(scope: Scope) -> Value:
@@ -452,8 +475,8 @@ class _Compiler:
             try:
                 return function(value)
             except Refusal as refusal:
-                raise LineError(col, str(refusal)) from None
-        return _checked(apply, col)
+                raise LineError(line.col(start), str(refusal)) from None
+        return _checked(apply, line, start)
 
     def exists(self) -> Node:
         """``EXISTS[#<name>]``: 1 if the named parameter exists, else 0."""
@@ -471,10 +494,10 @@ class _Compiler:
             node = named
         else:
             index = self.value()
-            col = self.line_text.col(self.pos)
+            line, at = self.line_text, self.pos
 
             def numbered(scope: Scope) -> Value:
-                value = _index(index(scope), col)
+                value = _index(index(scope), line, at)
                 return None if value is None else float(1 <= value < _MAX)
             node = numbered
         if self._char() != "]":
@@ -494,7 +517,7 @@ class _Compiler:
     def parameter(self) -> Node:
         """``#index``, ``##index``, ``#[expr]`` or ``#<name>``."""
         start = self.pos
-        col = self.line_text.col(start)
+        line = self.line_text
         self.pos += 1
         if self._char() == "<":
             name = self.name()
@@ -504,21 +527,21 @@ class _Compiler:
                 if found is False:
                     if scope.defining_sub:
                         return 0.0
-                    raise LineError(col, f"named parameter #<{name}> not defined")
+                    raise LineError(line.col(start), f"named parameter #<{name}> not defined")
                 return value
             return named
         index = self.value()
         constant = _constant(index)
         if constant is not None:
-            number = _checked_index(constant, col)
+            number = _checked_index(constant, line, start)
             return lambda scope: scope.read_numbered(number)
 
         def numbered(scope: Scope) -> Value:
-            which = _index(index(scope), col)
+            which = _index(index(scope), line, start)
             if which is None:
-                raise LineError(col, "a parameter number only the machine knows: subtraj "
-                                     "cannot tell which parameter this is")
-            return scope.read_numbered(_checked_index(which, col))
+                raise LineError(line.col(start), "a parameter number only the machine "
+                                "knows: subtraj cannot tell which parameter this is")
+            return scope.read_numbered(_checked_index(which, line, start))
         return numbered
 
 
@@ -535,31 +558,31 @@ def _constant(node: Node) -> float | None:
     return getattr(node, "value", None)
 
 
-def _checked(node: Node, col: int) -> Node:
+def _checked(node: Node, line: LineText, at: int) -> Node:
     """``node`` as LinuxCNC reads a value: it must be a finite number."""
     constant = _constant(node)
     if constant is not None:  # a constant expression is folded
         try:
             return _const(checked(constant))  # type: ignore[arg-type]
         except Refusal as refusal:
-            raise LineError(col, str(refusal)) from None
+            raise LineError(line.col(at), str(refusal)) from None
 
     def read(scope: Scope) -> Value:
         try:
             return checked(node(scope))
         except Refusal as refusal:
-            raise LineError(col, str(refusal)) from None
+            raise LineError(line.col(at), str(refusal)) from None
     return read
 
 
-def _binary(name: str, left: Node, right: Node, col: int) -> Node:
+def _binary(name: str, left: Node, right: Node, line: LineText, at: int) -> Node:
     operation = BINARY[name][1]
     a, b = _constant(left), _constant(right)
     if a is not None and b is not None:
         try:
             return _const(operation(a, b))
         except Refusal as refusal:
-            raise LineError(col, str(refusal)) from None
+            raise LineError(line.col(at), str(refusal)) from None
 
     def apply(scope: Scope) -> Value:
         x, y = left(scope), right(scope)
@@ -568,44 +591,43 @@ def _binary(name: str, left: Node, right: Node, col: int) -> Node:
                 return binary(name, x, y)
             return operation(x, y)
         except Refusal as refusal:
-            raise LineError(col, str(refusal)) from None
+            raise LineError(line.col(at), str(refusal)) from None
     return apply
 
 
-def _index(value: Value, col: int) -> int | None:
+def _index(value: Value, line: LineText, at: int) -> int | None:
     if value is None:
         return None
     whole = integer(value)
     if whole is None:
-        raise LineError(col, "non integer value for integer")
+        raise LineError(line.col(at), "non integer value for integer")
     return whole
 
 
-def _checked_index(value: float | int, col: int) -> int:
-    whole = _index(float(value), col)
+def _checked_index(value: float | int, line: LineText, at: int) -> int:
+    whole = _index(float(value), line, at)
     assert whole is not None
     if not 1 <= whole < _MAX:
-        raise LineError(col, "parameter number out of range")
+        raise LineError(line.col(at), "parameter number out of range")
     return whole
 
 
-def _setting_index(index: Node, col: int) -> Node:
+def _setting_index(index: Node, line: LineText, at: int) -> Node:
     """The target of ``#[expr] = ...``, evaluated as the line is read."""
     def target(scope: Scope) -> Value:
-        which = _index(index(scope), col)
+        which = _index(index(scope), line, at)
         if which is None:
-            raise LineError(col, "a parameter number only the machine knows: subtraj "
-                                 "cannot tell which parameter this sets")
-        return float(_checked_index(which, col))
+            raise LineError(line.col(at), "a parameter number only the machine knows: "
+                            "subtraj cannot tell which parameter this sets")
+        return float(_checked_index(which, line, at))
     return target
 
 
-def _label_of(node: Node, col: int) -> str | Node:
+def _label_of(node: Node, line: LineText, at: int) -> str | Node:
     """An O-word number: a str, or a node giving it (``o[#1]``)."""
     constant = _constant(node)
     if constant is not None:
-        number = _index(constant, col)
-        return str(number)
+        return str(_index(constant, line, at))
 
     def label(scope: Scope) -> Value:
         return node(scope)
@@ -638,11 +660,11 @@ def evaluate_items(compiled: Compiled, scope: Scope) -> Items:
             value = item.value
             result: Value = value if type(value) is float else value(scope)  # type: ignore[operator]
             if item.letter == "@":
-                out.radius = (result, item.col, item.text)
+                out.radius = (result, item)
             elif item.letter == "^":
-                out.theta = (result, item.col, item.text)
+                out.theta = (result, item)
             else:
-                words.append((item.letter, result, item.col, item.text))
+                words.append((item.letter, result, item))
         elif type(item) is Setting:
             target = item.target
             if isinstance(target, str):

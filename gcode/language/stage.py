@@ -234,8 +234,8 @@ class Stage:
                     raise LineError(compiled.oline.col, "an O-word on a '/' block-delete "
                                     "line: whether it runs depends on the operator")
                 return _Line(word=read_oword(compiled.oline, self, self.control))
-            if compiled.items and isinstance(compiled.items[0], LineError):
-                raise compiled.items[0]  # the N word: read even while skipping
+            if compiled.prefix is not None:
+                raise compiled.prefix  # the N word: read even while skipping
             if skipping:
                 return _Line(skipped=True)
             return _Line(items=evaluate_items(compiled, self), compiled=compiled)
@@ -398,43 +398,42 @@ class Stage:
                 value /= machine.scale
         return None if value != value else value
 
-    def _system(self, name: str) -> Value | type[Ellipsis]:
-        """A predefined named parameter (``...``: not one)."""
+    def _system(self, name: str) -> tuple[bool, Value]:
+        """(whether ``name`` is a predefined named parameter, its value)."""
         machine, control = self.machine, self.control
         axis = _AXES.get(name)
         if axis is not None:
-            return self._position(axis)
-        fixed = _FIXED.get(name, Ellipsis)
-        if fixed is not Ellipsis:
-            return fixed
+            return True, self._position(axis)
+        if name in _FIXED:
+            return True, _FIXED[name]
         if name in _MACHINE_ONLY:
-            return None
+            return True, None
         if name == "_line":
-            return float(self.number)
+            return True, float(self.number)
         if name == "_motion_mode":
             motion = machine.motion
-            return 800.0 if motion is None else None if motion < 0 else float(motion)
+            return True, 800.0 if motion is None else None if motion < 0 else float(motion)
         if name == "_plane":
-            return {"G17": 170.0, "G18": 180.0, "G19": 190.0}[machine.plane]
+            return True, {"G17": 170.0, "G18": 180.0, "G19": 190.0}[machine.plane]
         flags = {"_metric": machine.units == "G21", "_imperial": machine.units == "G20",
                  "_absolute": machine.distance == "G90",
                  "_incremental": machine.distance == "G91",
                  "_ijk_absolute_mode": machine.arc_distance == "G90.1"}
         if name in flags:
-            return float(flags[name])
+            return True, float(flags[name])
         if name in ("_retract_r_plane", "_retract_old_z"):
             to_r = machine.retract_to_r
-            return None if to_r is None else float(to_r == (name == "_retract_r_plane"))
+            return True, None if to_r is None else float(to_r == (name == "_retract_r_plane"))
         if name == "_feed":
             feed = machine.feed_mm_min
-            return 0.0 if feed is None else feed / machine.scale
+            return True, 0.0 if feed is None else feed / machine.scale
         if name == "_value":
-            return control.returned[0]
+            return True, control.returned[0]
         if name == "_value_returned":
-            return float(control.returned[1])
+            return True, float(control.returned[1])
         if name == "_call_level":
-            return float(control.level)
-        return Ellipsis
+            return True, float(control.level)
+        return False, None
 
 
 _AXES = {f"_{letter}": axis for axis, letter in enumerate("xyzabcuvw")}

@@ -33,7 +33,8 @@ class LineText:
             self.text = raw.translate(_REDUCE)
             return
         kept: list[str] = []
-        self._cols = cols = []
+        cols: list[int] = []
+        self._cols = cols
         opened = -1  # index of the '(' of an open comment
         for index, char in enumerate(raw):
             if opened >= 0:
