@@ -11,8 +11,9 @@ only numpy arrays, ints, floats and loops.  The grammar is LinuxCNC's (rs274ngc)
 * an ``N`` number first, ``/`` block delete first, ``%`` tape marker alone on its line (a comment
   may follow it), a bare ``O1001`` program-number line, and, beyond rs274ngc, a RepRap-style
   ``*NN`` checksum at the end (the XOR of every byte before the ``*``);
-* refused with an error code and a column: ``# [ ] @ ^``, O-words, control bytes, bytes > 127
-  outside comments, malformed numbers, repeated letters, G/M codes that are not multiples of 0.1.
+* refused with an error code and a column: control bytes, bytes > 127 outside comments,
+  malformed numbers, repeated letters, G/M codes that are not multiples of 0.1; and, with codes
+  of their own, the language (``# [ ] @ ^``, O-words), whose lines the language stage reads.
 
 Lines end at LF; the CRs right before it (CRLF, CR CR LF) belong to the line ending.  Bytes are
 latin-1 characters, so byte offsets are columns.

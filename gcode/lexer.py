@@ -5,9 +5,10 @@ the line grammar) as :class:`Block` objects and :class:`~subtraj.core.errors.Inp
 :class:`Chunk` of tables at a time, which the interpreter reads directly (its fast paths) or as
 blocks (:meth:`Chunk.block`).  Every word keeps its 1-based column, so that errors point at it.
 The grammar and what is refused are in :mod:`~subtraj.gcode.lex_kernel`'s docstring; refused
-here too: ``#`` parameters, ``[ ]`` expressions, O-words (a bare ``O1001`` program-number line
-is allowed, as in LinuxCNC), polar ``@ ^`` words, malformed or infinite numbers, unclosed or
-nested comments, control bytes and any other character that is not G-code.
+here too: malformed or infinite numbers, unclosed or nested comments, control bytes and any
+other character that is not G-code.  A line of the language (``#`` parameters, ``[ ]``
+expressions, O-words, polar ``@ ^`` words) carries its own error code: the language stage
+(:mod:`subtraj.gcode.language`) reads it; :func:`tokenize` of such a line raises that error.
 """
 
 from __future__ import annotations
@@ -29,11 +30,12 @@ __all__ = ["Block", "Chunk", "apply_dialect", "tokenize", "lex_text", "lex_buffe
 #: Lines per chunk of :func:`lex_buffer` (its tables: about 110 bytes a line, 56 a word).
 CHUNK_LINES = 8192
 
+_LANGUAGE = "a line of the language, read by its reader, not as plain G-code"
 _REFUSED = {
-    k.ERR_PARAMETER: "'#' parameters are not supported (subtraj reads plain G-code only)",
-    k.ERR_EXPRESSION: "'[ ]' expressions are not supported (subtraj reads plain G-code only)",
-    k.ERR_POLAR_DISTANCE: "polar coordinates ('@' distance) are not supported",
-    k.ERR_POLAR_ANGLE: "polar coordinates ('^' angle) are not supported",
+    k.ERR_PARAMETER: f"'#' parameter: {_LANGUAGE}",
+    k.ERR_EXPRESSION: f"'[ ]' expression: {_LANGUAGE}",
+    k.ERR_POLAR_DISTANCE: f"polar '@' distance: {_LANGUAGE}",
+    k.ERR_POLAR_ANGLE: f"polar '^' angle: {_LANGUAGE}",
 }
 # The message of each error code.  {q}: the quoted text; {qs}: from there to the line end,
 # stripped; {qr}: the quoted text, trailing blanks dropped; {line}: the line stripped; {aux}:
@@ -46,7 +48,7 @@ _MESSAGES: dict[int, str] = {
     k.ERR_CHECKSUM_FORMAT: "bad checksum (want '*NN' at the end): {q}",
     k.ERR_CHECKSUM_MISMATCH:
         "checksum {q} does not match the line (XOR of its characters is {aux})",
-    k.ERR_O_WORD: "O-words (subroutines, loops) are not supported: {qs}",
+    k.ERR_O_WORD: f"O-word: {_LANGUAGE}: {{qs}}",
     **{code: text + ": {qs}" for code, text in _REFUSED.items()},
     k.ERR_BAD_NUMBER: "bad number in {qr}",
     k.ERR_OUT_OF_RANGE: "number out of range in {q}",
