@@ -12,6 +12,7 @@ Anywhere else (F, P, a G or M code, ...) subtraj cannot follow the program and r
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 from subtraj.core.errors import InputError, quote
 from subtraj.gcode.codes import AXIS_USERS_0, CYCLES, G_GROUP
@@ -27,20 +28,17 @@ UNKNOWN_ALLOWED = frozenset("XYZABCUVWIJKRS")
 MM_PER_INCH = 25.4
 
 
+@dataclass(frozen=True)
 class PolarState:
     """What a polar move needs of the interpreter before the line: plane, distance mode,
     units (mm per program unit), the position (mm, NaN unknown) and the motion mode."""
 
-    __slots__ = ("plane", "incremental", "scale", "x_mm", "y_mm", "motion")
-
-    def __init__(self, plane: str, incremental: bool, scale: float, x_mm: float,
-                 y_mm: float, motion: int | None) -> None:
-        self.plane = plane
-        self.incremental = incremental
-        self.scale = scale
-        self.x_mm = x_mm
-        self.y_mm = y_mm
-        self.motion = motion
+    plane: str
+    incremental: bool
+    scale: float
+    x_mm: float
+    y_mm: float
+    motion: int | None
 
 
 def _g_code(value: float, word: Word, at: _Where) -> int:

@@ -130,10 +130,12 @@ class Stage:
 
     def _chunk(self, chunk: Chunk) -> Iterator[BatchedEvent]:
         errors = chunk.lines[:, k.L_ERROR]
-        language = np.flatnonzero(np.isin(errors, LANGUAGE_ERRORS)).tolist()
-        bad = np.flatnonzero(errors == k.ERR_BAD_NUMBER).tolist()
-        if bad:  # 'X-SIN[30]', 'X--1': values the lexer does not read
-            language = sorted(language + [row for row in bad if _computed(chunk, row)])
+        language: list[int] = []
+        if errors.any():  # (a plain program's chunk has no error at all)
+            language = np.flatnonzero(np.isin(errors, LANGUAGE_ERRORS)).tolist()
+            bad = np.flatnonzero(errors == k.ERR_BAD_NUMBER).tolist()
+            if bad:  # 'X-SIN[30]', 'X--1': values the lexer does not read
+                language = sorted(language + [row for row in bad if _computed(chunk, row)])
         count = len(chunk)
         index = 0
         texts: list[str] | None = None
