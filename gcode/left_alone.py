@@ -51,9 +51,9 @@ def left_alone(block: Block, groups: dict[int, int], motion: int | None,
         return "a '/' block-delete line"
     if block.m or block.active:
         return "M codes or an active comment on the line"
-    allowed = 1 if 1 in groups else 0
-    if len(block.g) > allowed and sum(G_GROUP[code] not in MODE_GROUPS
-                                      for code in block.g) > allowed:
+    motion_codes = 1 if 1 in groups else 0
+    if len(block.g) > motion_codes and sum(G_GROUP[code] not in MODE_GROUPS
+                                           for code in block.g) > motion_codes:
         return "other G codes on the line"
     if extra_moved:
         return "it moves an axis beyond X Y Z (A B C U V W)"

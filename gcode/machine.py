@@ -132,6 +132,17 @@ class Machine:
         return Verbatim(block.line, block.text, self.position(), self.modal, motion,
                         codes=codes, reason=reason)
 
+    def forget(self, *, motion: bool = False, retract: bool = False) -> None:
+        """From here the controller decides where the tool is (and, with ``motion``, the
+        motion mode; with ``retract``, the canned cycles' retract mode): after a block of the
+        language that may or may not run (an ``if`` on a probe result)."""
+        self._set(*_UNKNOWN)
+        self.extra.forget()
+        if motion:
+            self.motion = UNKNOWN_MOTION
+        if retract:
+            self.retract_to_r = None
+
     def after_end(self, text: str, line: int) -> Verbatim:
         """Lines after M2/M30 or the closing '%': not executed, written back as they are."""
         bad = _CONTROL.search(text)

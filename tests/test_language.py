@@ -17,7 +17,7 @@ import pytest
 
 from subtraj.core.errors import InputError, SubtrajError
 from subtraj.core.toolpath import Run, Verbatim
-from subtraj.gcode.events import Event, Feed, FeedLines
+from subtraj.gcode.events import UNKNOWN_START, Event, Feed, FeedLines
 from subtraj.gcode.events import Verbatim as VerbatimEvent
 from subtraj.gcode.interpreter import interpret, interpret_batched
 from subtraj.gcode.language import stage, store
@@ -211,8 +211,28 @@ def test_values_only_the_machine_knows_make_axes_unknown_not_a_refusal() -> None
     assert isinstance(events[8], Feed)  # the G0 Z5 fixed it
     assert events[9].reason == stage.MACHINE_VALUE and np.isnan(events[9].position_mm[0])
     assert isinstance(events[11], Feed)
-    error = refusal("G38.2 Z-10 F50\no1 if [#5070 EQ 0]\nM2\no1 endif")
-    assert (error.line, "value only the machine knows") == (2, "value only the machine knows")
+
+
+def test_an_if_on_a_probe_result_runs_neither_branch_and_forgets_what_they_change() -> None:
+    program = ("G21 G90\nG0 X0 Y0 Z5\nG1 F100\n#31 = 1\nG38.3 Z-10\n"
+               "o1 if [#5070 EQ 0]\n  (MSG, the probe did not trip)\n  G0 Z20\n  #31 = 2\n"
+               "  M2\no1 else\n  #<_depth> = #5063\no1 endif\n"
+               "G0 Z5\nG1 X1\nG0 X0 Y0\nG1 X1\nG0 Y#31 Z#<_depth>")
+    events = run(program)
+    assert all(isinstance(e, VerbatimEvent) for e in events[5:13])
+    assert events[14].reason == UNKNOWN_START  # X and Y unknown after the block
+    assert isinstance(events[16], Feed)  # the G0 X0 Y0 fixed them
+    assert np.isnan(events[17].position_mm[1:]).all()  # #31, #<_depth>: unknown now
+    for text, line, fragment in [
+        ("G38.3 Z-10 F1\no1 if [#5070]\nG20\no1 endif", 3, "G20"),
+        ("G38.3 Z-10 F1\no1 if [#5070]\nF50\no1 endif", 3, "a feed"),
+        ("o2 sub\no2 endsub\nG38.3 Z-10 F1\no1 if [#5070]\no2 call\no1 endif", 5, "call"),
+        ("G38.3 Z-10 F1\no1 if [#5070]\n#[#1+2] = 1\no1 endif", 3, "number is computed"),
+        ("G38.3 Z-10 F1\no1 while [#5070]\no1 endwhile", 2, "which way the program goes"),
+        ("G38.3 Z-10 F1\no1 repeat [#5070]\no1 endrepeat", 2, "repeat count"),
+    ]:
+        error = refusal(text)
+        assert error.line == line and fragment in error.message, (text, str(error))
 
 
 # ------------------------------------------------------------------ control flow

@@ -9,6 +9,10 @@ the line after the call.  :class:`Control` keeps that state (the labels seen wit
 positions, what is being skipped to, the call frames) and :meth:`Control.oword` acts on one
 O-word line; a jump is left in :attr:`Control.jump` for the line source to follow.
 
+An ``if`` on a value only the machine knows runs none of its branches: what they could change
+becomes unknown at its ``endif`` (:mod:`~subtraj.gcode.language.unsure`); a loop on one is
+refused.
+
 Labels: ``sub``, ``endsub``, ``call`` and ``return`` labels are global, every other label is
 local to the sub it is in (LinuxCNC names it ``sub#label``).  Subroutines must be defined
 before they are called, as LinuxCNC's manual asks: a sub called sooner is sought further on,
@@ -25,6 +29,7 @@ from subtraj.core.errors import InputError
 from subtraj.gcode.language.expressions import Value
 from subtraj.gcode.language.parameters import Parameters
 from subtraj.gcode.language.reader import KEYWORDS, LineError, OLine, Scope, integer
+from subtraj.gcode.language.unsure import Unsure
 
 __all__ = ["Position", "OWord", "Control", "CALL_LEVELS", "KEYWORDS", "read_oword"]
 
@@ -152,6 +157,9 @@ class Control:
         # a call of a sub not defined yet: (its label, the call's line); LinuxCNC reads on
         # to find it, and fails there (or at the end of the file)
         self.forward: tuple[str, int] | None = None
+        # an if on a value only the machine knows, being skipped; and one that just ended
+        self.unsure: Unsure | None = None
+        self.settled: Unsure | None = None
 
     @property
     def skipping(self) -> str | None:
@@ -200,6 +208,7 @@ class Control:
         self.sub_name = None
         self.jump = None
         self.forward = None
+        self.unsure = self.settled = None
 
     # --------------------------------------------------------------- one line
     def oword(self, word: OWord, here: Position, after: Position) -> None:
@@ -350,12 +359,21 @@ class Control:
                 raise self._duplicate(word, here, found)
         else:
             self.labels[word.name] = _Label("if", here)
-        if _truth(word, word.test, self, here):
+        if word.test is None:
+            self._unsure(word, here)
+        elif _truth(word, word.test, self, here):
             self.skipping = None
             self.executed_if = True
         else:
             self.skipping = word.name
             self.executed_if = False
+
+    def _unsure(self, word: OWord, here: Position) -> None:
+        """An if (or elseif) on a value only the machine knows: none of its branches is run;
+        :attr:`unsure` notes what they could change (the stage shows it their lines)."""
+        self.skipping = word.name
+        self.executed_if = True  # what follows is skipped to the endif
+        self.unsure = Unsure(word.name, here.line, self.name)
 
     def _elseif(self, word: OWord, here: Position, after: Position) -> None:
         self._matching(word, here, ("if",))
@@ -364,7 +382,9 @@ class Control:
         if self.executed_if:
             self.skipping = word.name
             return
-        if _truth(word, word.test, self, here):
+        if word.test is None:
+            self._unsure(word, here)
+        elif _truth(word, word.test, self, here):
             self.skipping = None
             self.executed_if = True
 
@@ -381,6 +401,8 @@ class Control:
         self._matching(word, here, ("if",))
         self.skipping = None
         self.executed_if = True
+        if self.unsure is not None and self.unsure.name == word.name:
+            self.settled, self.unsure = self.unsure, None
 
     def _break(self, word: OWord, here: Position, after: Position) -> None:
         self._matching(word, here, ("while", "do"))

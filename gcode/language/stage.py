@@ -235,11 +235,12 @@ class Stage:
                 if compiled.delete:
                     raise LineError(compiled.oline.col, "an O-word on a '/' block-delete "
                                     "line: whether it runs depends on the operator")
-                return _Line(word=read_oword(compiled.oline, self, self.control))
+                return _Line(word=read_oword(compiled.oline, self, self.control),
+                             compiled=compiled)
             if compiled.prefix is not None:
                 raise compiled.prefix  # the N word: read even while skipping
             if skipping:
-                return _Line(skipped=True)
+                return _Line(skipped=True, compiled=compiled)
             return _Line(items=evaluate_items(compiled, self), compiled=compiled)
         except LineError as err:
             raise InputError(err.message, file=self.name, line=number, col=err.col) from None
@@ -249,9 +250,10 @@ class Stage:
         """Run a read line; its event (written back as it is where ``in_block``)."""
         machine = self.machine
         if line.word is not None:  # may run moves: the writer's path mode goes back first
-            self.control.oword(line.word, here, after)
+            self._oword(line, here, after)
             return self._verbatim(here.line, text, (), "")
         if line.skipped:
+            self._unsure_of(chunk, index, line, here.line)
             codes, feed = _codes_of(chunk, index)
             return self._verbatim(here.line, text, codes, IN_BLOCK if feed else "")
         event, block, assigns, unknown = self._execute(chunk, index, line)
@@ -268,6 +270,35 @@ class Stage:
             return event
         return Verbatim(event.line, event.text, machine.position(), machine.modal, motion,
                         codes=_codes(block), reason=reason)
+
+    def _oword(self, line: _Line, here: Position, after: Position) -> None:
+        """Run an O-word line; an if on a value only the machine knows that ends here makes
+        what its branches could change unknown."""
+        word, control = line.word, self.control
+        assert word is not None
+        unsure = control.unsure
+        if unsure is not None and word.name != unsure.name:
+            assert line.compiled is not None
+            unsure.language(line.compiled, here.line, word.keyword, word.label, word.col)
+        control.oword(word, here, after)
+        settled = control.settled
+        if settled is not None:
+            control.settled = None
+            if settled.moves:
+                self.machine.forget(motion=settled.motion, retract=settled.retract)
+            for index in settled.numbered:
+                self.parameters.set_numbered(index, None)
+            for name in settled.named:
+                self.parameters.set_named(name, None)
+
+    def _unsure_of(self, chunk: Chunk, index: int, line: _Line, number: int) -> None:
+        """A skipped line, in the branches of an if on a value only the machine knows."""
+        unsure = self.control.unsure
+        if unsure is not None:
+            if line.compiled is None:
+                unsure.plain(chunk, index)
+            else:
+                unsure.language(line.compiled, number)
 
     def _verbatim(self, number: int, text: str, codes: tuple[str, ...],
                   reason: str) -> Verbatim:
@@ -349,9 +380,10 @@ class Stage:
                 self.number = number
                 line = self._read(chunk, index, text, number)
                 if line.word is not None:
-                    control.oword(line.word, Position(offset, number),
-                                  Position(following, number + 1))
-                elif not line.skipped:
+                    self._oword(line, Position(offset, number), Position(following, number + 1))
+                elif line.skipped:
+                    self._unsure_of(chunk, index, line, number)
+                else:
                     self._execute(chunk, index, line)
                 if machine.ended:
                     return
