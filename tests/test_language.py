@@ -197,6 +197,8 @@ def test_position_and_mode_parameters_read_the_interpreter() -> None:
     assert events[7].position_mm[0] / 25.4 == pytest.approx(120 / 25.4)  # F, units of now
     assert events[8].position_mm[0] / 25.4 == 9.0
     assert events[9].position_mm[0] / 25.4 == 0.0  # G0: motion mode 0
+    assert value("#<_task>") == 1.0  # a converted program runs on the machine, not a preview
+    assert value("[EXISTS[#<_vmajor>] + 1]") == 2.0
 
 
 def test_values_only_the_machine_knows_make_axes_unknown_not_a_refusal() -> None:

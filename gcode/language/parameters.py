@@ -7,8 +7,9 @@ A value is a float or None, a value only the machine knows (see
 persistent range ``#5161``-``#5390`` (homes, G92 and coordinate-system offsets, kept in the
 controller's parameter file), ``#5399``-``#5413`` (M66 input, the tool and its offsets),
 ``#5599``-``#5601`` until the program sets them, and the named values the controller reads
-at run time (``#<_hal[...]>``, ``#<_ini[...]>``, ``#<_task>``, spindle, coolant, tool,
-coordinate system).  Every other numbered parameter starts at 0.
+at run time (``#<_hal[...]>``, ``#<_ini[...]>``, spindle, coolant, tool, coordinate system).
+``#<_task>`` is 1: a converted program runs in the machine's task, not in a preview.  Every
+other numbered parameter starts at 0.
 """
 
 from __future__ import annotations

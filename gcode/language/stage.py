@@ -477,13 +477,14 @@ _FIXED: dict[str, Value] = {
     "_ccomp": 400.0, "_inverse_time": 0.0, "_units_per_minute": 1.0, "_units_per_rev": 0.0,
     "_spindle_rpm_mode": 1.0, "_spindle_css_mode": 0.0, "_lathe_diameter_mode": 0.0,
     "_lathe_radius_mode": 1.0, "_remap_level": 0.0,
+    "_task": 1.0,  # the converted program runs in the machine's task, not in a preview
 }
 #: Predefined values only the machine knows.
 _MACHINE_ONLY = frozenset({
     "_vmajor", "_vminor", "_metric_machine", "_coord_system", "_tool_offset", "_spindle_on",
     "_spindle_cw", "_mist", "_flood", "_speed_override", "_feed_override", "_adaptive_feed",
     "_feed_hold", "_rpm", "_current_tool", "_current_pocket", "_selected_pocket",
-    "_selected_tool", "_abs_x", "_abs_y", "_abs_z", "_abs_a", "_abs_b", "_abs_c", "_task",
+    "_selected_tool", "_abs_x", "_abs_y", "_abs_z", "_abs_a", "_abs_b", "_abs_c",
 })
 
 
