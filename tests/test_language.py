@@ -368,6 +368,27 @@ def test_loops_read_the_line_store_through_any_window(window: int,
     assert list(run(program)[-1].position_mm) == [8.0, 8.0, 3.5]
 
 
+@pytest.mark.parametrize("window", [16, 1 << 18])
+def test_subs_kept_apart_are_numbered_and_run_right(window: int,
+                                                    monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setattr(store, "WINDOW_BYTES", window)
+    program = ("G0 X0 Y0 Z0\no1 sub\nG0 X#1\no1 endsub\nG0 Y1\nG0 Y2\no2 sub\n"
+               "G0 Z#1\nG0 Z[#1 / 0]\no2 endsub\no1 call [3]\no1 call [5]\no2 call [4]")
+    error = refusal(program)
+    assert (error.line, error.message) == (9, "attempt to divide by zero")  # its own line
+    events = run(program.replace("G0 Z[#1 / 0]\n", "") + "\nG0 X#5420")
+    assert list(events[-1].position_mm) == [5.0, 2.0, 4.0]
+
+
+def test_a_jump_back_past_lines_not_kept_is_refused() -> None:
+    """A stray endwhile sends LinuxCNC back to its loop, which then runs on into lines that
+    were not kept (LinuxCNC loops for ever there): refused."""
+    program = ("#1=0\no1 while [#1 LT 2]\n#1=[#1+1]\no1 endwhile\nG0 X1\no2 repeat [1]\n"
+               "G0 Y1\no2 endrepeat\no1 endwhile\nM2")
+    error = refusal(program)
+    assert error.line == 9 and "did not keep" in error.message
+
+
 # ------------------------------------------------------------------ polar, NURBS, modes
 def test_polar_words_absolute_incremental_and_bolt_circles() -> None:
     events = run("G21 G90 G17\nG0 X0 Y0 Z0\nG1 F100 @5 ^90\nG1 ^0\nG1 @2\nG91 G1 ^90\n"

@@ -396,6 +396,9 @@ class Stage:
                         return
                     offset, number = jump.offset, jump.line
                 else:
+                    if following < store.size and not store.follows(following):
+                        self.number = live_line
+                        self._back_to_input(Position(following, number + 1))
                     offset, number = following, number + 1
         finally:
             self.number = live_line

@@ -13,7 +13,6 @@ lexing anything again.  The store is an anonymous file (in memory up to
 from __future__ import annotations
 
 import bisect
-import tempfile
 from typing import IO
 
 from subtraj.core.jit import kernel_for
@@ -45,13 +44,21 @@ class LineStore:
         self._window_start = 0
         self._window_end = 0
         self._starts: list[int] = []  # the window's line offsets (absolute)
+        # where each run of consecutive input lines starts in the store (lines that streamed
+        # by unkept lie between two): a window never spans two, so its lines are numbered
+        # on from its first
+        self._segments: list[int] = []
 
     def keep(self, texts: list[str], first_line: int) -> list[int]:
         """Keep lines ``texts`` (lines ``first_line ..``, without their endings); their
         offsets."""
         if self._file is None:
+            import tempfile  # (only a program with subs or loops needs it)
+
             self._file = tempfile.SpooledTemporaryFile(max_size=MEMORY_BYTES,  # noqa: SIM115
                                                        prefix="subtraj-lines-")
+        if self.live != first_line:
+            self._segments.append(self.size)
         data = ("\n".join(texts) + "\n").encode("latin-1")
         offsets = []
         at = self.size
@@ -63,6 +70,12 @@ class LineStore:
         self.size += len(data)
         self.live = first_line + len(texts)
         return offsets
+
+    def follows(self, offset: int) -> bool:
+        """Whether the kept line at ``offset`` follows the one before it in the input (False:
+        input lines that were not kept lie between them)."""
+        index = bisect.bisect_left(self._segments, offset)
+        return index == len(self._segments) or self._segments[index] != offset
 
     def passed(self) -> None:
         """An input line streamed by without being kept: the store no longer ends where the
@@ -80,19 +93,17 @@ class LineStore:
             self._load(offset, line)
             index = 0
         chunk = self._window
-        assert chunk is not None
-        if chunk.first_line + index != line:  # the same text, counted from here
-            chunk = Chunk(chunk.source, line - index,
-                          (chunk.lines, chunk.words, chunk.values, chunk.comments))
-            self._window = chunk
+        assert chunk is not None and chunk.first_line + index == line
         following = (self._starts[index + 1] if index + 1 < len(self._starts)
                      else self._window_end)
         return chunk, index, following
 
     def _load(self, offset: int, line: int) -> None:
         assert self._file is not None and offset < self.size
+        following = bisect.bisect_right(self._segments, offset)
+        end = self._segments[following] if following < len(self._segments) else self.size
         self._file.seek(offset)
-        data = self._file.read(min(WINDOW_BYTES, self.size - offset))
+        data = self._file.read(min(WINDOW_BYTES, end - offset))
         cut = data.rfind(b"\n") + 1
         while cut == 0:  # a line longer than the window
             more = self._file.read(WINDOW_BYTES)
