@@ -21,14 +21,15 @@ _PROBES = (382, 383, 384, 385)
 #: (G90/G91) and units (G20/G21).  They set the state the move runs in; the reader writes
 #: them back on a line of their own (:func:`mode_words`).
 MODE_GROUPS = frozenset({2, 3, 6})
+MODE_CODES = frozenset(code for code, group in G_GROUP.items() if group in MODE_GROUPS)
 
 
 def mode_words(block: Block) -> tuple[str, ...]:
     """The plane, distance and units codes of a line ('G18', 'G91'), in line order."""
     g = block.g
-    if not g or (len(g) == 1 and G_GROUP[g[0]] == 1):  # the common line: a motion code
+    if not g or (len(g) == 1 and g[0] not in MODE_CODES):  # the common line: a motion code
         return ()
-    return tuple(code_name("G", code) for code in g if G_GROUP[code] in MODE_GROUPS)
+    return tuple(code_name("G", code) for code in g if code in MODE_CODES)
 
 
 def left_alone(block: Block, groups: dict[int, int], motion: int | None,
@@ -52,8 +53,7 @@ def left_alone(block: Block, groups: dict[int, int], motion: int | None,
     if block.m or block.active:
         return "M codes or an active comment on the line"
     motion_codes = 1 if 1 in groups else 0
-    if len(block.g) > motion_codes and sum(G_GROUP[code] not in MODE_GROUPS
-                                           for code in block.g) > motion_codes:
+    if len(block.g) - len(MODE_CODES.intersection(block.g)) > motion_codes:
         return "other G codes on the line"
     if extra_moved:
         return "it moves an axis beyond X Y Z (A B C U V W)"
