@@ -12,6 +12,8 @@ mode or feed, a call, a parameter whose number is computed, and a ``break``, ``c
 
 from __future__ import annotations
 
+from dataclasses import dataclass, field
+
 from subtraj.core.errors import InputError
 from subtraj.gcode import lex_kernel as k
 from subtraj.gcode.codes import G_GROUP
@@ -28,20 +30,21 @@ _OPENS = frozenset({"if", "while", "do", "repeat"})
 _CLOSES = {"endif": "if", "endwhile": "while", "endrepeat": "repeat"}
 
 
+@dataclass
 class Unsure:
-    """The effects of the branches of one ``if`` on an unknown condition (``line``: its
-    line)."""
+    """The effects of the branches of one ``if`` on an unknown condition (``name``: its
+    label, ``line``: its line, ``file``: the input): whether they may move the tool, set the
+    motion mode or the retract mode, and the parameters they set."""
 
-    def __init__(self, name: str, line: int, file: str) -> None:
-        self.name = name
-        self.line = line
-        self.file = file
-        self.moves = False
-        self.motion = False
-        self.retract = False
-        self.numbered: set[int] = set()
-        self.named: set[str] = set()
-        self._open: list[tuple[str, str]] = []  # blocks opened inside the branches
+    name: str
+    line: int
+    file: str
+    moves: bool = False
+    motion: bool = False
+    retract: bool = False
+    numbered: set[int] = field(default_factory=set)
+    named: set[str] = field(default_factory=set)
+    _open: list[tuple[str, str]] = field(default_factory=list)  # blocks opened inside them
 
     def _refuse(self, line: int, col: int, what: str) -> InputError:
         return InputError(f"{what} in a branch of the if in line {self.line}, whose condition "
