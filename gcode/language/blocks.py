@@ -17,8 +17,8 @@ from dataclasses import dataclass
 from subtraj.core.errors import InputError, quote
 from subtraj.gcode.codes import AXIS_USERS_0, CYCLES, G_GROUP
 from subtraj.gcode.language.expressions import Value
+from subtraj.gcode.language.items import Items, Word, integer
 from subtraj.gcode.language.polar import PolarProblem, polar_cycle_xy, polar_xy
-from subtraj.gcode.language.reader import Items, Word, integer
 from subtraj.gcode.lexer import Block
 
 __all__ = ["block_of", "UNKNOWN_ALLOWED", "PolarState"]

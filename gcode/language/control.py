@@ -27,11 +27,11 @@ from dataclasses import dataclass, field
 
 from subtraj.core.errors import InputError
 from subtraj.gcode.language.expressions import Value
+from subtraj.gcode.language.items import LineError, OLine, Scope, integer
 from subtraj.gcode.language.parameters import Parameters
-from subtraj.gcode.language.reader import KEYWORDS, LineError, OLine, Scope, integer
 from subtraj.gcode.language.unsure import Unsure
 
-__all__ = ["Position", "OWord", "Control", "CALL_LEVELS", "KEYWORDS", "read_oword"]
+__all__ = ["Position", "OWord", "Control", "CALL_LEVELS", "read_oword"]
 
 #: Subroutine calls nest at most this deep (LinuxCNC's INTERP_SUB_ROUTINE_LEVELS).
 CALL_LEVELS = 10

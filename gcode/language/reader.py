@@ -1,50 +1,55 @@
-"""Reading one line of the rs274ngc language as LinuxCNC 2.9 reads it.
+"""Compiling one line of the rs274ngc language, read as LinuxCNC 2.9 reads it.
 
 LinuxCNC evaluates a line as it reads it, left to right: every parameter read and
 expression on a line is evaluated when the line is read, before anything on it is executed,
 and its first error is the one met first.  Here a line is compiled once
 (:func:`compile_line`, cached by its text: a loop body is read once however often it runs)
-into items whose values are closures over the parameters, and :func:`evaluate_items`
-evaluates them in line order; an item the compiler could not read ends the line with its
-error, raised when the evaluation gets there (so an error in an earlier value comes
-first).  Expressions become trees built with LinuxCNC's precedence, evaluated in the order
-its value stack evaluates them.
+into items whose values are closures over the parameters (:mod:`~.items`, :mod:`~.nodes`);
+:func:`~subtraj.gcode.language.items.evaluate_items` evaluates them in line order.  An item
+the compiler could not read ends the line with its error, raised when the evaluation gets
+there (so an error in an earlier value comes first).  Expressions become trees built with
+LinuxCNC's precedence, evaluated in the order its value stack evaluates them.
 
-The O-word part of a line (:class:`OLine`) is evaluated by
+The O-word part of a line (:class:`~subtraj.gcode.language.items.OLine`) is evaluated by
 :func:`~subtraj.gcode.language.control.read_oword`, which evaluates only what LinuxCNC
 evaluates in the control state it is in.
 """
 
 from __future__ import annotations
 
-import math
 import re
-from collections.abc import Callable
-from dataclasses import dataclass, field
-from typing import Protocol
 
 from subtraj.core.errors import quote
-from subtraj.gcode.language.expressions import (
-    BINARY,
-    PRECEDENCE,
-    UNARY,
-    Refusal,
-    Value,
-    atan,
-    binary,
-    checked,
+from subtraj.gcode.language.expressions import PRECEDENCE, UNARY, Refusal, Value, atan, checked
+from subtraj.gcode.language.items import (
+    Compiled,
+    LineError,
+    Node,
+    OLine,
+    Scope,
+    Setting,
+    Word,
+)
+from subtraj.gcode.language.nodes import (
+    MAX_PARAMETER,
+    binary_node,
+    checked_index,
+    checked_value,
+    const,
+    constant_of,
+    index_of,
+    label_of,
+    setting_index,
 )
 from subtraj.gcode.language.text import LineText
 from subtraj.gcode.lexer import ACTIVE_COMMENTS
 
-__all__ = ["Scope", "Node", "LineError", "Word", "Setting", "Items", "OLine", "Compiled",
-           "compile_line", "evaluate_items", "integer", "WORD_LETTERS", "CACHE_LINES"]
+__all__ = ["compile_line", "WORD_LETTERS", "CACHE_LINES", "KEYWORDS"]
 
 #: The letters that start a word (N and O are read apart).
 WORD_LETTERS = frozenset("abcdefghijklmpqrstuvwxyz")
 #: Distinct line texts kept compiled.
 CACHE_LINES = 4096
-_MAX = 5602  # numbered parameters are 1 .. _MAX - 1
 _OPERATORS = ("**", "*", "/", "+", "-", "]", "and", "mod", "or", "xor", "eq", "ne", "ge",
               "gt", "le", "lt")
 _FUNCTIONS = ("abs", "acos", "asin", "atan", "cos", "exp", "exists", "fix", "fup", "ln",
@@ -58,124 +63,6 @@ for _name in _OPERATORS:
 KEYWORDS = ("sub", "endsub", "call", "do", "while", "repeat", "if", "elseif", "else", "endif",
             "break", "continue", "endwhile", "endrepeat", "return")
 _TESTED = ("while", "repeat", "if", "elseif")
-
-
-class Scope(Protocol):
-    """What a line is evaluated against (the parameters and the O-word state)."""
-
-    def read_numbered(self, index: int) -> Value: ...
-
-    def read_named(self, name: str) -> tuple[bool | None, Value]: ...
-
-    def assignable(self, index: int) -> bool: ...
-
-    def add_named(self, name: str) -> None: ...
-
-    @property
-    def defining_sub(self) -> bool: ...
-
-
-#: A compiled value: evaluated against a scope.
-Node = Callable[[Scope], Value]
-
-
-class LineError(Exception):
-    """An error of a line at ``col`` (1-based, as written)."""
-
-    def __init__(self, col: int, message: str) -> None:
-        super().__init__(message)
-        self.col = col
-        self.message = message
-
-
-class Word:
-    """A word: upper-case letter, value (a float, or a node to evaluate), and where it is
-    (its 1-based column and text as written, found when asked: for errors)."""
-
-    __slots__ = ("letter", "value", "_line", "_start", "_stop")
-
-    def __init__(self, letter: str, value: float | Node, line: LineText, start: int,
-                 stop: int) -> None:
-        self.letter = letter
-        self.value = value
-        self._line = line
-        self._start = start
-        self._stop = stop
-
-    @property
-    def col(self) -> int:
-        return self._line.col(self._start)
-
-    @property
-    def text(self) -> str:
-        return self._line.written(self._start, self._stop)
-
-
-@dataclass(frozen=True)
-class Setting:
-    """``#target = value``: target an int, a node (``#[expr]=``) or a str (named, as
-    reduced)."""
-
-    target: int | str | Node
-    value: Node
-    col: int
-
-
-@dataclass
-class Items:
-    """A line that is not an O-word line, evaluated: words (letter, value: None only the
-    machine knows it, the word), settings (target, value), comments, active, polar words
-    (value, the word; None: not given)."""
-
-    words: list[tuple[str, Value, Word]] = field(default_factory=list)
-    settings: list[tuple[int | str, Value]] = field(default_factory=list)
-    comments: list[str] = field(default_factory=list)
-    active: bool = False
-    radius: tuple[Value, Word] | None = None  # '@'
-    theta: tuple[Value, Word] | None = None  # '^'
-
-
-@dataclass(frozen=True)
-class OLine:
-    """An O-word line, compiled: the label (a name, or a node for ``o[expr]``), keyword
-    ('' for a bare ``O123``), column; the condition or count, the call arguments, the
-    return value (nodes, None where not given); ``fail``: an error met reading the rest
-    (raised where LinuxCNC reads that far); ``trailing``: text after the O-word that is
-    not a comment (an error where LinuxCNC checks it: when not skipping)."""
-
-    label: str | Node
-    keyword: str
-    col: int
-    test: Node | None = None
-    arguments: tuple[Node, ...] = ()
-    returned: Node | None = None
-    fail: LineError | None = None
-    trailing: LineError | None = None
-
-
-@dataclass(frozen=True)
-class Compiled:
-    """One line, compiled: block delete, N number, and its O-word part or its items
-    (words, settings, comments, polar words, a final LineError)."""
-
-    delete: bool
-    number: int | None
-    oline: OLine | None
-    items: tuple[object, ...]
-    comments: tuple[str, ...] = ()
-    active: bool = False
-    prefix: LineError | None = None  # a bad N word: LinuxCNC reads it even when skipping
-
-
-def integer(value: float) -> int | None:
-    """``value`` as the integer it is within 0.0001 of (None: not close to one), as
-    LinuxCNC's read_integer_value rounds."""
-    low = math.floor(value)
-    if value - low > 0.9999:
-        return int(math.ceil(value))
-    if value - low > 0.0001:
-        return None
-    return int(low)
 
 
 # ------------------------------------------------------------------ compiling
@@ -276,7 +163,7 @@ class _Compiler:
                 self.pos += 1
                 value = self.value()
                 seen.add(letter)
-                constant = _constant(value)
+                constant = constant_of(value)
                 items.append(Word(letter, value if constant is None else constant, line,
                                   start, self.pos))
             else:
@@ -294,9 +181,9 @@ class _Compiler:
             target = self.name()
         else:
             index = self.value()
-            constant = _constant(index)
-            target = _setting_index(index, line, start) if constant is None else \
-                _checked_index(constant, line, start)
+            constant = constant_of(index)
+            target = setting_index(index, line, start) if constant is None else \
+                checked_index(constant, line, start)
         if self._char() != "=":
             raise self.error("equal sign missing in parameter setting")
         self.pos += 1
@@ -312,7 +199,7 @@ class _Compiler:
             if self._char() == "<":
                 label = self.name()
             else:
-                label = _label_of(self.value(), self.line_text, start)
+                label = label_of(self.value(), self.line_text, start)
         except LineError as err:
             return OLine("", "", col, fail=err)
         text = self.text
@@ -395,7 +282,7 @@ class _Compiler:
             checked(value)
         except Refusal as refusal:
             raise self.error(str(refusal), start) from None
-        return _const(value)
+        return const(value)
 
     def number(self) -> float:
         """An explicit number: a sign, then digits and points."""
@@ -425,10 +312,10 @@ class _Compiler:
                                           <= PRECEDENCE[operators[-2][0]]):
                 name, at = operators[-2]
                 right = values.pop()
-                values[-1] = _binary(name, values[-1], right, self.line_text, at)
+                values[-1] = binary_node(name, values[-1], right, self.line_text, at)
                 last = operators.pop()
                 operators[-1] = last
-        return _checked(values[0], self.line_text, start)
+        return checked_value(values[0], self.line_text, start)
 
     def operator(self) -> tuple[str, int]:
         """A binary operator or the closing ``]``, with its position."""
@@ -465,7 +352,7 @@ class _Compiler:
             if self._char() != "[":
                 raise self.error("left bracket missing after slash with atan")
             second = self.expression()
-            return _checked(lambda scope: atan(argument(scope), second(scope)), line, start)
+            return checked_value(lambda scope: atan(argument(scope), second(scope)), line, start)
         function = UNARY[name]
 
         def apply(scope: Scope) -> Value:
@@ -476,7 +363,7 @@ class _Compiler:
                 return function(value)
             except Refusal as refusal:
                 raise LineError(line.col(start), str(refusal)) from None
-        return _checked(apply, line, start)
+        return checked_value(apply, line, start)
 
     def exists(self) -> Node:
         """``EXISTS[#<name>]``: 1 if the named parameter exists, else 0."""
@@ -497,8 +384,8 @@ class _Compiler:
             line, at = self.line_text, self.pos
 
             def numbered(scope: Scope) -> Value:
-                value = _index(index(scope), line, at)
-                return None if value is None else float(1 <= value < _MAX)
+                value = index_of(index(scope), line, at)
+                return None if value is None else float(1 <= value < MAX_PARAMETER)
             node = numbered
         if self._char() != "]":
             raise self.error("expected ] reading bracketed parameter")
@@ -531,107 +418,18 @@ class _Compiler:
                 return value
             return named
         index = self.value()
-        constant = _constant(index)
+        constant = constant_of(index)
         if constant is not None:
-            number = _checked_index(constant, line, start)
+            number = checked_index(constant, line, start)
             return lambda scope: scope.read_numbered(number)
 
         def numbered(scope: Scope) -> Value:
-            which = _index(index(scope), line, start)
+            which = index_of(index(scope), line, start)
             if which is None:
                 raise LineError(line.col(start), "a parameter number only the machine "
                                 "knows: subtraj cannot tell which parameter this is")
-            return scope.read_numbered(_checked_index(which, line, start))
+            return scope.read_numbered(checked_index(which, line, start))
         return numbered
-
-
-# ------------------------------------------------------------------ nodes
-def _const(value: float) -> Node:
-    def constant(scope: Scope) -> Value:
-        return value
-    constant.value = value  # type: ignore[attr-defined]
-    return constant
-
-
-def _constant(node: Node) -> float | None:
-    """The value of a constant node (None: not a constant)."""
-    return getattr(node, "value", None)
-
-
-def _checked(node: Node, line: LineText, at: int) -> Node:
-    """``node`` as LinuxCNC reads a value: it must be a finite number."""
-    constant = _constant(node)
-    if constant is not None:  # a constant expression is folded
-        try:
-            return _const(checked(constant))  # type: ignore[arg-type]
-        except Refusal as refusal:
-            raise LineError(line.col(at), str(refusal)) from None
-
-    def read(scope: Scope) -> Value:
-        try:
-            return checked(node(scope))
-        except Refusal as refusal:
-            raise LineError(line.col(at), str(refusal)) from None
-    return read
-
-
-def _binary(name: str, left: Node, right: Node, line: LineText, at: int) -> Node:
-    operation = BINARY[name][1]
-    a, b = _constant(left), _constant(right)
-    if a is not None and b is not None:
-        try:
-            return _const(operation(a, b))
-        except Refusal as refusal:
-            raise LineError(line.col(at), str(refusal)) from None
-
-    def apply(scope: Scope) -> Value:
-        x, y = left(scope), right(scope)
-        try:
-            if x is None or y is None:
-                return binary(name, x, y)
-            return operation(x, y)
-        except Refusal as refusal:
-            raise LineError(line.col(at), str(refusal)) from None
-    return apply
-
-
-def _index(value: Value, line: LineText, at: int) -> int | None:
-    if value is None:
-        return None
-    whole = integer(value)
-    if whole is None:
-        raise LineError(line.col(at), "non integer value for integer")
-    return whole
-
-
-def _checked_index(value: float | int, line: LineText, at: int) -> int:
-    whole = _index(float(value), line, at)
-    assert whole is not None
-    if not 1 <= whole < _MAX:
-        raise LineError(line.col(at), "parameter number out of range")
-    return whole
-
-
-def _setting_index(index: Node, line: LineText, at: int) -> Node:
-    """The target of ``#[expr] = ...``, evaluated as the line is read."""
-    def target(scope: Scope) -> Value:
-        which = _index(index(scope), line, at)
-        if which is None:
-            raise LineError(line.col(at), "a parameter number only the machine knows: "
-                            "subtraj cannot tell which parameter this sets")
-        return float(_checked_index(which, line, at))
-    return target
-
-
-def _label_of(node: Node, line: LineText, at: int) -> str | Node:
-    """An O-word number: a str, or a node giving it (``o[#1]``)."""
-    constant = _constant(node)
-    if constant is not None:
-        return str(_index(constant, line, at))
-
-    def label(scope: Scope) -> Value:
-        return node(scope)
-    return label
 
 
 def _is_active(body: str) -> bool:
@@ -649,34 +447,3 @@ def _bad_character(char: str) -> str:
     return f"bad character {char[0]!r}"
 
 
-# ------------------------------------------------------------------ evaluating
-def evaluate_items(compiled: Compiled, scope: Scope) -> Items:
-    """The items of a compiled line that is not an O-word line, evaluated in line order
-    (raises LineError)."""
-    out = Items(comments=list(compiled.comments), active=compiled.active)
-    words = out.words
-    for item in compiled.items:
-        if type(item) is Word:
-            value = item.value
-            result: Value = value if type(value) is float else value(scope)  # type: ignore[operator]
-            if item.letter == "@":
-                out.radius = (result, item)
-            elif item.letter == "^":
-                out.theta = (result, item)
-            else:
-                words.append((item.letter, result, item))
-        elif type(item) is Setting:
-            target = item.target
-            if isinstance(target, str):
-                scope.add_named(target)
-            elif not isinstance(target, int):
-                whole = target(scope)
-                assert whole is not None
-                target = int(whole)
-            if isinstance(target, int) and not scope.assignable(target):
-                raise LineError(item.col, f"parameter #{target} is read-only")
-            out.settings.append((target, item.value(scope)))
-        else:
-            assert isinstance(item, LineError)
-            raise item
-    return out

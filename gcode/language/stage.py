@@ -40,8 +40,9 @@ from subtraj.gcode.events import BatchedEvent, Event, Feed, Verbatim
 from subtraj.gcode.language.blocks import PolarState, block_of
 from subtraj.gcode.language.control import Control, OWord, Position, read_oword
 from subtraj.gcode.language.expressions import Value
+from subtraj.gcode.language.items import Compiled, Items, LineError, evaluate_items
 from subtraj.gcode.language.parameters import READ_ONLY, Parameters
-from subtraj.gcode.language.reader import Compiled, Items, LineError, compile_line, evaluate_items
+from subtraj.gcode.language.reader import compile_line
 from subtraj.gcode.language.store import LineStore
 from subtraj.gcode.lexer import Block, Chunk
 

@@ -17,7 +17,7 @@ from dataclasses import dataclass, field
 from subtraj.core.errors import InputError
 from subtraj.gcode import lex_kernel as k
 from subtraj.gcode.codes import G_GROUP
-from subtraj.gcode.language.reader import Compiled, Setting, Word
+from subtraj.gcode.language.items import Compiled, Setting, Word
 from subtraj.gcode.lexer import Chunk
 
 __all__ = ["Unsure"]
