@@ -21,7 +21,7 @@ from subtraj.gcode.events import UNKNOWN_START, Event, Feed, FeedLines
 from subtraj.gcode.events import Verbatim as VerbatimEvent
 from subtraj.gcode.interpreter import interpret, interpret_batched
 from subtraj.gcode.language import stage, store
-from subtraj.gcode.language.reader import compile_line
+from subtraj.gcode.language.reader import LineCache
 from subtraj.gcode.reader import read_gcode
 from subtraj.gcode.scan import scan_gcode
 
@@ -470,8 +470,10 @@ def test_the_scan_counts_refused_lines_and_goes_on() -> None:
 
 
 def test_compiled_lines_are_cached_by_text_and_their_errors_name_the_line() -> None:
-    first = compile_line("G0 X[#1 + 1]", name="a.ngc", line=3)
-    assert compile_line("G0 X[#1 + 1]", name="b.ngc", line=9) is first
+    cache = LineCache()
+    first = cache.compile("G0 X[#1 + 1]", name="a.ngc", line=3)
+    assert cache.compile("G0 X[#1 + 1]", name="b.ngc", line=9) is first
+    assert LineCache().compile("G0 X[#1 + 1]", name="a.ngc", line=3) is not first
     program = "o1 repeat [2]\n#1 = [#1 + 1]\no2 if [#1 GT 1]\nG0 X[1/[#1 - 2]]\n" \
               "o2 endif\no1 endrepeat"
     error = refusal(program)

@@ -3,7 +3,8 @@
 LinuxCNC evaluates a line as it reads it, left to right: every parameter read and
 expression on a line is evaluated when the line is read, before anything on it is executed,
 and its first error is the one met first.  Here a line is compiled once
-(:func:`compile_line`, cached by its text: a loop body is read once however often it runs)
+(:func:`compile_line`; :class:`LineCache` keeps them by text, so a loop body is read once
+however often it runs)
 into items whose values are closures over the parameters (:mod:`~.items`, :mod:`~.nodes`);
 :func:`~subtraj.gcode.language.items.evaluate_items` evaluates them in line order.  An item
 the compiler could not read ends the line with its error, raised when the evaluation gets
@@ -44,7 +45,7 @@ from subtraj.gcode.language.nodes import (
 from subtraj.gcode.language.text import LineText
 from subtraj.gcode.lexer import ACTIVE_COMMENTS
 
-__all__ = ["compile_line", "WORD_LETTERS", "CACHE_LINES", "KEYWORDS"]
+__all__ = ["compile_line", "LineCache", "WORD_LETTERS", "CACHE_LINES", "KEYWORDS"]
 
 #: The letters that start a word (N and O are read apart).
 WORD_LETTERS = frozenset("abcdefghijklmpqrstuvwxyz")
@@ -66,20 +67,28 @@ _TESTED = ("while", "repeat", "if", "elseif")
 
 
 # ------------------------------------------------------------------ compiling
-_CACHE: dict[str, Compiled] = {}
-
-
 def compile_line(raw: str, *, name: str, line: int) -> Compiled:
-    """The compiled form of line ``raw`` (cached by text; raises InputError for an unclosed
-    or nested comment, with ``name`` and ``line``)."""
-    found = _CACHE.get(raw)
-    if found is not None:
+    """The compiled form of line ``raw`` (raises InputError for an unclosed or nested
+    comment, with ``name`` and ``line``)."""
+    return _Compiler(LineText(raw, name=name, line=line)).line()
+
+
+class LineCache:
+    """The compiled lines of one program run, by text (a compiled line depends on its text
+    alone): at most :data:`CACHE_LINES` of them, the cache emptied when full."""
+
+    def __init__(self) -> None:
+        self._lines: dict[str, Compiled] = {}
+
+    def compile(self, raw: str, *, name: str, line: int) -> Compiled:
+        """:func:`compile_line`, once per text."""
+        found = self._lines.get(raw)
+        if found is None:
+            found = compile_line(raw, name=name, line=line)
+            if len(self._lines) >= CACHE_LINES:
+                self._lines.clear()
+            self._lines[raw] = found
         return found
-    compiled = _Compiler(LineText(raw, name=name, line=line)).line()
-    if len(_CACHE) >= CACHE_LINES:
-        _CACHE.clear()
-    _CACHE[raw] = compiled
-    return compiled
 
 
 class _Compiler:

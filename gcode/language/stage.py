@@ -42,7 +42,7 @@ from subtraj.gcode.language.control import Control, OWord, Position, read_oword
 from subtraj.gcode.language.expressions import Value
 from subtraj.gcode.language.items import Compiled, Items, LineError, evaluate_items
 from subtraj.gcode.language.parameters import READ_ONLY, Parameters
-from subtraj.gcode.language.reader import compile_line
+from subtraj.gcode.language.reader import LineCache
 from subtraj.gcode.language.store import LineStore
 from subtraj.gcode.lexer import Block, Chunk
 
@@ -104,6 +104,7 @@ class Stage:
         self.parameters = Parameters(self._system, self._position)
         self.control = Control(self.parameters, name)
         self.store = LineStore()
+        self.lines = LineCache()
         self.blocks: list[tuple[str, str]] = []  # the O-word blocks open in the text
         self.number = 0  # the line being read
         self.budget = MAX_REPEATED_LINES
@@ -230,7 +231,7 @@ class Stage:
             raise found
         if not error and not int(row[k.L_FLAGS]) & k.LF_PROGRAM:
             return _Line(skipped=skipping)
-        compiled = compile_line(text, name=self.name, line=number)
+        compiled = self.lines.compile(text, name=self.name, line=number)
         try:
             if compiled.oline is not None:
                 if compiled.delete:
