@@ -38,9 +38,10 @@ from subtraj.gcode.cycles import canned_cycle
 from subtraj.gcode.dialect import RS274NGC, Dialect
 from subtraj.gcode.events import Event, Feed, Modal, Passthrough, Plane, Vec3, vec
 from subtraj.gcode.extra_axes import ExtraAxes
-from subtraj.gcode.left_alone import left_alone
+from subtraj.gcode.left_alone import left_alone, mode_words
 from subtraj.gcode.lexer import Block, tokenize
 from subtraj.gcode.numbers import fixed
+from subtraj.gcode.nurbs import NURBS_END, Nurbs, control_point, end_nurbs
 
 __all__ = ["Machine", "MM_PER_INCH"]
 
@@ -82,6 +83,7 @@ class Machine:
         self.cycle: dict[str, float] = {}  # sticky canned-cycle words, program units
         self.cycle_level = NAN  # Z where the current run of canned cycles started, mm
         self.extra = ExtraAxes()  # A B C U V W
+        self.nurbs = Nurbs()  # the control points of a G5.2 block
         self.ended = False
         self.tape = False
         self.seen_text = False
@@ -143,6 +145,17 @@ class Machine:
         return Passthrough(block.line, block.text, self.position(), self.modal, motion,
                            codes=codes, reason=reason, motion_code=code, arc=arc,
                            dwell_s=self._dwell_s)
+
+    def forget(self, *, motion: bool = False, retract: bool = False) -> None:
+        """From here the controller decides where the tool is (and, with ``motion``, the
+        motion mode; with ``retract``, the canned cycles' retract mode): after a block of the
+        language that may or may not run (an ``if`` on a probe result)."""
+        self._set(*_UNKNOWN)
+        self.extra.forget()
+        if motion:
+            self.motion = UNKNOWN_MOTION
+        if retract:
+            self.retract_to_r = None
 
     def after_end(self, text: str, line: int) -> Passthrough:
         """Lines after M2/M30 or the closing '%': not executed, written back as they are."""
@@ -272,6 +285,8 @@ class Machine:
         if not self._moved:
             return self._verbatim(block, False)
         motion = groups.get(1, self.motion)
+        if groups.get(0) == NURBS_END:  # the NURBS curve: LinuxCNC's move
+            motion = NURBS_END
         reason = left_alone(block, groups, motion, start, plane=self.plane,
                             extra_moved=self._extra_moved)
         if reason is not None:
@@ -279,12 +294,14 @@ class Machine:
         start_mm = start_array
         if start_mm is None:
             start_mm = vec(*start)
+        modes = mode_words(block)
         if motion == 10:
-            return Feed(block.line, block.text, "line", start_mm, self.position(), self.modal)
+            return Feed(block.line, block.text, "line", start_mm, self.position(), self.modal,
+                        modes=modes)
         assert self._arc is not None
         centre, clockwise, turns = self._arc
         return Feed(block.line, block.text, "arc", start_mm, self.position(), self.modal,
-                    centre_mm=centre, clockwise=clockwise, turns=turns)
+                    centre_mm=centre, clockwise=clockwise, turns=turns, modes=modes)
 
     def _check_block_delete(self, block: Block, groups: dict[int, int]) -> None:
         """A '/' line may run or not (operator's switch): it may not change modal state."""
@@ -442,6 +459,14 @@ class Machine:
         col, _ = block.where(key)
         return InputError(f"{quote(block.text.strip())}: {message}", file=self.name,
                           line=block.line, col=col)
+
+    def cmd_G5_2(self, block: Block, code: int) -> None:
+        """G5.2 NURBS control points (:func:`subtraj.gcode.nurbs.control_point`)."""
+        control_point(self, block, code)
+
+    def cmd_G5_3(self, block: Block, code: int) -> None:
+        """G5.3: the NURBS curve runs (:func:`subtraj.gcode.nurbs.end_nurbs`)."""
+        end_nurbs(self, block, code)
 
     def cmd_cycle(self, block: Block, code: int) -> None:
         """Canned cycles G73/G74/G81-G89 (:func:`subtraj.gcode.cycles.canned_cycle`)."""

@@ -69,7 +69,7 @@ def test_modal_motion_feed_and_incremental_moves() -> None:
         [1, 0, 0], [1, 1, 0], [2, 0.5, 0], [2.25, 0.5, 0], [0, 0.5, 0]]
     assert all(e.modal.feed_mm_min == 200 for e in events[1:])
     assert events[4].modal.distance == "G91" and isinstance(events[4], Feed)
-    assert isinstance(events[3], Passthrough) and events[3].motion  # G91 on the line
+    assert isinstance(events[3], Feed) and events[3].modes == ("G91",)  # G91 on the line
     assert isinstance(events[2], Feed) and np.array_equal(events[2].start_mm, [1, 0, 0])
 
 
@@ -195,7 +195,7 @@ def test_mixed_lines_are_verbatim_motion_and_feed_lines_are_feed() -> None:
         "N10 G1 X6 (plain comment)\nG1 X7 (MSG, hi)\nG1 X8 A10\nG1 F50\nG1 X9 F60\n")
     kinds = [(type(e).__name__, getattr(e, "motion", None)) for e in events[1:]]
     assert kinds == [("Feed", None), ("Passthrough", True), ("Passthrough", True),
-                     ("Passthrough", True), ("Passthrough", True), ("Feed", None),
+                     ("Passthrough", True), ("Feed", None), ("Feed", None),
                      ("Passthrough", True), ("Passthrough", True), ("Passthrough", False),
                      ("Feed", None)]
     assert pos(events[-1]) == [9, 0, 0] and events[-1].modal.feed_mm_min == 60
@@ -279,7 +279,7 @@ REFUSED = [
     ("G0 X0\nG94 G41 D1 X1", 2, 5, "cutter radius compensation"),
     ("G42.1 D2", 1, 1, "cutter radius compensation"),
     ("G5 X1 I1 J1 P1 Q1", 1, 1, "G5 cubic splines"),
-    ("G5.2 X1 P1 L3", 1, 1, "NURBS"),
+    ("G1 F1\nG5.2 X1 P1 L3", 2, 1, "both X and Y coordinates"),
     ("G1 F1\nG0 X0 Y0\nG2 X1 Y1 F10", 3, 1, "R, I, J, K words all missing"),
     ("G1 F1\nG2", 2, 1, "R, I, J, K words all missing"),
     ("G0 X0 Y0\nG2 X1 R1 I1 F1", 2, 7, "mixed radius and IJK"),
@@ -563,16 +563,16 @@ def test_a_dialect_extended_with_a_code_dispatches_it_to_its_handler() -> None:
     from subtraj.gcode.machine import Machine
 
     class Stopping(Machine):
-        """A machine whose G5.2 (a NURBS block here) leaves the position unknown."""
+        """A machine whose G5.1 (a quadratic spline here) leaves the position unknown."""
 
-        def cmd_G5_2(self, block: object, code: int) -> None:
+        def cmd_G5_1(self, block: object, code: int) -> None:
             self._set(float("nan"), float("nan"), float("nan"))
 
-    dialect = RS274NGC.extended("nurbs", g_groups={52: 0}, nonmodal={52: "cmd_G5_2"})
-    assert 52 not in dialect.refused_g and 52 in RS274NGC.refused_g
+    dialect = RS274NGC.extended("splines", g_groups={51: 0}, nonmodal={51: "cmd_G5_1"})
+    assert 51 not in dialect.refused_g and 51 in RS274NGC.refused_g
     machine = Stopping("p.ngc", dialect)
     machine.step(tokenize("G21 G90 G0 X1 Y2 Z3", name="p.ngc", line=1))
-    event = machine.step(tokenize("G5.2", name="p.ngc", line=2))
+    event = machine.step(tokenize("G5.1", name="p.ngc", line=2))
     assert np.isnan(event.position_mm).all()
-    with pytest.raises(InputError, match="G5.2 NURBS blocks are not supported"):
-        Machine("p.ngc").step(tokenize("G5.2", name="p.ngc", line=1))
+    with pytest.raises(InputError, match="G5.1 quadratic splines are not supported"):
+        Machine("p.ngc").step(tokenize("G5.1", name="p.ngc", line=1))
