@@ -293,8 +293,8 @@ def test_block_lines_are_verbatim_run_as_often_as_linuxcnc_runs_them() -> None:
     assert kinds[3:8] == [("Passthrough", ""), ("Passthrough", stage.IN_BLOCK), ("Passthrough", ""),
                           ("Passthrough", ""), ("Feed", "")]
     assert all(events[i].motion for i in (3, 4, 5, 6))  # a block may move the tool
-    assert kinds[8:13] == [("Passthrough", ""), ("Passthrough", stage.IN_BLOCK), ("Passthrough", ""),
-                           ("Feed", ""), ("Passthrough", "")]
+    assert kinds[8:13] == [("Passthrough", ""), ("Passthrough", stage.IN_BLOCK),
+                           ("Passthrough", ""), ("Feed", ""), ("Passthrough", "")]
     assert list(events[7].start_mm) == [3.0, 0.0, 0.0]
     assert events[9].position_mm[2] == 0.0  # a definition does not run
     assert list(events[13].start_mm) == [3.0, 2.0, 5.0]  # the call did
