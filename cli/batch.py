@@ -169,8 +169,8 @@ def _run(tasks: list[_Task], line: CommandLine, workers: int) -> list[Result]:
     return [results[index] for index in range(len(tasks))]
 
 
-def batch_outputs(inputs: tuple[str, ...], directory: str,
-                  profile: str | None = None) -> list[str]:
+def batch_outputs(inputs: tuple[str, ...], directory: str, profile: str | None = None,
+                  tool_table: str | None = None) -> list[str]:
     """DIR/<input's name> for every input; refuses stdin, two inputs of the same name, and an
     output that is an input (the profile's file too) or cannot be written."""
     outputs = []
@@ -184,7 +184,7 @@ def batch_outputs(inputs: tuple[str, ...], directory: str,
                              f"{os.path.basename(path)}: both would be written to {out}")
         named[out] = path
         outputs.append(out)
-    check_files(run_inputs(inputs, profile), [("output", out) for out in outputs])
+    check_files(run_inputs(inputs, profile, tool_table), [("output", out) for out in outputs])
     return outputs
 
 
@@ -197,7 +197,8 @@ def convert_batch(
         os.makedirs(directory)  # `-o DIR/` names a folder: make it, as the trailing / asks
     if not os.path.isdir(directory):
         raise UsageError(f"{directory} is not a directory (several inputs need -o DIR/)")
-    outputs = batch_outputs(inputs, directory, line.values.get("profile"))
+    outputs = batch_outputs(inputs, directory, line.values.get("profile"),
+                            line.values.get("tool_table"))
     cpus = usable_cpus()
     workers = min(jobs if jobs is not None else cpus, cpus, len(inputs))
     tasks = [_Task(i, o, output_format(to, o)) for i, o in zip(inputs, outputs, strict=True)]

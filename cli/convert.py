@@ -69,7 +69,8 @@ def convert(input_paths: tuple[str, ...], output: str, to: str | None,
     outputs = [("output", output)]
     if metrics_path is not None:
         outputs.append(("metrics report", metrics_path))
-    check_files(run_inputs(input_paths, line.values.get("profile")), outputs)
+    check_files(run_inputs(input_paths, line.values.get("profile"),
+                           line.values.get("tool_table")), outputs)
     recorder = Recorder() if metrics_path is not None else None
     outcome = convert_input(input_paths[0], output, line, fmt=output_format(to, output),
                             version=package_version(), recorder=recorder)

@@ -203,11 +203,14 @@ def check_files(inputs: Sequence[tuple[str, str]], outputs: Sequence[tuple[str, 
         written.append(out)
 
 
-def run_inputs(paths: Sequence[str], profile: str | None) -> list[tuple[str, str]]:
-    """The inputs of a conversion as :func:`check_files` takes them: the toolpaths, and the
-    profile's file where ``--profile`` names one."""
+def run_inputs(paths: Sequence[str], profile: str | None,
+               tool_table: str | None = None) -> list[tuple[str, str]]:
+    """The inputs of a conversion as :func:`check_files` takes them: the toolpaths, the
+    profile's file where ``--profile`` names one, and the tool table."""
     files = [("input", path) for path in paths]
     path = profile_path(profile) if profile else None
     if path is not None:
         files.append(("profile", path))
+    if tool_table is not None:
+        files.append(("tool table", tool_table))
     return files

@@ -22,14 +22,14 @@ from subtraj.gcode.formats import DEFAULT_FORMAT
 
 __all__ = ["metrics"]
 
-def _check_files(input_path: str, profile: str | None, json_stdout: bool,
-                 plot_path: str | None) -> None:
+def _check_files(input_path: str, profile: str | None, tool_table: str | None,
+                 json_stdout: bool, plot_path: str | None) -> None:
     """Refuse, before the run, outputs that could not be written or that are inputs."""
     outputs = [("JSON report", "-")] if json_stdout else []
     if plot_path is not None:
         plot_format(plot_path)
         outputs.append(("plot", plot_path))
-    check_files(run_inputs([input_path], profile), outputs)
+    check_files(run_inputs([input_path], profile, tool_table), outputs)
     if plot_path is not None:
         require_matplotlib()
 
@@ -46,7 +46,8 @@ def metrics(input_path: str, json_stdout: bool, plot_path: str | None, **values:
     the program itself is not written).  --plot draws a G-code program whole (the output
     coloured by its distance to the programmed path), a point list as the paper's figures."""
     line = CommandLine.take(values)
-    _check_files(input_path, line.values.get("profile"), json_stdout, plot_path)
+    _check_files(input_path, line.values.get("profile"), line.values.get("tool_table"),
+                 json_stdout, plot_path)
     recorder = Recorder()
     trace = Trace() if plot_path is not None else None  # the whole program, for its figure
     if trace is not None:

@@ -18,9 +18,11 @@ import click
 from subtraj.cli.params import ACCEL, DURATION, FRACTION, LENGTH, LENGTH_OR_ZERO, SPEED
 from subtraj.core.errors import UsageError
 from subtraj.core.job import DEFAULT_MAX_STEPS, MAX_LEVEL
+from subtraj.core.units import parse_length_mm
 from subtraj.gcode.output_format import Format
 from subtraj.gcode.profiles import DEFAULT_PROFILE
 from subtraj.gcode.settings import Settings, make_settings
+from subtraj.gcode.tool_table import MAX_TOOL_TABLE_BYTES, read_tool_table
 
 __all__ = ["job_options", "CommandLine", "CORE_OPTIONS", "FEED_OPTIONS"]
 
@@ -60,6 +62,12 @@ CORE_OPTIONS: list[Callable[[Callable[..., Any]], Callable[..., Any]]] = [
                  help="Turns sharper than this (degrees) are corners, reached exactly."),
     click.option("--profile", default=DEFAULT_PROFILE, show_default=True, metavar="NAME|FILE.yaml",
                  help="G-code output: machine profile (linuxcnc, grbl, generic or a YAML file)."),
+    click.option("--start", "start", metavar="X,Y,Z",
+                 help="A table of a program: where the machine starts (machine coordinates, "
+                      "mm; default 0,0,0, a homed machine)."),
+    click.option("--tool-table", "tool_table", metavar="FILE",
+                 help="A table of a program: LinuxCNC's tool table, for G43's tool length "
+                      "offsets (default: every tool's is 0)."),
     click.option("--max-steps", type=click.FloatRange(min=1), default=DEFAULT_MAX_STEPS,
                  show_default="1e8", metavar="N",
                  help="Refuse (before any work) an input whose moves take more servo periods "
@@ -93,7 +101,7 @@ FEED_OPTIONS: list[Callable[[Callable[..., Any]], Callable[..., Any]]] = [
 _NAMES = ("period", "feed", "tolerance", "from_", "interp", "closed", "level", "scheme",
           "adaptive", "curve_kind", "corner_angle", "profile", "chord_error", "tool_radius",
           "tool_side", "max_accel", "max_velocity", "strict", "simulate_error", "seed",
-          "decimals", "max_steps", "blocks")
+          "decimals", "max_steps", "blocks", "start", "tool_table")
 
 
 def job_options(func: Callable[..., Any]) -> Callable[..., Any]:
@@ -152,6 +160,10 @@ class CommandLine:
         if not v.get("tool_radius"):
             self._refuse("strict", "refuses gouges of the tool: give --tool-radius and "
                                    "--tool-side as well")
+        if fmt is not None and not fmt.streams_motion:
+            self._refuse("start", "places a table of a program: it is for --to csv or hal")
+            self._refuse("tool_table", "gives a table of a program its tool lengths: it is "
+                                       "for --to csv or hal")
         curve = str(v.get("curve_kind") or "subdivision")
         method = curve if curve == "subdivision" or curve.startswith("nurbs-") else "nurbs-newton"
         return make_settings(
@@ -177,8 +189,38 @@ class CommandLine:
             max_velocity_mm_s=None if v.get("max_velocity") is None
             else float(v["max_velocity"]) / 60.0,
             blocks=str(v.get("blocks") or "band"),
+            start_mm=_start(v.get("start")),
+            tool_lengths=_tool_lengths(v.get("tool_table")),
             strict=bool(v.get("strict")),
             bubble=v.get("simulate_error"),
             seed=int(v.get("seed") or 0),
             max_steps=float(v.get("max_steps") or DEFAULT_MAX_STEPS),
         )
+
+
+def _start(text: str | None) -> tuple[float, float, float]:
+    """``--start X,Y,Z`` (mm; units allowed: 1in,0,-5mm) as a point."""
+    if text is None:
+        return (0.0, 0.0, 0.0)
+    parts = text.split(",")
+    if len(parts) != 3:
+        raise UsageError(f"--start {text!r}: give three coordinates X,Y,Z (e.g. 0,0,50)")
+    x, y, z = (parse_length_mm(part, allow_zero=True) if not part.strip().startswith("-")
+               else -parse_length_mm(part.strip()[1:], allow_zero=True) for part in parts)
+    return (x, y, z)
+
+
+def _tool_lengths(path: str | None) -> dict[int, float] | None:
+    """The tool lengths of ``--tool-table FILE``."""
+    if path is None:
+        return None
+    try:
+        with open(path, "rb") as handle:
+            data = handle.read(MAX_TOOL_TABLE_BYTES + 1)
+    except OSError as err:
+        raise UsageError(f"cannot read the tool table {path}: "
+                         f"{(err.strerror or str(err)).lower()}") from None
+    if len(data) > MAX_TOOL_TABLE_BYTES:
+        raise UsageError("the tool table is larger than 1 MiB: not a tool table", file=path)
+    return read_tool_table(data.decode("latin-1"), source=path)
+

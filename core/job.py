@@ -250,12 +250,15 @@ class Output:
     controller : the machine the output is for (its planner's block rules).
     decimals : digits after the point (None: automatic).  digits : what the output's syntax
         lets a number hold (:class:`Digits`).
+    whole_motion : every motion of a program is streamed, in machine coordinates: the moves
+        written back verbatim (rapids, moves left alone) and the dwells too (a servo table).
     """
 
     blocks: bool = True
     controller: Controller = field(default_factory=Controller)
     decimals: int | None = None
     digits: Digits = ANY_DIGITS
+    whole_motion: bool = False
 
 
 @dataclass(frozen=True)
@@ -347,6 +350,7 @@ def make_job(
     controller: Controller | None = None,
     decimals: int | None = None,
     digits: Digits = ANY_DIGITS,
+    whole_motion: bool = False,
     bubble: float | None = None,
     seed: int = 0,
     max_steps: float = DEFAULT_MAX_STEPS,
@@ -428,7 +432,8 @@ def make_job(
             max_accel_mm_s2=machine.accel_mm_s2, max_feed_mm_min=min(caps) if caps else None,
             strict=strict,
         ),
-        output=Output(blocks=blocks, controller=machine, decimals=decimals, digits=digits),
+        output=Output(blocks=blocks, controller=machine, decimals=decimals, digits=digits,
+                      whole_motion=whole_motion and not blocks),
         simulation=Simulation(bubble=bubble, seed=seed),
         max_steps=max_steps,
     )

@@ -220,6 +220,11 @@ def convert(items: Iterable[Item], job: Job, sink: Sink, *,
     for event, done in mapped:
         if isinstance(event, Verbatim):
             sink.verbatim(event)
+            if servo is not None and job.output.whole_motion:
+                try:
+                    _servo_pieces(servo.verbatim(event), sink, summary, job)
+                except SubtrajError as err:
+                    raise err.located(line=event.line) from None
             summary.verbatim += 1
             summary.lines = max(summary.lines, event.line)
             if event.reason:
@@ -251,6 +256,8 @@ def convert(items: Iterable[Item], job: Job, sink: Sink, *,
                 for piece in done.pieces:
                     sink.piece(with_run(piece, event.run))
             summary.lines = max(summary.lines, int(event.lines[event.own[1]]))
+    if servo is not None:
+        servo.finish()
     return summary
 
 
@@ -269,12 +276,16 @@ def _servo_runs(job: Job) -> ServoRuns:
     return ServoRuns(job, curve, budget)
 
 
-def _servo_pieces(pieces: Iterable[tuple[Piece, Stream, float]], sink: Sink, summary: Summary,
-                  job: Job) -> None:
-    """The servo stream's pieces into ``sink``, counted (and the tool's gouges warned of)."""
+def _servo_pieces(pieces: Iterable[tuple[Piece, Stream | None, float]], sink: Sink,
+                  summary: Summary, job: Job) -> None:
+    """The servo stream's pieces into ``sink``, counted (and the tool's gouges warned of;
+    a verbatim move's piece has no curve)."""
     for piece, stream, bound in pieces:
-        summary.add(stream, bound)
-        _gouges(stream, job, summary)
+        if stream is not None:
+            summary.add(stream, bound)
+            _gouges(stream, job, summary)
+        else:
+            summary.max_bound_mm = max(summary.max_bound_mm, bound)
         summary.steps += piece.steps
         sink.piece(piece)
 

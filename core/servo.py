@@ -23,17 +23,18 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from subtraj.core.budget import Budget
+from subtraj.core.budget import ARC_SHARE, Budget
 from subtraj.core.certify import Verdict, curve_check, refine
-from subtraj.core.errors import GeometryError
+from subtraj.core.errors import GeometryError, InputError, quote
 from subtraj.core.job import MAX_DECIMALS, Job
-from subtraj.core.motion.check import limit_ratios
+from subtraj.core.motion.check import LimitRatios, limit_ratios
 from subtraj.core.motion.limits import AxisLimits, axis_limits, decimals_for
 from subtraj.core.motion.profile import polyline_tolerance_mm
 from subtraj.core.motion.servo import entry_speed_mm_s, servo_stream
 from subtraj.core.prepare import Window
+from subtraj.core.prepare.arcs import ArcMove, sample_arc
 from subtraj.core.stream import Piece, Stream
-from subtraj.core.toolpath import FloatArray
+from subtraj.core.toolpath import FloatArray, IntArray, Move, Run, Verbatim, frozen
 
 __all__ = ["ServoRuns", "RowCheck", "streams_servo", "STRETCH_ROWS"]
 
@@ -58,47 +59,60 @@ def run_limits(job: Job, dims: int) -> AxisLimits:
 
 class RowCheck:
     """The rows of a stream written piece by piece, checked as they come against the limits
-    as a consumer sees them (their finite differences, rounded to the written decimals,
-    the rest before the first row and after the last counted): the last two rows are kept
-    so that the joins between pieces are checked too."""
+    as a consumer sees them (their finite differences, rounded to the written decimals, the
+    rest before the first row and after the last counted): the last two rows are kept, so
+    that the joins between pieces are checked as the consumer sees them too."""
 
-    def __init__(self, limits: AxisLimits, period_s: float, decimals: int) -> None:
+    def __init__(self, limits: AxisLimits, period_s: float) -> None:
         self.limits = limits
         self.period_s = period_s
-        self.decimals = decimals
         self._tail: FloatArray | None = None  # the last rows written (at most two)
 
-    def rows(self, points_mm: FloatArray) -> None:
-        """The next rows (K, D); the first repeats the last one written where the stream
-        goes on from it (it is not written twice)."""
-        rows = np.round(points_mm, self.decimals)
-        fresh = self._tail is None
-        if not fresh:
-            assert self._tail is not None
-            rows = np.vstack([self._tail, rows[1:]]) if np.array_equal(
-                rows[0], self._tail[-1]) else np.vstack([self._tail, rows])
-        self._check(rows, start_at_rest=fresh, end_at_rest=False)
-        self._tail = rows[-2:]
+    def joins(self, points_mm: FloatArray, decimals: int) -> bool:
+        """Whether rows (K, D) that start on the last row written (at rest, or moving on)
+        join it within the limits (a stream that stopped there and starts again may not:
+        the stop and the start then need a period at rest between them)."""
+        return self._ratios(np.round(points_mm, decimals)).within
 
-    def rest(self) -> None:
-        """The stream stops: the machine stays on the last row."""
-        if self._tail is not None:
-            self._check(self._tail, start_at_rest=len(self._tail) == 1, end_at_rest=True)
-        self._tail = None
-
-    def _check(self, rows: FloatArray, *, start_at_rest: bool, end_at_rest: bool) -> None:
-        ratios = limit_ratios(rows, self.period_s, self.limits, start_at_rest=start_at_rest,
-                              end_at_rest=end_at_rest)
+    def rows(self, points_mm: FloatArray, decimals: int) -> None:
+        """The next rows (K, D) written with ``decimals``; the first is the last one written
+        where the stream goes on from it (it is not written twice)."""
+        rows = np.round(points_mm, decimals)
+        ratios = self._ratios(rows)
         if not ratios.within:
             raise GeometryError(f"internal: a servo row is at {ratios.worst:.4f} of an axis "
                                 "limit; the stream is refused")
+        joined = rows if self._tail is None else self._joined(rows)
+        self._tail = joined[-2:]
+
+    def rest(self) -> None:
+        """The stream ends: the machine stays on the last row."""
+        if self._tail is not None:
+            ratios = limit_ratios(self._tail, self.period_s, self.limits,
+                                  start_at_rest=len(self._tail) == 1, end_at_rest=True)
+            if not ratios.within:
+                raise GeometryError(f"internal: the last servo row is at {ratios.worst:.4f} "
+                                    "of an axis limit; the stream is refused")
+        self._tail = None
+
+    def _joined(self, rows: FloatArray) -> FloatArray:
+        assert self._tail is not None
+        same = np.array_equal(rows[0], self._tail[-1])
+        return np.vstack([self._tail, rows[1:] if same else rows])
+
+    def _ratios(self, rows: FloatArray) -> LimitRatios:
+        fresh = self._tail is None
+        return limit_ratios(rows if fresh else self._joined(rows), self.period_s, self.limits,
+                            start_at_rest=fresh, end_at_rest=False)
 
 
 @dataclass
 class _Planned:
-    """A window ready to stream: its owned stretch of polyline (vertices (P, D), arc (P,),
-    speed cap (P,) mm/s), whether it is a closed ring, whether it ends at rest (a corner,
-    the run's end), its stream (for the metrics), bound and budget."""
+    """A stretch ready to stream: its polyline (vertices (P, D), arc (P,), speed cap (P,)
+    mm/s, in machine coordinates), whether it is a closed ring, whether it ends at rest (a
+    corner, the run's end), the arc length of its data points from its start and their input
+    lines (a row's line is the one of the move it is on), its stream (for the metrics),
+    bound and budget."""
 
     window: Window
     vertices_mm: FloatArray
@@ -106,17 +120,21 @@ class _Planned:
     cap_mm_s: FloatArray
     closed: bool
     stops_at_end: bool
-    stream: Stream
+    data_arc_mm: FloatArray
+    data_lines: IntArray
+    stream: Stream | None
     bound_mm: float
-    budget: Budget
+    budget: Budget | None
 
 
 class ServoRuns:
-    """The servo stream of a job's runs, window by window (see the module docstring).
+    """The servo stream of a job's runs, window by window (see the module docstring), and
+    of the moves between them where the job streams every motion.
 
-    :meth:`window` takes a run's next window and gives the rows of the one before it;
-    :meth:`run_end` the rows of the run's last window.  ``curve_of`` and ``budget_of`` make
-    a window's curve and budget as the pipeline does (``curve_of(window, feed, fit_mm)``,
+    :meth:`window` takes a run's next window and gives the rows of what came before it;
+    :meth:`run_end` the rows of the run's end; :meth:`verbatim` the rows of a block's
+    motion (a rapid, a move left alone) or dwell.  ``curve_of`` and ``budget_of`` make a
+    window's curve and budget as the pipeline does (``curve_of(window, feed, fit_mm)``,
     ``budget_of(window, feed)``)."""
 
     def __init__(self, job: Job, curve_of: Callable[[Window, float, float], Stream],
@@ -128,25 +146,49 @@ class ServoRuns:
         self._speed = 0.0  # the speed the stream goes on at (mm/s); 0 at rest
         self._phase = 0.0  # the time into the next stretch of its first row
         self._check: RowCheck | None = None
-        self._decimals: int | None = None  # the run's digits, fixed at its first window
+        self._decimals: int | None = None  # the table's digits, fixed at its first rows
         self._last: FloatArray | None = None  # the last row, where the stream goes on moving
+        self._at: FloatArray | None = None  # where the machine rests (machine coordinates)
 
-    def window(self, window: Window) -> Iterator[tuple[Piece, Stream, float]]:
+    def window(self, window: Window) -> Iterator[tuple[Piece, Stream | None, float]]:
         """The rows of what came before ``window`` (pieces with their stream and bound):
         every stretch but the last, which waits for the one after it."""
         self._pending.extend(self._plan(window))
         while len(self._pending) > 1:
             yield from self._stream(self._pending.popleft(), following=self._pending[0])
 
-    def run_end(self) -> Iterator[tuple[Piece, Stream, float]]:
+    def run_end(self) -> Iterator[tuple[Piece, Stream | None, float]]:
         """The rows of the run's last window, to rest."""
         while self._pending:
             planned = self._pending.popleft()
             yield from self._stream(planned, self._pending[0] if self._pending else None)
-        if self._check is not None:
-            self._check.rest()
         self._speed = self._phase = 0.0
-        self._check = self._decimals = self._last = None
+        self._last = None
+
+    def verbatim(self, block: Verbatim) -> Iterator[tuple[Piece, Stream | None, float]]:
+        """A block's motion, from rest to rest: a rapid straight (through its point, for
+        G28/G30) at the axes' speed, a move left alone at its feed (an arc within the band),
+        a dwell as rows at rest.  InputError where the block moves the tool somewhere the
+        program alone does not say."""
+        if block.dwell_s > 0.0 and self._at is not None:
+            rows = max(1, math.ceil(block.dwell_s / self.job.period_s - 1e-9))
+            yield from self._rows(np.repeat(self._at[None, :], rows + 1, axis=0), block.line)
+        if not block.moves:
+            return
+        move = block.move
+        if move is None or move.kind == "other":
+            raise InputError(f"{quote(block.text.strip())}: a stream of every motion cannot "
+                             "follow this move (a canned cycle, a probe, a move run from "
+                             "inside an O-word block)", line=block.line)
+        ends = [move.start_mm, *([move.via_mm] if move.via_mm is not None else []),
+                move.end_mm]
+        if not all(math.isfinite(v) for point in ends for v in point):
+            raise InputError(f"{quote(block.text.strip())}: the stream cannot place this "
+                             "move: where it starts or ends is the controller's (a position "
+                             "never programmed, a probe result)", line=block.line)
+        path = self._move_path(move, block.line)
+        if path is not None:
+            yield from self._stream_move(*path, block.line)
 
     # ------------------------------------------------------------------ the steps
     def _plan(self, window: Window) -> list[_Planned]:
@@ -193,40 +235,121 @@ class ServoRuns:
         curve = stream.curve
         x = curve.vertices_mm
         cap = np.asarray(stream.feed_mm_min_v, dtype=np.float64) / 60.0
+        index = curve.data_index
         if window.closed:
             v0, v1 = 0, len(x) - 1
             first = last = stream.data_mm[0]
+            data_arc = np.concatenate([curve.arc_mm[index], curve.arc_mm[-1:]])
+            data_lines = np.concatenate([window.lines, window.lines[:1]])
         else:
-            v0, v1 = int(curve.data_index[window.own[0]]), int(curve.data_index[window.own[1]])
-            first, last = stream.data_mm[window.own[0]], stream.data_mm[window.own[1]]
+            a, b = window.own
+            v0, v1 = int(index[a]), int(index[b])
+            first, last = stream.data_mm[a], stream.data_mm[b]
+            data_arc = curve.arc_mm[index[a:b + 1]]
+            data_lines = np.asarray(window.lines[a:b + 1], dtype=np.int64)
+        data_arc = data_arc - curve.arc_mm[v0]
         vertices = np.array(x[v0:v1 + 1], dtype=np.float64)
         vertices[0], vertices[-1] = first, last  # the data points, exactly
         arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(vertices, axis=0),
                                                               axis=1))])
         keep = np.concatenate([[True], np.diff(arc) > 0.0])  # a vertex on the data point
         vertices, arc, cap = vertices[keep], arc[keep], cap[v0:v1 + 1][keep]
+        vertices = vertices + np.asarray(window.run.offset_mm[: vertices.shape[1]])
         if len(vertices) < 2:  # nothing owned to move along
             return []
         cuts = _stretch_cuts(arc, np.minimum(cap, float(limits.velocity_mm_s.max())),
                              STRETCH_ROWS * job.period_s)
         if not cuts:
-            return [_Planned(window, vertices, arc, cap, window.closed, stops, stream, bound,
-                             budget)]
+            return [_Planned(window, vertices, arc, cap, window.closed, stops, data_arc,
+                             data_lines, stream, bound, budget)]
         x_cut, s_cut, c_cut = _split(vertices, arc, cap, cuts)
         return [_Planned(window, xs, ss - ss[0], cs, False, stops and n == len(x_cut) - 1,
-                         stream, bound, budget)
+                         data_arc - ss[0], data_lines, stream, bound, budget)
                 for n, (xs, ss, cs) in enumerate(zip(x_cut, s_cut, c_cut, strict=True))]
 
+    def _move_path(self, move: Move, line: int
+                   ) -> tuple[FloatArray, FloatArray, list[int]] | None:
+        """A verbatim move as a polyline (machine coordinates), its speed cap per vertex and
+        its stops (a G28's point); None: it does not move."""
+        job = self.job
+        limits = run_limits(job, 3)
+        start, end = np.array(move.start_mm), np.array(move.end_mm)
+        if move.kind == "arc":
+            assert move.centre_mm is not None
+            tolerance = max(polyline_tolerance_mm(limits, job.period_s), 1e-9)
+            arc = ArcMove(start, end, np.array(move.centre_mm), move.plane, move.clockwise,
+                          move.turns)
+            points, _ = sample_arc(arc, max_error_mm=min(tolerance,
+                                                         ARC_SHARE * job.curve.tolerance_mm))
+            vertices = np.vstack([start, points])
+        elif move.via_mm is not None:
+            vertices = np.vstack([start, np.array(move.via_mm), end])
+        else:
+            vertices = np.vstack([start, end])
+        step = np.linalg.norm(np.diff(vertices, axis=0), axis=1)
+        vertices = vertices[np.concatenate([[True], step > 0.0])]
+        if len(vertices) < 2:
+            return None
+        if move.kind == "rapid":
+            speed = float(limits.velocity_mm_s.max()) * 2.0  # the axes' limits decide
+        else:
+            speed = job.run_feed_mm_min(move.feed_mm_min) / 60.0
+        stops = [1] if move.via_mm is not None and len(vertices) == 3 else []
+        return vertices, np.full(len(vertices), speed), stops
+
+    def _stream_move(self, vertices: FloatArray, cap: FloatArray, stops: list[int],
+                     line: int) -> Iterator[tuple[Piece, Stream | None, float]]:
+        """The rows of one verbatim move from rest to rest."""
+        job = self.job
+        limits = run_limits(job, 3)
+        arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(vertices, axis=0),
+                                                              axis=1))])
+        decimals = self._digits(limits, None)
+        stream = servo_stream(vertices, arc, limits, period_s=job.period_s, feed_cap_mm_s=cap,
+                              stops=np.array(stops, dtype=np.int64), decimals=decimals,
+                              exact=job.curve.interp == "exact")
+        yield from self._rows(stream.points_mm, line, stream.feed_mm_min)
+
+    def _rows(self, points: FloatArray, line: int, feeds: FloatArray | None = None
+              ) -> Iterator[tuple[Piece, Stream | None, float]]:
+        """Rows of a verbatim block (from rest, to rest), checked, as a piece."""
+        job = self.job
+        limits = run_limits(job, points.shape[1])
+        decimals = self._digits(limits, None)
+        check = self._row_check(limits)
+        if feeds is None:
+            feeds = np.zeros(len(points) - 1)
+        if not check.joins(points, decimals):  # the stop and the start: a period apart
+            points = np.vstack([points[:1], points])
+            feeds = np.concatenate([[0.0], feeds])
+        check.rows(points, decimals)
+        self._at = points[-1]
+        run = _light_run(points.shape[1])
+        piece = Piece(points_mm=points, feed_mm_min=feeds, bound_mm=0.0, decimals=decimals,
+                      run=run, stream=None, lines=np.full(len(points), line, dtype=np.int64))
+        yield piece, None, 0.5 * 10.0 ** (-decimals) * math.sqrt(points.shape[1])
+
+    def _digits(self, limits: AxisLimits, budget: Budget | None) -> int:
+        """The table's decimals: asked for (--decimals), else enough for the limits and the
+        band, fixed by the first rows."""
+        if self._decimals is None:
+            asked = self.job.output.decimals
+            floor = budget.decimals if budget is not None else 0
+            self._decimals = asked if asked is not None else min(
+                MAX_DECIMALS, max(floor, decimals_for(limits, self.job.period_s)))
+        return self._decimals
+
+    def _row_check(self, limits: AxisLimits) -> RowCheck:
+        if self._check is None or self._check.limits.axes != limits.axes:
+            self._check = RowCheck(limits, self.job.period_s)
+        return self._check
+
     def _stream(self, planned: _Planned, following: _Planned | None
-                ) -> Iterator[tuple[Piece, Stream, float]]:
+                ) -> Iterator[tuple[Piece, Stream | None, float]]:
         job = self.job
         limits = run_limits(job, planned.window.run.dims)
-        if self._decimals is None:  # asked for (--decimals), else enough for the limits too
-            self._decimals = planned.budget.decimals if job.output.decimals is not None else \
-                min(MAX_DECIMALS, max(planned.budget.decimals, decimals_for(limits, job.period_s)))
-            self._check = RowCheck(limits, job.period_s, self._decimals)
-        decimals, check = self._decimals, self._check
-        assert check is not None
+        decimals = self._digits(limits, planned.budget)
+        check = self._row_check(limits)
         end = 0.0
         if following is not None and not planned.stops_at_end:
             end = min(float(planned.cap_mm_s[-1]), entry_speed_mm_s(
@@ -240,22 +363,38 @@ class ServoRuns:
         reached = float(stream.profiles[-1].speed_mm_s[-1]) if end > 0.0 else 0.0
         self._speed = reached
         self._phase = job.period_s - stream.leftover_s if reached > 0.0 else 0.0
-        points, feeds = stream.points_mm, stream.feed_mm_min
+        points, feeds, arcs = stream.points_mm, stream.feed_mm_min, stream.arc_mm
         if self._last is not None and not np.array_equal(points[0], self._last):
             # joined moving: the first row is a period after the last one; the piece starts
             # where the tool is (the last row), as every piece does
             step = float(np.linalg.norm(points[0] - self._last)) / job.period_s * 60.0
             points = np.vstack([self._last[None, :], points])
             feeds = np.concatenate([[step], feeds])
+            arcs = np.concatenate([[0.0], arcs])
+        elif self._last is None and not check.joins(points, decimals):
+            points = np.vstack([points[:1], points])  # a stop, then a start: a period apart
+            feeds = np.concatenate([[0.0], feeds])
+            arcs = np.concatenate([[0.0], arcs])
         self._last = None if reached == 0.0 else points[-1]
-        check.rows(points)
-        if reached == 0.0:
-            check.rest()
+        check.rows(points, decimals)
+        self._at = points[-1]
+        index = np.searchsorted(planned.data_arc_mm, arcs, side="left")
+        lines = planned.data_lines[np.clip(index, 0, len(planned.data_lines) - 1)]
         rounding = 0.5 * 10.0 ** (-decimals) * math.sqrt(planned.vertices_mm.shape[1])
         piece = Piece(points_mm=points, feed_mm_min=feeds,
                       bound_mm=planned.bound_mm, decimals=decimals, run=planned.window.run,
-                      stream=planned.stream)
+                      stream=planned.stream, lines=lines)
         yield piece, planned.stream, planned.bound_mm + rounding
+
+    def finish(self) -> None:
+        """After the last run and block: the machine stays where the stream ends."""
+        if self._check is not None:
+            self._check.rest()
+
+
+def _light_run(dims: int) -> Run:
+    """The run a verbatim move's piece names (its axes; machine coordinates, mm)."""
+    return Run(points_mm=frozen(np.zeros((0, dims))), dims=dims)
 
 
 def _stretch_cuts(arc_mm: FloatArray, speed_mm_s: FloatArray, most_s: float) -> list[float]:

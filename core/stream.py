@@ -101,6 +101,8 @@ class Piece:
     writer alone, see :func:`subtraj.core.pipeline.certify_window`).  blend_mm : how far
     the controller's planner may round the piece's joins and stay inside the band (the
     ``{band}`` of the profile's path mode; None: the profile sets no path mode).
+    lines : (K,) int64 the input line of the move each point is on (a table's ``line``
+    column; None: not kept).
     """
 
     points_mm: FloatArray
@@ -110,6 +112,7 @@ class Piece:
     run: Run
     stream: Stream | None
     blend_mm: float | None = None
+    lines: IntArray | None = None
 
     @property
     def steps(self) -> int:

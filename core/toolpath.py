@@ -36,9 +36,11 @@ class Move:
     (a servo table).
 
     kind : 'rapid', 'line' or 'arc'; 'other' a move the stream cannot follow (a canned cycle,
-    a probe, G28/G30, a move in machine coordinates).  start_mm, end_mm : (x, y, z) program
-    coordinates, mm (NaN where unknown).  feed_mm_min : the feed in force (None for a rapid
-    or where none is).  centre_mm, clockwise, turns, plane : an arc's (see :class:`Arcs`).
+    a probe).  start_mm, end_mm : (x, y, z) machine coordinates, mm (program coordinates
+    plus the offsets where the reader knows them, else the program's; NaN where unknown).
+    via_mm : the point a rapid passes on its way (G28, G30).  feed_mm_min : the feed in force
+    (None for a rapid or where none is).  centre_mm, clockwise, turns, plane : an arc's (see
+    :class:`Arcs`; the centre in the same coordinates).
     """
 
     kind: str
@@ -49,6 +51,7 @@ class Move:
     clockwise: bool = False
     turns: int = 1
     plane: tuple[int, int, int] = (0, 1, 2)
+    via_mm: tuple[float, float, float] | None = None
 
 
 @dataclass(frozen=True)
@@ -121,6 +124,8 @@ class Run:
         its first points after its last part's last point (the first point again): the seam
         is then as smooth as any other place of the ring.  (0, 0) for every other run.
     label : where the run comes from (``FILE:LINE``), for messages.
+    offset_mm : machine minus program coordinates (mm) along the run, where the reader knows
+    the offsets (a fresh machine: an output in machine coordinates adds it); else 0.
     """
 
     points_mm: FloatArray
@@ -136,6 +141,7 @@ class Run:
     continues: bool = False
     context: tuple[int, int] = (0, 0)
     label: str = ""
+    offset_mm: tuple[float, float, float] = (0.0, 0.0, 0.0)
 
     @staticmethod
     def from_points(

@@ -37,8 +37,10 @@ class Modal:
     units : 'G20' (inch) or 'G21' (mm) — the program's own units, used when writing back.
     distance : 'G90' or 'G91'.  plane : arc plane.  feed_mm_min : modal F in mm/min (None
     before any F).  path_mode : the program's path control mode as a line ('G61', 'G61.1',
-    'G64 P0.01'; None before the program sets one), restored after each run.  Extra state
-    (tool, offsets) is not here: lines that change it are passed through.
+    'G64 P0.01'; None before the program sets one), restored after each run.  offset_mm :
+    machine minus program coordinates (mm), where the interpreter knows the offsets (a fresh
+    machine, :mod:`subtraj.gcode.fresh_machine`; else 0).  Other state (tool, spindle) is not
+    here: lines that change it are passed through.
     """
 
     units: Literal["G20", "G21"] = "G21"
@@ -47,6 +49,7 @@ class Modal:
     plane: Plane = "G17"
     feed_mm_min: float | None = None
     path_mode: str | None = None
+    offset_mm: tuple[float, float, float] = (0.0, 0.0, 0.0)
 
 
 @dataclass(frozen=True)
@@ -93,8 +96,8 @@ class Passthrough:
     reason : why a feed move is left alone ('': not a feed move, or a rapid).
     motion_code : for a line that moves, the motion mode that moved it (tenths: 0 a rapid,
     10 G1, 20/30 an arc, others a cycle, a probe, G28...); arc : an arc's (centre (3,),
-    clockwise, turns).  dwell_s : a G4's dwell (s).  For an output that streams every
-    motion (a servo table).
+    clockwise, turns); via_mm : (3,) the point a G28/G30 passes.  dwell_s : a G4's dwell
+    (s).  For an output that streams every motion (a servo table).
     """
 
     line: int
@@ -107,6 +110,7 @@ class Passthrough:
     motion_code: int | None = None
     arc: tuple[Vec3, bool, int] | None = None
     dwell_s: float = 0.0
+    via_mm: Vec3 | None = None
 
 
 @dataclass(frozen=True)

@@ -1,7 +1,8 @@
 """The servo table as LinuxCNC's ``halstreamer`` reads it: ``--to hal``.
 
 One row per servo period, the axes' positions (mm) separated by spaces, with fixed decimals;
-the header is ``#`` comment lines, which ``halstreamer`` skips.  The first row is the start,
+the header is ``#`` comment lines, which ``halstreamer`` skips, and so are the program's
+events, each a ``#`` line after the row where it takes effect.  The first row is the start,
 at rest; each further row is where the tool is at the end of one period.  To play it, load
 ``streamer`` with one float pin per column (``cfg=fff`` for X Y Z) in a thread of the
 table's period and feed the file to ``halstreamer`` (docs/servo.md shows the HAL lines).
@@ -15,10 +16,11 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from subtraj.core.stream import Piece
-from subtraj.core.toolpath import FloatArray, Run, Verbatim
+from subtraj.core.toolpath import FloatArray
 from subtraj.gcode.formatting import FIXED, Layout, format_table
 from subtraj.gcode.output_format import Format, TextOut
 from subtraj.gcode.safe_text import comment_safe
+from subtraj.gcode.table_writer import TableWriter
 
 if TYPE_CHECKING:
     from subtraj.gcode.settings import Settings
@@ -34,7 +36,7 @@ class HalFormat(Format):
     name = "hal"
     suffixes = (".stream",)
     help = "halstreamer's input, one row of positions per servo period"
-    takes = frozenset({"points"})
+    streams_motion = True
     step_chars = 36
     cheaper = ("G-code output (-o FILE.ngc) writes blocks as long as the band allows, which "
                "the controller's planner samples itself")
@@ -47,16 +49,23 @@ class HalFormat(Format):
 HAL = HalFormat()
 
 
-class HalWriter:
-    """The rows for ``halstreamer`` (a :class:`~subtraj.core.pipeline.Sink`); out : text
-    stream, settings : the conversion (its header), source_name : the input."""
+class HalWriter(TableWriter):
+    """The rows for ``halstreamer`` (a :class:`~subtraj.core.pipeline.Sink`; rows and events:
+    :class:`~subtraj.gcode.table_writer.TableWriter`, an event a ``#`` line after its row);
+    out : text stream, settings : the conversion (its header), source_name : the input."""
 
     def __init__(self, out: TextOut, settings: Settings, *, source_name: str) -> None:
+        super().__init__(period_s=settings.job.period_s)
         self.out = out
         self.settings = settings
         self.name = source_name
-        self._last: FloatArray | None = None
         self._axes: int | None = None
+
+    def piece(self, piece: Piece) -> None:
+        if self._axes is None:
+            self._axes = piece.points_mm.shape[1]
+            self._header(self._axes)
+        super().piece(piece)
 
     def _header(self, axes: int) -> None:
         job = self.settings.job
@@ -70,30 +79,13 @@ class HalWriter:
                  f"HAL: loadrt streamer depth=4096 cfg={'f' * axes}, in a thread of the period"]
         self.out.write("".join(f"# {comment_safe(line)}\n" for line in lines))
 
-    def verbatim(self, block: Verbatim) -> None:
-        """The table's format takes point lists, which have no blocks."""
-        raise ValueError(f"a HAL stream cannot hold the block of line {block.line}")
-
-    def run_start(self, run: Run) -> None:
-        """Nothing to write."""
-
-    def run_end(self, run: Run) -> None:
-        """Nothing to write."""
-
-    def piece(self, piece: Piece) -> None:
-        points = piece.points_mm
-        if self._axes is None:
-            self._axes = points.shape[1]
-            self._header(self._axes)
-        start = 1 if self._last is not None and np.array_equal(self._last, points[0]) else 0
-        axes = self._axes
-        layout = Layout("", ("", *[" "] * (axes - 1)), (piece.decimals,) * axes,
-                        (FIXED,) * axes, "\n")
-        self.out.write(format_table(np.ascontiguousarray(points[start:, :axes]), layout))
-        self._last = points[-1]
-
-    def close(self) -> None:
-        """Nothing to write."""
+    def write(self, rows: FloatArray, decimals: int, events: str | None) -> None:
+        axes = self._axes or 3
+        layout = Layout("", ("", *[" "] * (axes - 1)), (decimals,) * axes, (FIXED,) * axes,
+                        "\n")
+        self.out.write(format_table(np.ascontiguousarray(rows[:, 1:1 + axes]), layout))
+        if events is not None:
+            self.out.write(f"# event, line {int(rows[-1, 8])}: {comment_safe(events)}\n")
 
 
 def _limits(values: tuple[float, ...] | None, unit: str, axes: int) -> str:

@@ -61,7 +61,12 @@ def _path_mode(code: int, words: dict[str, float]) -> str:
 
 
 class Machine:
-    """The interpreter state (program coordinates, mm) and one handler per code."""
+    """The interpreter state (program coordinates, mm) and one handler per code.
+
+    knows_offsets : the offsets are known (a fresh machine): a move in machine coordinates
+    is a move like any other."""
+
+    knows_offsets = False
 
     def __init__(self, name: str, dialect: Dialect = RS274NGC) -> None:
         self.name = name
@@ -74,6 +79,9 @@ class Machine:
         self.plane: Plane = "G17"
         self.feed_mm_min: float | None = None
         self.path_mode: str | None = None  # the program's G61 / G61.1 / G64 [P Q], as set
+        # machine minus program coordinates: 0 here (the controller's offsets are not known;
+        # positions become unknown where they change), known on a fresh machine
+        self.offset_mm: tuple[float, float, float] = (0.0, 0.0, 0.0)
         self.modal = Modal()
         self.motion: int | None = None  # current motion mode (tenths); None = G80
         self.spindle_on = False
@@ -93,6 +101,7 @@ class Machine:
         # per-line scratch, set by step()
         self._dwell_s = 0.0
         self._motion_code: int | None = None
+        self._via: Vec3 | None = None  # the point a G28/G30 passes, where known
         self._moved = False
         self._arc: tuple[Vec3, bool, int] | None = None
         self._extra_moved = False
@@ -132,10 +141,12 @@ class Machine:
         modal = self.modal
         if (modal.units != self.units or modal.distance != self.distance
                 or modal.arc_distance != self.arc_distance or modal.plane != self.plane
-                or modal.feed_mm_min != self.feed_mm_min or modal.path_mode != self.path_mode):
+                or modal.feed_mm_min != self.feed_mm_min or modal.path_mode != self.path_mode
+                or modal.offset_mm != self.offset_mm):
             self.modal = Modal(units=self.units, distance=self.distance,
                                arc_distance=self.arc_distance, plane=self.plane,
-                               feed_mm_min=self.feed_mm_min, path_mode=self.path_mode)
+                               feed_mm_min=self.feed_mm_min, path_mode=self.path_mode,
+                               offset_mm=self.offset_mm)
 
     def _verbatim(self, block: Block, motion: bool, reason: str = "") -> Passthrough:
         codes = tuple(code_name("G", code) for code in block.g) + tuple(
@@ -144,7 +155,7 @@ class Machine:
         arc = self._arc if code in (20, 30) else None
         return Passthrough(block.line, block.text, self.position(), self.modal, motion,
                            codes=codes, reason=reason, motion_code=code, arc=arc,
-                           dwell_s=self._dwell_s)
+                           dwell_s=self._dwell_s, via_mm=self._via if motion else None)
 
     def forget(self, *, motion: bool = False, retract: bool = False) -> None:
         """From here the controller decides where the tool is (and, with ``motion``, the
@@ -176,6 +187,7 @@ class Machine:
     def step(self, block: Block) -> Event:
         """The event of one line's block (the general path: every code, every check)."""
         self._dwell_s = 0.0
+        self._via = None
         if block.empty:
             if block.percent:
                 if not self.seen_text:
@@ -219,8 +231,7 @@ class Machine:
             self.units = "G20" if groups[6] == 200 else "G21"
             self.scale = MM_PER_INCH if self.units == "G20" else 1.0
         if 60 in block.m:
-            self._set(*_UNKNOWN)  # a tool change may move the machine (change position)
-            self.extra.forget()
+            self._tool_change(block)
         spindle = mgroups.get(7)
         if spindle in (30, 40):
             self.spindle_on = True
@@ -239,14 +250,9 @@ class Machine:
         if 13 in groups:
             self.path_mode = _path_mode(groups[13], words)
         if 8 in groups:
-            # tool length offset: the program Z shifts by it (G43.1: the named axes).  Tool
-            # tables with X/Y offsets (lathe tools) are outside what subtraj handles.
-            named = [a for a in AXES if a in words] if groups[8] == 431 else ["Z"]
-            self._set(*(NAN if letter in named else value
-                        for letter, value in zip(AXES, (self.x, self.y, self.z), strict=True)))
+            self._tool_length(block, groups[8])
         if 12 in groups:
-            self._set(*_UNKNOWN)  # another coordinate system: offsets unknown here
-            self.extra.forget()
+            self._coordinate_system(groups[12])
         self._refresh_modal()
         self._extra_moved = False
         if nonmodal is not None:
@@ -263,7 +269,8 @@ class Machine:
             if nonmodal == 530:
                 self._g53_motion(block, effective)
                 self.extra.forget(words)
-                self._motion_code = 530  # in machine coordinates
+                # in machine coordinates: where nothing knows the offsets, a move of its own
+                self._motion_code = effective if self.knows_offsets else 530
             else:
                 self._motion_handlers[effective](block, effective)
                 if self._moved:
@@ -302,6 +309,25 @@ class Machine:
         centre, clockwise, turns = self._arc
         return Feed(block.line, block.text, "arc", start_mm, self.position(), self.modal,
                     centre_mm=centre, clockwise=clockwise, turns=turns, modes=modes)
+
+    # ------------------------------------------ offsets and tools (a fresh machine knows them)
+    def _tool_change(self, block: Block) -> None:
+        """M6: a tool change may move the machine (to a change position)."""
+        self._set(*_UNKNOWN)
+        self.extra.forget()
+
+    def _tool_length(self, block: Block, code: int) -> None:
+        """G43/G43.1/G43.2/G49: the program Z shifts by the tool length offset (G43.1: the
+        named axes).  Tool tables with X/Y offsets (lathe tools) are outside what subtraj
+        handles."""
+        named = [a for a in AXES if a in block.words] if code == 431 else ["Z"]
+        self._set(*(NAN if letter in named else value
+                    for letter, value in zip(AXES, (self.x, self.y, self.z), strict=True)))
+
+    def _coordinate_system(self, code: int) -> None:
+        """G54..G59.3: another coordinate system, its offsets unknown here."""
+        self._set(*_UNKNOWN)
+        self.extra.forget()
 
     def _check_block_delete(self, block: Block, groups: dict[int, int]) -> None:
         """A '/' line may run or not (operator's switch): it may not change modal state."""

@@ -41,7 +41,10 @@ class Format:
     name : ``--to`` name.  suffixes : output suffixes that choose it ('.csv').  help : one line
     for ``--help``.  takes : the input kinds it converts.  blocks : it writes blocks for the
     controller's planner (:attr:`subtraj.core.job.Output.blocks`).  uses_profile : the
-    profile's writing rules apply (``--profile`` is for it).  step_chars : characters of one
+    profile's writing rules apply (``--profile`` is for it).  streams_motion : it streams
+    every motion of a program (a table in machine coordinates: its rapids and the moves left
+    alone too, its other lines as events), so a program is read as a fresh machine reads it
+    (:class:`~subtraj.gcode.fresh_machine.FreshMachine`).  step_chars : characters of one
     output step, for the estimate of a big output.  cheaper : what to say where its output is
     far bigger than its input.
     """
@@ -52,6 +55,7 @@ class Format:
     takes: ClassVar[frozenset[str]] = frozenset({"gcode", "points"})
     blocks: ClassVar[bool] = False
     uses_profile: ClassVar[bool] = False
+    streams_motion: ClassVar[bool] = False
     step_chars: ClassVar[int] = 40
     cheaper: ClassVar[str] = ""
 

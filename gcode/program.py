@@ -139,7 +139,9 @@ def read_program(source: Source, settings: Settings, *,
         kept = _Memory() if store is None else store
         scan = scan_gcode(source.binary, name=source.name, size=source.size,
                           rules=settings.line_rules, keep=kept.keep, job=settings.job,
-                          profile=settings.profile if settings.format.uses_profile else None)
+                          profile=settings.profile if settings.format.uses_profile else None,
+                          start_mm=settings.start_mm if settings.format.streams_motion
+                          else None, tool_lengths=dict(settings.tool_lengths))
         warnings = verdict(scan, settings, source.name)
     if loader is None:  # a small file with much to fit (arcs, long runs)
         loader = _load_kernels(scan.points * WORK_PER_POINT, "gcode")

@@ -84,7 +84,7 @@ class _Reader:
                 # the move starts or ends where the controller decides (after G28, ...):
                 # nothing to smooth, keep the line
                 move = _move(10 if event.kind == "line" else (20 if event.clockwise else 30),
-                             event.start_mm, event.end_mm, event.modal,
+                             _machine(event.start_mm, event.modal), event.end_mm, event.modal,
                              (event.centre_mm, event.clockwise, event.turns)
                              if event.centre_mm is not None else None)
                 return [*self.flush(), Verbatim(text=event.text, line=event.line, moves=True,
@@ -223,6 +223,7 @@ class _Reader:
             path_mode=modal.path_mode,
             continues=continues,
             label=f"{self.name}:{int(lines[1]) if len(lines) > 1 else int(lines[0])}",
+            offset_mm=modal.offset_mm,
         )
         if continues:  # the next part starts at this part's end
             chain.xyz = array("d", points[-1].tolist())
@@ -237,7 +238,7 @@ def runs_of(events: Iterable[BatchedEvent], *, name: str = "<input>") -> Iterato
     """Runs and verbatim blocks, in program order, from the interpreter's events."""
     reader = _Reader(name)
     feed = reader.feed
-    at = vec(NAN, NAN, NAN)  # where the tool is (NaN: not known)
+    at = vec(NAN, NAN, NAN)  # where the tool is, machine coordinates (NaN: not known)
     for event in events:
         if type(event) is Feed:
             done = feed(event)
@@ -252,32 +253,53 @@ def runs_of(events: Iterable[BatchedEvent], *, name: str = "<input>") -> Iterato
             x, y, z = event.position_mm.tolist()
             move = None
             if event.motion and event.motion_code is not None:
-                move = _move(event.motion_code, at, event.position_mm, event.modal, event.arc)
+                move = _move(event.motion_code, at, event.position_mm, event.modal, event.arc,
+                             event.via_mm)
             yield Verbatim(text=event.text, line=event.line, moves=event.motion,
                            codes=event.codes, reason=event.reason, position_mm=(x, y, z),
                            move=move, dwell_s=event.dwell_s)
-            at = event.position_mm
+            at = _machine(event.position_mm, event.modal)
             continue
         else:
             continue
-        at = event.end_mm if isinstance(event, Feed) else event.ends_mm[-1]
+        at = _machine(event.end_mm if isinstance(event, Feed) else event.ends_mm[-1],
+                      event.modal)
     yield from reader.flush()
 
 
 def _move(code: int, start: Vec3, end: Vec3, modal: Modal,
-          arc: tuple[Vec3, bool, int] | None) -> Move:
-    """The :class:`~subtraj.core.toolpath.Move` of a line moved by motion mode ``code``."""
-    kind = {0: "rapid", 10: "line", 20: "arc", 30: "arc"}.get(code, "other")
+          arc: tuple[Vec3, bool, int] | None, via: Vec3 | None = None) -> Move:
+    """The :class:`~subtraj.core.toolpath.Move` of a line moved by motion mode ``code``
+    from ``start`` (machine coordinates) to ``end`` (program coordinates, in ``modal``)."""
+    kind = {0: "rapid", 280: "rapid", 300: "rapid", 10: "line", 20: "arc", 30: "arc"}.get(
+        code, "other")
     if kind == "arc" and arc is None:
         kind = "other"
+    offset = modal.offset_mm
+
+    def machine(point: Vec3 | None) -> tuple[float, float, float] | None:
+        if point is None:
+            return None
+        x, y, z = point.tolist()
+        return (x + offset[0], y + offset[1], z + offset[2])
+
+    centre, clockwise, turns = (None, False, 1) if arc is None else (arc[0], arc[1], arc[2])
     x0, y0, z0 = start.tolist()
-    x1, y1, z1 = end.tolist()
-    centre, clockwise, turns = (None, False, 1) if arc is None else (
-        tuple(arc[0].tolist()), arc[1], arc[2])
-    return Move(kind, (x0, y0, z0), (x1, y1, z1),
+    end_mm = machine(end)
+    assert end_mm is not None
+    return Move(kind, (x0, y0, z0), end_mm,
                 feed_mm_min=None if kind == "rapid" else modal.feed_mm_min,
-                centre_mm=centre, clockwise=clockwise, turns=turns,
-                plane=PLANE_AXES[modal.plane])
+                centre_mm=machine(centre), clockwise=clockwise, turns=turns,
+                plane=PLANE_AXES[modal.plane], via_mm=machine(via))
+
+
+def _machine(point: Vec3, modal: Modal) -> Vec3:
+    """``point`` (program coordinates in ``modal``) in machine coordinates."""
+    offset = modal.offset_mm
+    if offset == (0.0, 0.0, 0.0):
+        return point
+    return vec(float(point[0]) + offset[0], float(point[1]) + offset[1],
+               float(point[2]) + offset[2])
 
 
 def read_gcode(stream: ByteStream, *, name: str = "<input>", size: int = 0) -> Iterator[Item]:

@@ -14,7 +14,7 @@ that counting never costs much more than finding the first one did.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterable, Iterator
+from collections.abc import Callable, Iterable, Iterator, Mapping
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -24,6 +24,7 @@ from subtraj.core.job import Job
 from subtraj.core.prepare.arcs import run_length_mm
 from subtraj.core.toolpath import Item, Run
 from subtraj.gcode.events import BatchedEvent, FeedLines
+from subtraj.gcode.fresh_machine import FreshMachine
 from subtraj.gcode.interpreter import interpret_chunks
 from subtraj.gcode.machine import Machine
 from subtraj.gcode.profiles import Profile, check_line
@@ -79,13 +80,20 @@ class Scan:
 
 def scan_gcode(stream: ByteStream, *, name: str, size: int = 0,
                rules: LineRules = LineRules(), keep: Callable[[Item], None],
-               job: Job | None = None, profile: Profile | None = None) -> Scan:
+               job: Job | None = None, profile: Profile | None = None,
+               start_mm: tuple[float, float, float] | None = None,
+               tool_lengths: Mapping[int, float] | None = None) -> Scan:
     """Read the program in ``stream`` to its end; ``keep`` gets its items in order until the
     first refusal.  job : the servo periods of its runs at the job's feeds are summed in
     ``feed_periods``.  profile : every verbatim line is checked against it
-    (:func:`~subtraj.gcode.profiles.check_line`): a line it refuses is refused here."""
+    (:func:`~subtraj.gcode.profiles.check_line`): a line it refuses is refused here.
+    start_mm : read it as a fresh machine does that starts there (machine coordinates:
+    :class:`~subtraj.gcode.fresh_machine.FreshMachine`), for an output that streams every
+    motion; None: as the controller's own machine, whose offsets are not known.
+    tool_lengths : its tool table's length offsets (tool -> mm)."""
     found: list[InputError] = []
-    machine = Machine(name)
+    machine = Machine(name) if start_mm is None else FreshMachine(
+        name, start_mm=start_mm, tool_lengths=tool_lengths)
     chunks = lexed_chunks(stream, size=size, name=name, max_line=rules.max_line,
                           checksums=rules.checksums)
     writing = None if profile is None else profile.writing

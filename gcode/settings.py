@@ -10,6 +10,8 @@ and refuses what the format cannot write.
 
 from __future__ import annotations
 
+import math
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
@@ -28,13 +30,17 @@ class Settings:
     """Everything a conversion needs besides its input (see the module docstring).
 
     job : the numerics.  format : what is written.  profile : the controller.  version : the
-    subtraj version named in the output's header.
+    subtraj version named in the output's header.  start_mm : where the tool starts, machine
+    coordinates (mm), for an output that streams every motion (a homed machine: 0, 0, 0);
+    tool_lengths : (tool, length offset mm) of a tool table, for it (others: 0).
     """
 
     job: Job
     format: Format
     profile: Profile
     version: str = ""
+    start_mm: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    tool_lengths: tuple[tuple[int, float], ...] = ()
 
     @property
     def line_rules(self) -> LineRules:
@@ -54,6 +60,8 @@ def make_settings(
     version: str = "",
     decimals: int | None = None,
     blocks: str = "band",
+    start_mm: tuple[float, float, float] = (0.0, 0.0, 0.0),
+    tool_lengths: Mapping[int, float] | None = None,
     **options: Any,
 ) -> Settings:
     """The settings for an input of kind ``source`` ('gcode' or 'points') written in format
@@ -62,7 +70,9 @@ def make_settings(
     decimals : digits after the point (None: the profile's, where its writing rules apply,
     else automatic).  blocks : 'band', the format's own steps (G-code: blocks as long as
     the band allows, for the controller's planner), or 'chord', one step per servo period
-    (G-code: one block a period).  options : the job's
+    (G-code: one block a period).  start_mm : where a stream of every motion starts (a table
+    from a program: machine coordinates, mm); tool_lengths : tool -> length offset (mm), a
+    tool table's (:mod:`subtraj.gcode.tool_table`).  options : the job's
     (:func:`~subtraj.core.job.make_job`: period_s, feed_mm_min, tolerance_mm, ...)."""
     fmt = format_named(to) if isinstance(to, str) else to
     machine = profile if isinstance(profile, Profile) else load_profile(profile)
@@ -74,12 +84,16 @@ def make_settings(
         decimals = machine.writing.decimals
     job = make_job(source, blocks=fmt.blocks and blocks == "band",  # type: ignore[arg-type]
                    controller=machine.controller, decimals=decimals,
-                   digits=fmt.digits(machine), **options)
+                   digits=fmt.digits(machine), whole_motion=fmt.streams_motion, **options)
     if not job.output.blocks and not job.output.controller.has_limits:
         raise UsageError(f"one point per servo period goes straight to the drives: it keeps "
                          f"each axis within the machine's limits, and profile "
                          f"{machine.name!r} gives none: give --max-velocity and --max-accel "
                          f"(your machine's)")
-    settings = Settings(job=job, format=fmt, profile=machine, version=version)
+    if len(start_mm) != 3 or not all(math.isfinite(v) for v in start_mm):
+        raise UsageError(f"the start must be three finite coordinates X,Y,Z, got {start_mm}")
+    settings = Settings(job=job, format=fmt, profile=machine, version=version,
+                        start_mm=(float(start_mm[0]), float(start_mm[1]), float(start_mm[2])),
+                        tool_lengths=tuple(sorted((tool_lengths or {}).items())))
     fmt.check(settings)
     return settings
