@@ -15,6 +15,7 @@ from dataclasses import dataclass, field, replace
 from types import MappingProxyType
 
 from subtraj.gcode.codes import CYCLES, G_GROUP, M_GROUP, REFUSED_G, REFUSED_M
+from subtraj.gcode.nurbs import NURBS, NURBS_END
 
 __all__ = ["Dialect", "RS274NGC"]
 
@@ -67,10 +68,12 @@ RS274NGC = Dialect(
         0: "cmd_G0", 10: "cmd_G1", 20: "cmd_G2", 30: "cmd_G3",
         382: "cmd_G38", 383: "cmd_G38", 384: "cmd_G38", 385: "cmd_G38",
         800: "cmd_G80", **{code: "cmd_cycle" for code in CYCLES},
+        NURBS: "cmd_G5_2",
     }),
     nonmodal=MappingProxyType({
         40: "cmd_G4", 100: "cmd_G10", 280: "cmd_G28", 300: "cmd_G28",
         281: "cmd_nothing", 301: "cmd_nothing", 520: "cmd_G52", 530: "cmd_nothing",
         920: "cmd_G92", 921: "cmd_forget", 922: "cmd_forget", 923: "cmd_forget",
+        NURBS_END: "cmd_G5_3",
     }),
 )

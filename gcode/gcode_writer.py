@@ -307,8 +307,8 @@ class GcodeWriter:
     def piece_table(self, table: PieceTable) -> None:
         """The runs of a table of pieces (:class:`~subtraj.core.batch.pieces.PieceTable`):
         what :meth:`run_start`, :meth:`piece` and :meth:`run_end` write for them, in one
-        compiled call (:mod:`subtraj.gcode.table_writer`)."""
-        from subtraj.gcode.table_writer import write_piece_table
+        compiled call (:mod:`subtraj.gcode.piece_tables`)."""
+        from subtraj.gcode.piece_tables import write_piece_table
 
         write_piece_table(self, table)
 

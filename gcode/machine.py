@@ -38,9 +38,10 @@ from subtraj.gcode.cycles import canned_cycle
 from subtraj.gcode.dialect import RS274NGC, Dialect
 from subtraj.gcode.events import Event, Feed, Modal, Passthrough, Plane, Vec3, vec
 from subtraj.gcode.extra_axes import ExtraAxes
-from subtraj.gcode.left_alone import left_alone
+from subtraj.gcode.left_alone import left_alone, mode_words
 from subtraj.gcode.lexer import Block, tokenize
 from subtraj.gcode.numbers import fixed
+from subtraj.gcode.nurbs import NURBS_END, Nurbs, control_point, end_nurbs
 
 __all__ = ["Machine", "MM_PER_INCH"]
 
@@ -60,7 +61,12 @@ def _path_mode(code: int, words: dict[str, float]) -> str:
 
 
 class Machine:
-    """The interpreter state (program coordinates, mm) and one handler per code."""
+    """The interpreter state (program coordinates, mm) and one handler per code.
+
+    knows_offsets : the offsets are known (a fresh machine): a move in machine coordinates
+    is a move like any other."""
+
+    knows_offsets = False
 
     def __init__(self, name: str, dialect: Dialect = RS274NGC) -> None:
         self.name = name
@@ -73,6 +79,9 @@ class Machine:
         self.plane: Plane = "G17"
         self.feed_mm_min: float | None = None
         self.path_mode: str | None = None  # the program's G61 / G61.1 / G64 [P Q], as set
+        # machine minus program coordinates: 0 here (the controller's offsets are not known;
+        # positions become unknown where they change), known on a fresh machine
+        self.offset_mm: tuple[float, float, float] = (0.0, 0.0, 0.0)
         self.modal = Modal()
         self.motion: int | None = None  # current motion mode (tenths); None = G80
         self.spindle_on = False
@@ -82,6 +91,7 @@ class Machine:
         self.cycle: dict[str, float] = {}  # sticky canned-cycle words, program units
         self.cycle_level = NAN  # Z where the current run of canned cycles started, mm
         self.extra = ExtraAxes()  # A B C U V W
+        self.nurbs = Nurbs()  # the control points of a G5.2 block
         self.ended = False
         self.tape = False
         self.seen_text = False
@@ -89,6 +99,9 @@ class Machine:
         self._motion_handlers = self._handlers(dialect.motion)
         self._nonmodal_handlers = self._handlers(dialect.nonmodal)
         # per-line scratch, set by step()
+        self._dwell_s = 0.0
+        self._motion_code: int | None = None
+        self._via: Vec3 | None = None  # the point a G28/G30 passes, where known
         self._moved = False
         self._arc: tuple[Vec3, bool, int] | None = None
         self._extra_moved = False
@@ -128,16 +141,32 @@ class Machine:
         modal = self.modal
         if (modal.units != self.units or modal.distance != self.distance
                 or modal.arc_distance != self.arc_distance or modal.plane != self.plane
-                or modal.feed_mm_min != self.feed_mm_min or modal.path_mode != self.path_mode):
+                or modal.feed_mm_min != self.feed_mm_min or modal.path_mode != self.path_mode
+                or modal.offset_mm != self.offset_mm):
             self.modal = Modal(units=self.units, distance=self.distance,
                                arc_distance=self.arc_distance, plane=self.plane,
-                               feed_mm_min=self.feed_mm_min, path_mode=self.path_mode)
+                               feed_mm_min=self.feed_mm_min, path_mode=self.path_mode,
+                               offset_mm=self.offset_mm)
 
     def _verbatim(self, block: Block, motion: bool, reason: str = "") -> Passthrough:
         codes = tuple(code_name("G", code) for code in block.g) + tuple(
             code_name("M", code) for code in block.m)
+        code = self._motion_code if motion else None
+        arc = self._arc if code in (20, 30) else None
         return Passthrough(block.line, block.text, self.position(), self.modal, motion,
-                        codes=codes, reason=reason)
+                           codes=codes, reason=reason, motion_code=code, arc=arc,
+                           dwell_s=self._dwell_s, via_mm=self._via if motion else None)
+
+    def forget(self, *, motion: bool = False, retract: bool = False) -> None:
+        """From here the controller decides where the tool is (and, with ``motion``, the
+        motion mode; with ``retract``, the canned cycles' retract mode): after a block of the
+        language that may or may not run (an ``if`` on a probe result)."""
+        self._set(*_UNKNOWN)
+        self.extra.forget()
+        if motion:
+            self.motion = UNKNOWN_MOTION
+        if retract:
+            self.retract_to_r = None
 
     def after_end(self, text: str, line: int) -> Passthrough:
         """Lines after M2/M30 or the closing '%': not executed, written back as they are."""
@@ -157,6 +186,8 @@ class Machine:
 
     def step(self, block: Block) -> Event:
         """The event of one line's block (the general path: every code, every check)."""
+        self._dwell_s = 0.0
+        self._via = None
         if block.empty:
             if block.percent:
                 if not self.seen_text:
@@ -190,6 +221,8 @@ class Machine:
         motion_before = self.motion
         self._moved = False
         self._arc = None
+        self._dwell_s = 0.0
+        self._motion_code = None
 
         # modes first (rs274ngc order: feed mode, F, S, T, M6, spindle, ..., plane, units)
         if "F" in words:  # before this line's G20/G21, as in rs274ngc (F is step 3, units 12)
@@ -198,8 +231,7 @@ class Machine:
             self.units = "G20" if groups[6] == 200 else "G21"
             self.scale = MM_PER_INCH if self.units == "G20" else 1.0
         if 60 in block.m:
-            self._set(*_UNKNOWN)  # a tool change may move the machine (change position)
-            self.extra.forget()
+            self._tool_change(block)
         spindle = mgroups.get(7)
         if spindle in (30, 40):
             self.spindle_on = True
@@ -218,18 +250,15 @@ class Machine:
         if 13 in groups:
             self.path_mode = _path_mode(groups[13], words)
         if 8 in groups:
-            # tool length offset: the program Z shifts by it (G43.1: the named axes).  Tool
-            # tables with X/Y offsets (lathe tools) are outside what subtraj handles.
-            named = [a for a in AXES if a in words] if groups[8] == 431 else ["Z"]
-            self._set(*(NAN if letter in named else value
-                        for letter, value in zip(AXES, (self.x, self.y, self.z), strict=True)))
+            self._tool_length(block, groups[8])
         if 12 in groups:
-            self._set(*_UNKNOWN)  # another coordinate system: offsets unknown here
-            self.extra.forget()
+            self._coordinate_system(groups[12])
         self._refresh_modal()
         self._extra_moved = False
         if nonmodal is not None:
             self._nonmodal_handlers[nonmodal](block, nonmodal)
+            if self._moved:  # G28, G30: through a point to a stored one
+                self._motion_code = nonmodal
             if nonmodal in (100, 921, 922, 923):  # offsets changed: where is unknown
                 self.extra.forget()
             elif nonmodal in AXIS_USERS_0:
@@ -240,9 +269,12 @@ class Machine:
             if nonmodal == 530:
                 self._g53_motion(block, effective)
                 self.extra.forget(words)
+                # in machine coordinates: where nothing knows the offsets, a move of its own
+                self._motion_code = effective if self.knows_offsets else 530
             else:
                 self._motion_handlers[effective](block, effective)
                 if self._moved:
+                    self._motion_code = effective
                     self._extra_moved = self.extra.move(
                         words, incremental=self.distance == "G91", scale=self.scale)
         if mgroups.get(4) in (20, 300):
@@ -260,6 +292,8 @@ class Machine:
         if not self._moved:
             return self._verbatim(block, False)
         motion = groups.get(1, self.motion)
+        if groups.get(0) == NURBS_END:  # the NURBS curve: LinuxCNC's move
+            motion = NURBS_END
         reason = left_alone(block, groups, motion, start, plane=self.plane,
                             extra_moved=self._extra_moved)
         if reason is not None:
@@ -267,12 +301,33 @@ class Machine:
         start_mm = start_array
         if start_mm is None:
             start_mm = vec(*start)
+        modes = mode_words(block)
         if motion == 10:
-            return Feed(block.line, block.text, "line", start_mm, self.position(), self.modal)
+            return Feed(block.line, block.text, "line", start_mm, self.position(), self.modal,
+                        modes=modes)
         assert self._arc is not None
         centre, clockwise, turns = self._arc
         return Feed(block.line, block.text, "arc", start_mm, self.position(), self.modal,
-                    centre_mm=centre, clockwise=clockwise, turns=turns)
+                    centre_mm=centre, clockwise=clockwise, turns=turns, modes=modes)
+
+    # ------------------------------------------ offsets and tools (a fresh machine knows them)
+    def _tool_change(self, block: Block) -> None:
+        """M6: a tool change may move the machine (to a change position)."""
+        self._set(*_UNKNOWN)
+        self.extra.forget()
+
+    def _tool_length(self, block: Block, code: int) -> None:
+        """G43/G43.1/G43.2/G49: the program Z shifts by the tool length offset (G43.1: the
+        named axes).  Tool tables with X/Y offsets (lathe tools) are outside what subtraj
+        handles."""
+        named = [a for a in AXES if a in block.words] if code == 431 else ["Z"]
+        self._set(*(NAN if letter in named else value
+                    for letter, value in zip(AXES, (self.x, self.y, self.z), strict=True)))
+
+    def _coordinate_system(self, code: int) -> None:
+        """G54..G59.3: another coordinate system, its offsets unknown here."""
+        self._set(*_UNKNOWN)
+        self.extra.forget()
 
     def _check_block_delete(self, block: Block, groups: dict[int, int]) -> None:
         """A '/' line may run or not (operator's switch): it may not change modal state."""
@@ -431,6 +486,14 @@ class Machine:
         return InputError(f"{quote(block.text.strip())}: {message}", file=self.name,
                           line=block.line, col=col)
 
+    def cmd_G5_2(self, block: Block, code: int) -> None:
+        """G5.2 NURBS control points (:func:`subtraj.gcode.nurbs.control_point`)."""
+        control_point(self, block, code)
+
+    def cmd_G5_3(self, block: Block, code: int) -> None:
+        """G5.3: the NURBS curve runs (:func:`subtraj.gcode.nurbs.end_nurbs`)."""
+        end_nurbs(self, block, code)
+
     def cmd_cycle(self, block: Block, code: int) -> None:
         """Canned cycles G73/G74/G81-G89 (:func:`subtraj.gcode.cycles.canned_cycle`)."""
         canned_cycle(self, block, code)
@@ -444,6 +507,7 @@ class Machine:
             raise block.error("G40", "dwell time (P word) missing with G4")
         if block.words["P"] < 0:
             raise block.error("P", "negative dwell time with G4")
+        self._dwell_s = block.words["P"]  # seconds, as LinuxCNC reads P
 
     def cmd_G10(self, block: Block, code: int) -> None:
         """Tool table / coordinate system data: the active offsets may change."""

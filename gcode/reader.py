@@ -18,8 +18,8 @@ from collections.abc import Iterable, Iterator
 import numpy as np
 
 from subtraj.core.errors import InputError, quote
-from subtraj.core.toolpath import Arcs, Item, Run, Verbatim, frozen
-from subtraj.gcode.events import BatchedEvent, Feed, FeedLines, Modal, Passthrough
+from subtraj.core.toolpath import Arcs, Item, Move, Run, Verbatim, frozen
+from subtraj.gcode.events import BatchedEvent, Feed, FeedLines, Modal, Passthrough, Vec3, vec
 from subtraj.gcode.interpreter import interpret_chunks
 from subtraj.gcode.source import ByteStream, lexed_chunks
 
@@ -27,7 +27,11 @@ __all__ = ["read_gcode", "runs_of", "PLANE_AXES", "PART_MOVES"]
 
 #: A chain is given out in parts of this many moves.
 PART_MOVES = 32768
+#: A chain keeps the mode words of its moves in groups of equal words, in order, up to this
+#: many groups (then each goes with an earlier group of the same words).
+MODE_GROUPS_KEPT = 256
 MM_PER_INCH = 25.4
+NAN = float("nan")
 
 #: (u, v, normal) axis indices of each arc plane; G18's first axis is Z (LinuxCNC's ZX).
 PLANE_AXES: dict[str, tuple[int, int, int]] = {
@@ -41,7 +45,8 @@ _KNOWN = (False, False, False)
 class _Chain:
     """The moves collected so far, as flat arrays (compact, fast to append to)."""
 
-    __slots__ = ("modal", "xyz", "lines", "direction", "centres", "turns", "end", "unknown")
+    __slots__ = ("modal", "xyz", "lines", "direction", "centres", "turns", "end", "unknown",
+                 "modes")
 
     def __init__(self, modal: Modal, start: list[float], line: int,
                  unknown: tuple[bool, ...]) -> None:
@@ -53,6 +58,9 @@ class _Chain:
         self.centres = array("d")  # per arc move: cx cy cz
         self.turns = array("q")  # per arc move
         self.end = start
+        # the mode words of its moves after the first (which set nothing new): written
+        # after the run, as [words, first line, lines] groups
+        self.modes: list[list[object]] = []
 
     @property
     def moves(self) -> int:
@@ -75,13 +83,20 @@ class _Reader:
                     or any(unknown[axis] for axis in plane)):
                 # the move starts or ends where the controller decides (after G28, ...):
                 # nothing to smooth, keep the line
+                move = _move(10 if event.kind == "line" else (20 if event.clockwise else 30),
+                             _machine(event.start_mm, event.modal), event.end_mm, event.modal,
+                             (event.centre_mm, event.clockwise, event.turns)
+                             if event.centre_mm is not None else None)
                 return [*self.flush(), Verbatim(text=event.text, line=event.line, moves=True,
-                                                position_mm=(end[0], end[1], end[2]))]
+                                                position_mm=(end[0], end[1], end[2]),
+                                                move=move)]
             # axes unknown at both ends are not moved by the line: 0 here, never written
             start = [0.0 if gone else value for gone, value in zip(unknown, start, strict=True)]
             end = [0.0 if gone else value for gone, value in zip(unknown, end, strict=True)]
         out, chain = self._chain_for(event.modal, start, unknown, event.line,
                                      f": {quote(event.text.strip())}")
+        if event.modes:
+            out = self._modes(chain, event, out)
         if event.kind == "arc":
             if event.centre_mm is None:
                 raise InputError("arc without a centre", file=self.name, line=event.line, col=1)
@@ -123,6 +138,24 @@ class _Reader:
             chain = self.chain = _Chain(modal, start, line, unknown)
         return out, chain
 
+    def _modes(self, chain: _Chain, event: Feed, out: list[Item] | None) -> list[Item] | None:
+        """The plane, distance and units words of a smoothed move, written back as a line of
+        their own: before the run for its first move (they may set its state), after the
+        run for the others (they set what is already set), so that the controller sets the
+        same modes as often as the program does."""
+        if chain.moves == 0:
+            line = Verbatim(text=" ".join(event.modes), line=event.line, codes=event.modes)
+            return [*(out or []), line]
+        groups = chain.modes
+        same = groups[-1] if groups and groups[-1][0] == event.modes else None
+        if same is None and len(groups) >= MODE_GROUPS_KEPT:  # (they all set nothing new)
+            same = next((group for group in groups if group[0] == event.modes), None)
+        if same is None:
+            groups.append([event.modes, event.line, 1])
+        else:
+            same[2] = int(same[2]) + 1  # type: ignore[call-overload]
+        return out
+
     def feed_lines(self, batch: FeedLines) -> list[Item] | None:
         """Add a batch of line moves: the same chains and runs as :meth:`feed` line by line.
 
@@ -150,8 +183,17 @@ class _Reader:
 
     def flush(self) -> Iterator[Item]:
         chain, self.chain = self.chain, None
-        if chain is not None and chain.moves > 0:
+        if chain is not None:
+            yield from self._flush_chain(chain)
+
+    def _flush_chain(self, chain: _Chain) -> Iterator[Item]:
+        """The chain's last part, then the mode lines of its moves."""
+        if chain.moves > 0:
             yield self._part(chain, continues=False)
+        for words, line, count in chain.modes:
+            assert isinstance(words, tuple) and isinstance(line, int)
+            for _ in range(int(count)):  # type: ignore[call-overload]
+                yield Verbatim(text=" ".join(words), line=line, codes=words)
 
     def _part(self, chain: _Chain, *, continues: bool) -> Run:
         """The chain's moves so far as a run; with ``continues`` the chain goes on from its
@@ -181,6 +223,7 @@ class _Reader:
             path_mode=modal.path_mode,
             continues=continues,
             label=f"{self.name}:{int(lines[1]) if len(lines) > 1 else int(lines[0])}",
+            offset_mm=modal.offset_mm,
         )
         if continues:  # the next part starts at this part's end
             chain.xyz = array("d", points[-1].tolist())
@@ -195,6 +238,7 @@ def runs_of(events: Iterable[BatchedEvent], *, name: str = "<input>") -> Iterato
     """Runs and verbatim blocks, in program order, from the interpreter's events."""
     reader = _Reader(name)
     feed = reader.feed
+    at = vec(NAN, NAN, NAN)  # where the tool is, machine coordinates (NaN: not known)
     for event in events:
         if type(event) is Feed:
             done = feed(event)
@@ -207,9 +251,55 @@ def runs_of(events: Iterable[BatchedEvent], *, name: str = "<input>") -> Iterato
         elif isinstance(event, Passthrough):
             yield from reader.flush()
             x, y, z = event.position_mm.tolist()
+            move = None
+            if event.motion and event.motion_code is not None:
+                move = _move(event.motion_code, at, event.position_mm, event.modal, event.arc,
+                             event.via_mm)
             yield Verbatim(text=event.text, line=event.line, moves=event.motion,
-                           codes=event.codes, reason=event.reason, position_mm=(x, y, z))
+                           codes=event.codes, reason=event.reason, position_mm=(x, y, z),
+                           move=move, dwell_s=event.dwell_s)
+            at = _machine(event.position_mm, event.modal)
+            continue
+        else:
+            continue
+        at = _machine(event.end_mm if isinstance(event, Feed) else event.ends_mm[-1],
+                      event.modal)
     yield from reader.flush()
+
+
+def _move(code: int, start: Vec3, end: Vec3, modal: Modal,
+          arc: tuple[Vec3, bool, int] | None, via: Vec3 | None = None) -> Move:
+    """The :class:`~subtraj.core.toolpath.Move` of a line moved by motion mode ``code``
+    from ``start`` (machine coordinates) to ``end`` (program coordinates, in ``modal``)."""
+    kind = {0: "rapid", 280: "rapid", 300: "rapid", 10: "line", 20: "arc", 30: "arc"}.get(
+        code, "other")
+    if kind == "arc" and arc is None:
+        kind = "other"
+    offset = modal.offset_mm
+
+    def machine(point: Vec3 | None) -> tuple[float, float, float] | None:
+        if point is None:
+            return None
+        x, y, z = point.tolist()
+        return (x + offset[0], y + offset[1], z + offset[2])
+
+    centre, clockwise, turns = (None, False, 1) if arc is None else (arc[0], arc[1], arc[2])
+    x0, y0, z0 = start.tolist()
+    end_mm = machine(end)
+    assert end_mm is not None
+    return Move(kind, (x0, y0, z0), end_mm,
+                feed_mm_min=None if kind == "rapid" else modal.feed_mm_min,
+                centre_mm=machine(centre), clockwise=clockwise, turns=turns,
+                plane=PLANE_AXES[modal.plane], via_mm=machine(via))
+
+
+def _machine(point: Vec3, modal: Modal) -> Vec3:
+    """``point`` (program coordinates in ``modal``) in machine coordinates."""
+    offset = modal.offset_mm
+    if offset == (0.0, 0.0, 0.0):
+        return point
+    return vec(float(point[0]) + offset[0], float(point[1]) + offset[1],
+               float(point[2]) + offset[2])
 
 
 def read_gcode(stream: ByteStream, *, name: str = "<input>", size: int = 0) -> Iterator[Item]:

@@ -392,6 +392,8 @@ def certify_windows(points: np.ndarray, starts: np.ndarray, own: np.ndarray,
             continue
         point_mark = used[0]
         record_mark = used[1]
+        tried_mark = used[2]
+        refined_mark = used[3]
         lo = starts[w]
         count = starts[w + 1] - lo
         arena = _grown(arena, 4 * count + 16)
@@ -536,9 +538,11 @@ def certify_windows(points: np.ndarray, starts: np.ndarray, own: np.ndarray,
                 stack[depth, 3] = q - p
                 stack[depth, 4] = rounds + 1
                 depth += 1
-        if full:
+        if full:  # this window again, in the next call
             used[0] = point_mark
             used[1] = record_mark
+            used[2] = tried_mark
+            used[3] = refined_mark
             return w
         if outcome == FALLBACK:
             used[0] = point_mark
