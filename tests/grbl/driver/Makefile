@@ -10,8 +10,7 @@ FLAGS   = $(OPT) -std=gnu99 -DF_CPU=16000000UL -I$(HERE) -I$(GRBL)
 UNITS   = coolant_control gcode jog limits motion_control nuts_bolts planner print probe \
           protocol report settings spindle_control stepper system
 DRIVER  = board clock host grbl_driver
-WRAPS   = plan_check_full_buffer protocol_buffer_synchronize protocol_execute_realtime \
-          plan_buffer_line
+WRAPS   = protocol_buffer_synchronize protocol_execute_realtime plan_buffer_line
 OBJECTS = $(UNITS:%=$(BUILD)/grbl/%.o) $(BUILD)/grbl/main.o $(DRIVER:%=$(BUILD)/%.o)
 
 $(BUILD)/grbl_driver: $(OBJECTS)

@@ -73,8 +73,12 @@ void board_timer_fire(void) {
 }
 
 /* ---------------------------------------------------------------- busy waits */
-void _delay_ms(double ms) { clock_run_until(clock_now + (uint64_t)(ms * (CLOCK_HZ / 1000))); }
-void _delay_us(double us) { clock_run_until(clock_now + (uint64_t)(us * (CLOCK_HZ / 1000000))); }
+static void busy_wait(double seconds) {
+  driver_activity++; /* time passed: a loop around a delay is no idle spin */
+  clock_run_until(clock_now + (uint64_t)(seconds * CLOCK_HZ));
+}
+void _delay_ms(double ms) { busy_wait(ms / 1000.0); }
+void _delay_us(double us) { busy_wait(us / 1000000.0); }
 
 /* ---------------------------------------------------------------- serial.c's API */
 static uint8_t rx_ring[RX_BUFFER_SIZE + 1];
@@ -90,7 +94,10 @@ void serial_reset_read_buffer(void) { rx_tail = rx_head; }
 uint8_t serial_get_rx_buffer_available(void) { return (uint8_t)(RX_BUFFER_SIZE - rx_used()); }
 uint8_t serial_get_rx_buffer_count(void) { return (uint8_t)rx_used(); }
 uint8_t serial_get_tx_buffer_count(void) { return 0; }
-void serial_write(uint8_t data) { host_grbl_wrote(data); }
+void serial_write(uint8_t data) {
+  driver_activity++;
+  host_grbl_wrote(data);
+}
 
 /* Grbl's main loop polls here.  It handles an empty buffer once (auto cycle start, the
    real-time checks); polled again with nothing new, it is idle and the next event happens. */
@@ -103,6 +110,7 @@ uint8_t serial_read(void) {
     looked_empty = true;
     return SERIAL_NO_DATA;
   }
+  driver_activity++;
   uint8_t byte = rx_ring[rx_tail];
   rx_tail = (rx_tail + 1) % (RX_BUFFER_SIZE + 1);
   if (byte == '\n' || byte == '\r') host_line_read();

@@ -23,6 +23,7 @@ bool clock_step(uint64_t limit) {
   }
   if (which < 0 || due[which] > limit) return false;
   if (due[which] > clock_now) clock_now = due[which];
+  driver_activity++;
   switch (which) {
   case 0: board_timer_fire(); break;
   case 1: host_rx_fire(); break;

@@ -45,6 +45,7 @@ void board_receive_byte(uint8_t byte); /* a byte from the host reaches the UART 
 
 /* grbl_driver.c ------------------------------------------------------------------------ */
 void driver_after_tick(void);    /* after every stepper tick: the step trace */
+extern unsigned long driver_activity; /* counts events, bytes read and written, blocks */
 void board_main_loop_idle(void); /* Grbl's main loop has nothing to read */
 
 /* host.c ------------------------------------------------------------------------------- */

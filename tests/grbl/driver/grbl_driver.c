@@ -18,9 +18,10 @@
    (with or without error replies), 2 bad usage, 3 the simulation could not finish.
 
    Where Grbl waits, simulated time passes (clock.c): in its main loop with nothing to read,
-   for room in the planner (plan_check_full_buffer in mc_line), for the planner to empty
-   (protocol_buffer_synchronize), in a delay.  The first two and the block log are reached
-   with the linker's --wrap; nothing of Grbl is edited.  An M0 pause is resumed at once (the
+   in its loops that wait for room in the planner, for the planner to empty, for a probe, and
+   in a delay.  These and the block log are reached with the linker's --wrap (of
+   protocol_execute_realtime, protocol_buffer_synchronize, plan_buffer_line) and through the
+   stand-ins for Grbl's serial and EEPROM drivers (board.c); nothing of Grbl is edited.  An M0 pause is resumed at once (the
    operator presses cycle start).  The cycle time ends at the later of the last step and the
    last reply.
 
@@ -40,6 +41,7 @@ static const char *program_name = "-";
 static struct host_options line_options;
 
 static long blocks, pauses;
+unsigned long driver_activity;
 static bool stepped;
 static uint64_t first_step_tick, last_step_tick;
 static int32_t last_position[N_AXIS];
@@ -111,43 +113,54 @@ static void wait_for(const char *what) {
 /* the main loop polled its empty receive buffer twice (board.c) */
 void board_main_loop_idle(void) { wait_for("in the main loop"); }
 
-uint8_t __real_plan_check_full_buffer(void);
-uint8_t __wrap_plan_check_full_buffer(void) {
-  static bool looked_full; /* mc_line saw the full planner and started the cycle already */
-  uint8_t full = __real_plan_check_full_buffer();
-  if (full && looked_full) {
-    wait_for("for room in the planner");
-    full = __real_plan_check_full_buffer();
-  }
-  looked_full = full;
-  return full;
-}
+/* Grbl's own loop (protocol.c), which spins on calls inside protocol.c that no wrap can see;
+   here it calls the wrapped check below, which lets time pass. */
+static void *last_place; /* where protocol_execute_realtime was called from last */
+static unsigned long last_activity;
 
-/* Grbl's own loop (protocol.c), with the clock running while it spins. */
 void __wrap_protocol_buffer_synchronize(void) {
+  last_place = NULL; /* a wait begins: its first turn never waits */
   protocol_auto_cycle_start();
   for (;;) {
     protocol_execute_realtime();
     if (sys.abort) return;
     if (plan_get_current_block() == NULL && sys.state != STATE_CYCLE) return;
-    wait_for("for the planner to empty");
   }
 }
 
-/* M0 asks for a feed hold with the planner empty: the operator resumes at once. */
+/* Every loop in which Grbl waits outside protocol.c (mc_line waiting for room in the planner,
+   the probe cycle, ...) calls protocol_execute_realtime on each turn.  A call from the same
+   place as the last, with nothing done since (no event, no byte read or written, no block
+   planned) and nothing changed by Grbl's real-time checks (the machine's state), is such a
+   loop turning: the next event happens before the loop looks again.  An M0 pause (a feed
+   hold with the planner empty) is resumed at once. */
 void __real_protocol_execute_realtime(void);
 void __wrap_protocol_execute_realtime(void) {
+  void *place = __builtin_return_address(0);
+  bool same_turn = place == last_place && driver_activity == last_activity;
   if ((sys_rt_exec_state & EXEC_FEED_HOLD) && plan_get_current_block() == NULL &&
       sys.state == STATE_IDLE) {
     system_clear_exec_state_flag(EXEC_FEED_HOLD);
     pauses++;
   }
+  uint8_t state = sys.state, suspend = sys.suspend;
   __real_protocol_execute_realtime();
+  if (same_turn && sys.state == state && sys.suspend == suspend && !sys.abort) {
+    wait_for("in a loop of Grbl's");
+  }
+  last_place = place;
+  last_activity = driver_activity;
+  static uint64_t spin_tick;
+  static long spins;
+  spins = clock_now == spin_tick ? spins + 1 : 0;
+  spin_tick = clock_now;
+  if (spins > 10000000) fail("Grbl spins without letting time pass (a loop the driver misses)");
 }
 
 uint8_t __real_plan_buffer_line(float *target, plan_line_data_t *pl_data);
 uint8_t __wrap_plan_buffer_line(float *target, plan_line_data_t *pl_data) {
   uint8_t result = __real_plan_buffer_line(target, pl_data);
+  driver_activity++;
   if (result == PLAN_EMPTY_BLOCK || !host_started()) return result;
   blocks++;
   if (block_log) {
