@@ -100,7 +100,10 @@ class Profile:
     How the controller's trajectory planner wants its blocks (see :meth:`block_s`):
     block_periods : the fewest servo periods a block may last; block_rate : the most blocks
     per second the controller hands its planner (None: no limit); lookahead : blocks its
-    planner looks ahead; accel_mm_s2 : the axis acceleration to plan for.  path_mode : the
+    planner looks ahead; accel_mm_s2 : the axis acceleration to plan for;
+    junction_deviation_mm : Grbl's $11 (None: the planner has none); baud : the serial line
+    that brings the blocks (None: none); steps_per_mm : the axes' resolution ($100...), to
+    which the planner rounds the block ends.  path_mode : the
     line each run needs (``{band}`` stands for its share of the band, in program units), and
     path_share that share; default_mode : the path mode where a program sets none (restored
     after each run).
@@ -121,6 +124,9 @@ class Profile:
     block_rate: int | None = None
     lookahead: int | None = None
     accel_mm_s2: float | None = None
+    junction_deviation_mm: float | None = None
+    baud: float | None = None
+    steps_per_mm: float | None = None
     path_mode: str | None = None
     path_share: float = 0.0
     default_mode: str | None = None

@@ -30,7 +30,7 @@ KERNELS: tuple[tuple[str, str, str, tuple[str, ...]], ...] = (
      ("f8[2]r", "f8[1]r", "f8[1]r", "b1", "i8", "f8", "f8[1]r", "f8[2]r", "b1", "i8", "f8[2]",
       "i8[1]", "f8[1]")),
     ("subtraj.core.walk.blocks_kernel", "plan_blocks", "int64",
-     ("f8[2]r", "f8[1]r", "i8", "i8", "f8", "f8[2]", "i8[1]", "f8[1]")),
+     ("f8[2]r", "f8[1]r", "i8", "i8", "f8", "f8[1]r", "f8[2]", "i8[1]", "f8[1]")),
     ("subtraj.core.nearest_kernel", "nearest_loop", "none",
      ("f8[2]r", "f8[2]r", "i8[1]r", "i8", "f8[1]", "f8[1]")),
     ("subtraj.core.nearest_kernel", "chord_deviation_loop", "none",

@@ -9,6 +9,7 @@ controller reads, and the G/M codes it accepts.  The shipped ones (``linuxcnc``,
 
 from __future__ import annotations
 
+import math
 import os
 from typing import Any
 
@@ -16,7 +17,8 @@ import yaml
 
 from subtraj.core.errors import InputError, SubtrajError, UsageError
 from subtraj.core.job import Profile, code_name, normal_code
-from subtraj.core.units import parse_accel_mm_s2, parse_duration_s, parse_speed_mm_min
+from subtraj.core.units import (parse_accel_mm_s2, parse_duration_s, parse_length_mm,
+                                 parse_speed_mm_min)
 from subtraj.gcode.lexer import tokenize
 
 __all__ = [
@@ -49,6 +51,10 @@ PROFILE_KEYS: dict[str, str] = {
     "block_rate": "the most blocks per second the controller hands its planner, or null",
     "lookahead": "how many blocks its planner looks ahead, or null",
     "accel": "the axis acceleration to plan blocks for, e.g. 1000mm/s^2, or null",
+    "junction_deviation": "Grbl's $11: how far its planner's joins may cut, e.g. 0.01mm, "
+                          "or null",
+    "baud": "the serial line's speed in bits per second (8N1), e.g. 115200, or null",
+    "steps_per_mm": "the axes' steps per mm (Grbl's $100-$102), e.g. 250, or null",
     "path_mode": "the path mode each run needs, with {band} for its share of the band, "
                  "e.g. 'G64 P{band} Q0', or null",
     "path_share": "the share of the band the path mode's blending may use, 0..0.9",
@@ -154,6 +160,9 @@ def parse_profile(text: str, *, source: str) -> Profile:
         block_rate=_count(data, "block_rate", 1, fail),
         lookahead=_count(data, "lookahead", 1, fail),
         accel_mm_s2=_quantity(data, "accel", parse_accel_mm_s2, fail),
+        junction_deviation_mm=_quantity(data, "junction_deviation", parse_length_mm, fail),
+        baud=_count(data, "baud", 300, fail),
+        steps_per_mm=_quantity(data, "steps_per_mm", _positive_number, fail),
         path_mode=_mode(data, "path_mode", fail, template=True),
         path_share=_share(data.get("path_share", 0.0), fail),
         default_mode=_mode(data, "default_mode", fail, template=False),
@@ -177,6 +186,13 @@ def _mode(data: dict[str, Any], key: str, fail: Any, *, template: bool) -> str |
         raise fail(key, f"not a G-code line: {err.message}") from None
     if block.m or block.words.keys() - {"P", "Q"} or block.g not in ([610], [611], [640]):
         raise fail(key, f"must be G61, G61.1 or G64 [P..] [Q..], got {value!r}")
+    return value
+
+
+def _positive_number(text: str) -> float:
+    value = float(text) if text.replace(".", "", 1).isdigit() else math.nan
+    if not value > 0.0:
+        raise UsageError(f"must be a number greater than zero, got {text!r}")
     return value
 
 

@@ -42,6 +42,7 @@ from subtraj.core.prepare.windows import Window
 from subtraj.core.stream import Piece, Stream
 from subtraj.core.toolpath import FloatArray, IntArray
 from subtraj.core.walk import blocks
+from subtraj.core.walk.junctions import junction_rule
 from subtraj.core.walk.sampler import chord_per_vertex, walk_until
 
 __all__ = ["Verdict", "certify", "refine", "straight", "DENSIFY_ROUNDS", "KEEP_STEPS"]
@@ -107,9 +108,11 @@ def certify(window: Window, stream: Stream, budget: Budget) -> Verdict:
     elif stream.nurbs is None:
         polyline = curve.choice.bound_mm
     blocks_mm = None
+    rule = None
     if merge_short and stream.nurbs is None:
         if stream.profile is None:  # one feed: the longest blocks that follow the curve
             blocks_mm = (budget.band_mm - polyline) * BLOCK_SAFETY
+            rule = _junction_rule(window, stream, budget, blocks_mm)
         else:  # a feed profile: blocks of the profile's period at the feed wanted there
             profile = budget.profile
             chords = block_chords(curve, stream.chord_mm, stream.feed_mm_min_v,
@@ -119,7 +122,7 @@ def certify(window: Window, stream: Stream, budget: Budget) -> Verdict:
             stream = replace(stream, chord_mm=chords)
 
     def output() -> Iterator[_Output]:
-        return _owned(window, stream, merge_short, blocks_mm)
+        return _owned(window, stream, merge_short, blocks_mm, rule)
 
     kept, worst, per_interval = _chord_check(window, stream, output(), budget, polyline,
                                              intervals)
@@ -184,7 +187,8 @@ def _curve_check(window: Window, stream: Stream) -> BandCheck:
 
 
 def _owned(window: Window, stream: Stream, merge_short: bool,
-           blocks_mm: float | None = None) -> Iterator[_Output]:
+           blocks_mm: float | None = None, rule: FloatArray | None = None
+           ) -> Iterator[_Output]:
     """The window's owned output, chunk by chunk, from data point ``own[0]`` exactly to data
     point ``own[1]`` exactly (a closed window: around the whole curve), the walk's points in
     between; each chunk starts with the point the previous one ended on.
@@ -192,7 +196,8 @@ def _owned(window: Window, stream: Stream, merge_short: bool,
     merge_short : a first or last step shorter than the chord is folded into its neighbour
     (the walk meets a data point wherever it is, so the steps next to it are short).
     blocks_mm : instead of the walk, the longest blocks whose chords keep the polyline within
-    this distance (:func:`~subtraj.core.walk.blocks.plan`), in one chunk."""
+    this distance (:func:`~subtraj.core.walk.blocks.plan`), in one chunk; ``rule`` (P,) their
+    junction rule (:func:`_junction_rule`), or None."""
     curve = stream.curve
     if stream.nurbs is not None:  # the baseline's walk, whole
         samples = stream.samples
@@ -214,7 +219,7 @@ def _owned(window: Window, stream: Stream, merge_short: bool,
                           np.array([lo, hi]), stream)
         return
     if blocks_mm is not None:
-        points, segment, arc = blocks.plan(curve, v0, v1, blocks_mm)
+        points, segment, arc = blocks.plan(curve, v0, v1, blocks_mm, least_cos=rule)
         points[0], points[-1] = first_point, last_point  # the data points, exactly
         yield _with_feeds(points, np.minimum(segment, last_seg), arc, stream)
         return
@@ -258,6 +263,26 @@ def _owned(window: Window, stream: Stream, merge_short: bool,
         keep = np.r_[0 : len(held_p) - 2, len(held_p) - 1]  # the step before ends on the point
         held_p, held_s, held_a = held_p[keep], held_s[keep], held_a[keep]
     yield _with_feeds(held_p, held_s, held_a, stream)
+
+
+def _junction_rule(window: Window, stream: Stream, budget: Budget,
+                   band_mm: float) -> FloatArray | None:
+    """The junction rule of the profile's planner for this window's blocks (None: the
+    planner has no junction deviation): its parameters, and one block's time from the
+    line's bytes over the serial line and the controller's parse rate."""
+    model = budget.profile
+    if model.junction_deviation_mm is None or not model.accel_mm_s2:
+        return None
+    curve = stream.curve
+    digits = len(str(int(float(np.abs(window.points_mm).max()) / budget.unit_mm)))
+    line_bytes = 3 + curve.vertices_mm.shape[1] * (3 + digits + budget.decimals)
+    block_s = max(10.0 * line_bytes / model.baud if model.baud else 0.0,
+                  1.0 / model.block_rate if model.block_rate else 0.0)
+    return junction_rule(curve.vertices_mm, curve.arc_mm, curve.closed,
+                         stream.feed_mm_min_v / 60.0, accel_mm_s2=model.accel_mm_s2,
+                         deviation_mm=model.junction_deviation_mm,
+                         buffer_blocks=model.lookahead, block_s=block_s, band_mm=band_mm,
+                         step_mm=1.0 / model.steps_per_mm if model.steps_per_mm else 0.0)
 
 
 def straight(window: Window) -> bool:

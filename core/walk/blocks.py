@@ -9,6 +9,10 @@ each block's start vertex, the farthest vertex such that every vertex in between
 ``delta_mm`` of the chord (found by doubling, then bisection).  The chords end on the curve's
 vertices, which lie on the spline, so the output is a subset of the polyline the band proof
 measures.
+
+A planner that slows down at its joins by the angle they turn (Grbl's junction deviation)
+also gets a junction rule (:func:`subtraj.core.walk.junctions.junction_rule`): shorter blocks
+where the curve is tight, so that no join turns more than the speed there allows.
 """
 
 from __future__ import annotations
@@ -19,22 +23,24 @@ import numpy as np
 
 from subtraj.core.curves.polyline import SubdividedCurve
 from subtraj.core.toolpath import FloatArray, IntArray
-from subtraj.core.walk.blocks_kernel import END_STEPS, plan_blocks
+from subtraj.core.walk.blocks_kernel import END_STEPS, NO_RULE, plan_blocks
 from subtraj.core.walk.jit import compiled, use_compiled
 
-__all__ = ["plan", "plan_blocks", "END_STEPS"]
+__all__ = ["plan", "plan_blocks", "END_STEPS", "NO_RULE"]
 
 
-
-
-def plan(curve: SubdividedCurve, v0: int, v1: int,
-         delta_mm: float) -> tuple[FloatArray, IntArray, FloatArray]:
+def plan(curve: SubdividedCurve, v0: int, v1: int, delta_mm: float, *,
+         least_cos: FloatArray | None = None) -> tuple[FloatArray, IntArray, FloatArray]:
     """The block ends of ``curve`` from vertex ``v0`` to ``v1``: (B, D) points on its
     polyline (vertex v0 first, vertex v1 last), the segment each lies on and its arc length;
-    every vertex in between within ``delta_mm`` of its block's chord."""
+    every vertex in between within ``delta_mm`` of its block's chord.
+
+    least_cos : (P,) the junction rule per vertex (see :func:`plan_blocks`; None: none)."""
     if not (delta_mm > 0.0 and math.isfinite(delta_mm)):
         raise ValueError(f"the block tolerance must be greater than zero, got {delta_mm}")
     x, s = curve.vertices_mm, curve.arc_mm
+    rule = np.full(len(x), NO_RULE) if least_cos is None else np.ascontiguousarray(
+        least_cos, dtype=np.float64)
     size = v1 - v0 + 2
     out_p = np.empty((size, x.shape[1]))
     out_seg = np.empty(size, dtype=np.int64)
@@ -42,5 +48,5 @@ def plan(curve: SubdividedCurve, v0: int, v1: int,
     kernel = plan_blocks
     if use_compiled(v1 - v0):
         kernel = compiled(plan_blocks) or plan_blocks
-    count = kernel(x, s, v0, v1, delta_mm, out_p, out_seg, out_arc)
+    count = kernel(x, s, v0, v1, delta_mm, rule, out_p, out_seg, out_arc)
     return out_p[:count], out_seg[:count], out_arc[:count]
