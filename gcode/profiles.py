@@ -17,8 +17,12 @@ import yaml
 
 from subtraj.core.errors import InputError, SubtrajError, UsageError
 from subtraj.core.job import Profile, code_name, normal_code
-from subtraj.core.units import (parse_accel_mm_s2, parse_duration_s, parse_length_mm,
-                                 parse_speed_mm_min)
+from subtraj.core.units import (
+    parse_accel_mm_s2,
+    parse_duration_s,
+    parse_length_mm,
+    parse_speed_mm_min,
+)
 from subtraj.gcode.lexer import tokenize
 
 __all__ = [

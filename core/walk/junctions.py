@@ -22,10 +22,12 @@ length L turn by 2 asin(k L / 2) at each join, so there they allow the speed
 ends rounded to whole steps, so a join turns by more or less than the curve does: each end
 moves by up to half a step per axis, and the turn of a join by about ``QUANTIZATION * step /
 L`` more (twice the spread of that rounding).  The junction limit falls with L and the other
-two grow with it: the best blocks are where they meet, or the longest chord the band allows.  :func:`best_blocks` finds that speed and length per vertex; after the acceleration
-passes (the machine cannot be faster than its ramps from the slowest places allow anyway),
-:func:`junction_rule` turns it into the half turn each block may make at its ends, the rule
-the block planner keeps to (:func:`subtraj.core.walk.blocks.plan`).  Lengths mm, speeds mm/s,
+two grow with it: the best blocks are where they meet (where the feed is the limit: the
+longest whose joins allow it), or the longest chord the band allows.  :func:`best_blocks`
+finds that speed and length per vertex.  After the acceleration passes (the machine cannot go
+faster than its ramps from the slowest places allow anyway), :func:`junction_rule` turns the
+speed into the half turn each block may make at its ends, the rule the block planner keeps
+to (:func:`subtraj.core.walk.blocks.plan`).  Lengths mm, speeds mm/s,
 accelerations mm/s^2, times s.
 """
 
