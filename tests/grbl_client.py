@@ -168,12 +168,15 @@ def run(driver: Path, program: Path | str, *, settings: tuple[str, ...] = MACHIN
     return GrblRun(summary=summary, replies=replies, blocks=blocks, trace=steps)
 
 
-def path_deviation(path: np.ndarray, reference: np.ndarray, spacing_mm: float = 0.00025,
-                   segments: np.ndarray | None = None) -> float:
+def path_deviation(path: np.ndarray, reference: np.ndarray | tuple[np.ndarray, np.ndarray],
+                   spacing_mm: float = 0.00025, segments: np.ndarray | None = None) -> float:
     """The largest distance (mm) of the polyline ``path`` (P, 3), or of its ``segments``
-    ((P - 1,) bool), from the polyline ``reference`` (R, 3): sampled every ``spacing_mm``
-    along the segments (so the true largest distance is at most ``spacing_mm / 2`` more),
-    each sample's exact distance to the nearest reference segment."""
+    ((P - 1,) bool), from ``reference``: a polyline (R, 3), or segments (a (R, 3), b (R, 3)):
+    sampled every ``spacing_mm`` along the segments (so the true largest distance is at most
+    ``spacing_mm / 2`` more), each sample's exact distance to the nearest reference
+    segment."""
+    ref_a, ref_b = ((reference[:-1], reference[1:]) if isinstance(reference, np.ndarray)
+                    else reference)
     a, b = path[:-1], path[1:]
     if segments is not None:
         a, b = a[segments], b[segments]
@@ -183,7 +186,7 @@ def path_deviation(path: np.ndarray, reference: np.ndarray, spacing_mm: float = 
     step = np.arange(len(owner)) - np.repeat(np.cumsum(count) - count, count)
     samples = a[owner] + (b - a)[owner] * (step / count[owner])[:, None]
     samples = np.vstack([samples, b[-1:]])
-    return float(nearest_distances(samples, reference[:-1], reference[1:]).max())
+    return float(nearest_distances(samples, ref_a, ref_b).max())
 
 
 #: What stock Grbl 1.1h refuses of a LinuxCNC/CAM program, and :func:`grbl_valid` removes:
