@@ -19,6 +19,7 @@ from typing import Literal
 
 from subtraj.core.errors import UsageError
 from subtraj.core.job import MAX_DECIMALS, Job, Profile
+from subtraj.core.walk.junctions import POLYLINE_SHARE, step_decimals
 
 __all__ = ["Budget", "budget_for", "decimals_for_chord", "run_decimals", "ARC_SHARE",
            "FIT_SHARE"]
@@ -158,7 +159,7 @@ def budget_for(
     profile = job.output.profile
     planner = profile.path_share * tolerance if (
         job.output.kind == "gcode" and profile.path_mode) else 0.0
-    kink = _kink_decimals(job, step_s, unit_mm)
+    kink = max(_kink_decimals(job, step_s, unit_mm), step_decimals(profile.steps_per_mm, unit_mm))
     blocks = job.output.kind == "gcode"
     _check_resolution(tolerance, max_abs_mm)
     if job.source == "points":
@@ -196,5 +197,6 @@ def budget_for(
             f"({rounding * 1000:.3g} um) and the planner's blending ({planner * 1000:.3g} um)"
         )
     return Budget(decimals=decimals, unit_mm=unit_mm, rounding_mm=rounding, band_mm=band,
-                  fit_mm=band * FIT_SHARE, against="moves", profile=profile,
+                  fit_mm=band * (FIT_SHARE if profile.junction_deviation_mm is None
+                                 else POLYLINE_SHARE), against="moves", profile=profile,
                   total_mm=tolerance, merge_short=blocks)

@@ -18,7 +18,8 @@ def blocks(x: np.ndarray, delta: float, v0: int = 0, v1: int | None = None,
     s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(x, axis=0), axis=1))])
     size = last - v0 + 2
     out_p, out_seg, out_arc = np.empty((size, x.shape[1])), np.empty(size, np.int64), np.empty(size)
-    count = kernel(x, s, v0, last, delta, np.full(len(x), NO_RULE), out_p, out_seg, out_arc)
+    count = kernel(x, s, v0, last, delta, np.zeros(0), np.full(len(x), NO_RULE), 0.0,
+                   out_p, out_seg, out_arc)
     return out_p[:count], out_seg[:count], out_arc[:count]
 
 

@@ -42,7 +42,7 @@ from subtraj.core.prepare.windows import Window
 from subtraj.core.stream import Piece, Stream
 from subtraj.core.toolpath import FloatArray, IntArray
 from subtraj.core.walk import blocks
-from subtraj.core.walk.junctions import junction_rule
+from subtraj.core.walk.junctions import QUANTIZATION, junction_rule
 from subtraj.core.walk.sampler import chord_per_vertex, walk_until
 
 __all__ = ["Verdict", "certify", "refine", "straight", "DENSIFY_ROUNDS", "KEEP_STEPS"]
@@ -109,10 +109,19 @@ def certify(window: Window, stream: Stream, budget: Budget) -> Verdict:
         polyline = curve.choice.bound_mm
     blocks_mm = None
     rule = None
+    local = None
     if merge_short and stream.nurbs is None:
         if stream.profile is None:  # one feed: the longest blocks that follow the curve
             blocks_mm = (budget.band_mm - polyline) * BLOCK_SAFETY
-            rule = _junction_rule(window, stream, budget, blocks_mm)
+            limit = None
+            if budget.profile.junction_deviation_mm is not None and intervals is not None:
+                # blocks held to a junction rule are short where the curve is tight: each
+                # gets what the band leaves where it is, not what it leaves anywhere
+                local = _local_polyline(window, stream, intervals)
+                limit = (budget.band_mm - local) * BLOCK_SAFETY
+            junctions = _junction_rule(window, stream, budget,
+                                       blocks_mm if limit is None else limit)
+            rule = None if junctions is None else (*junctions, limit)
         else:  # a feed profile: blocks of the profile's period at the feed wanted there
             profile = budget.profile
             chords = block_chords(curve, stream.chord_mm, stream.feed_mm_min_v,
@@ -125,10 +134,10 @@ def certify(window: Window, stream: Stream, budget: Budget) -> Verdict:
         return _owned(window, stream, merge_short, blocks_mm, rule)
 
     kept, worst, per_interval = _chord_check(window, stream, output(), budget, polyline,
-                                             intervals)
-    if not polyline + worst <= budget.band_mm:
-        return Verdict(None, polyline + worst, per_interval)
-    bound = polyline + worst
+                                             intervals, local)
+    bound = worst if local is not None else polyline + worst
+    if not bound <= budget.band_mm:
+        return Verdict(None, bound, per_interval)
     source: Iterable[_Output] = kept if kept is not None else output()
     return Verdict(_pieces(source, stream, budget, bound, window.reference_error_mm), bound,
                    per_interval)
@@ -187,7 +196,8 @@ def _curve_check(window: Window, stream: Stream) -> BandCheck:
 
 
 def _owned(window: Window, stream: Stream, merge_short: bool,
-           blocks_mm: float | None = None, rule: FloatArray | None = None
+           blocks_mm: float | None = None,
+           rule: tuple[FloatArray, float, FloatArray | None] | None = None
            ) -> Iterator[_Output]:
     """The window's owned output, chunk by chunk, from data point ``own[0]`` exactly to data
     point ``own[1]`` exactly (a closed window: around the whole curve), the walk's points in
@@ -196,8 +206,9 @@ def _owned(window: Window, stream: Stream, merge_short: bool,
     merge_short : a first or last step shorter than the chord is folded into its neighbour
     (the walk meets a data point wherever it is, so the steps next to it are short).
     blocks_mm : instead of the walk, the longest blocks whose chords keep the polyline within
-    this distance (:func:`~subtraj.core.walk.blocks.plan`), in one chunk; ``rule`` (P,) their
-    junction rule (:func:`_junction_rule`), or None."""
+    this distance (:func:`~subtraj.core.walk.blocks.plan`), in one chunk; ``rule`` their
+    junction rule and noise (:func:`_junction_rule`) and the distance per vertex (None: the
+    same everywhere), or None."""
     curve = stream.curve
     if stream.nurbs is not None:  # the baseline's walk, whole
         samples = stream.samples
@@ -219,7 +230,9 @@ def _owned(window: Window, stream: Stream, merge_short: bool,
                           np.array([lo, hi]), stream)
         return
     if blocks_mm is not None:
-        points, segment, arc = blocks.plan(curve, v0, v1, blocks_mm, least_cos=rule)
+        least_cos, noise, limit = rule if rule is not None else (None, 0.0, None)
+        points, segment, arc = blocks.plan(curve, v0, v1, blocks_mm, least_cos=least_cos,
+                                           noise_mm=noise, limit_mm=limit)
         points[0], points[-1] = first_point, last_point  # the data points, exactly
         yield _with_feeds(points, np.minimum(segment, last_seg), arc, stream)
         return
@@ -266,10 +279,12 @@ def _owned(window: Window, stream: Stream, merge_short: bool,
 
 
 def _junction_rule(window: Window, stream: Stream, budget: Budget,
-                   band_mm: float) -> FloatArray | None:
-    """The junction rule of the profile's planner for this window's blocks (None: the
-    planner has no junction deviation): its parameters, and one block's time from the
-    line's bytes over the serial line and the controller's parse rate."""
+                   band_mm: float | FloatArray) -> tuple[FloatArray, float] | None:
+    """The junction rule of the profile's planner for this window's blocks and its rounding
+    noise (see :func:`~subtraj.core.walk.blocks.plan`; None: the planner has no junction
+    deviation), the blocks staying within ``band_mm`` (or (P,) per vertex) of the polyline:
+    the planner's parameters, and one block's time from the line's bytes over the serial
+    line and the controller's parse rate."""
     model = budget.profile
     if model.junction_deviation_mm is None or not model.accel_mm_s2:
         return None
@@ -278,11 +293,35 @@ def _junction_rule(window: Window, stream: Stream, budget: Budget,
     line_bytes = 3 + curve.vertices_mm.shape[1] * (3 + digits + budget.decimals)
     block_s = max(10.0 * line_bytes / model.baud if model.baud else 0.0,
                   1.0 / model.block_rate if model.block_rate else 0.0)
-    return junction_rule(curve.vertices_mm, curve.arc_mm, curve.closed,
+    step_mm = 1.0 / model.steps_per_mm if model.steps_per_mm else 0.0
+    rule = junction_rule(curve.vertices_mm, curve.arc_mm, curve.closed,
                          stream.feed_mm_min_v / 60.0, accel_mm_s2=model.accel_mm_s2,
                          deviation_mm=model.junction_deviation_mm,
                          buffer_blocks=model.lookahead, block_s=block_s, band_mm=band_mm,
-                         step_mm=1.0 / model.steps_per_mm if model.steps_per_mm else 0.0)
+                         step_mm=step_mm)
+    return rule, QUANTIZATION * step_mm
+
+
+def _local_polyline(window: Window, stream: Stream, intervals: FloatArray) -> FloatArray:
+    """(P,) per vertex of the curve's polyline: the largest Fréchet pair distance near it (the
+    bound of the reference intervals its segments are paired with, and their neighbours:
+    the pairing searches one segment either side of the hint), so that a step over vertices
+    v..w is within that distance of the reference wherever the polyline is; vertices
+    outside the owned part get the largest of all."""
+    a, b = window.own
+    curve = stream.curve
+    index = curve.data_index[a : b + 1]
+    count = len(curve.vertices_mm)
+    segment = np.arange(index[0], index[-1])
+    hint = np.searchsorted(index - index[0], segment - index[0], side="right") - 1
+    hint = np.minimum(np.maximum(hint, 0), len(intervals) - 1)
+    padded = np.concatenate([intervals[:1], intervals, intervals[-1:]])
+    near = np.maximum(np.maximum(padded[hint], padded[hint + 1]), padded[hint + 2])
+    out = np.full(count, float(intervals.max()))
+    if len(near):
+        out[index[0] : index[-1]] = near
+        out[index[0] + 1 : index[-1] + 1] = np.maximum(out[index[0] + 1 : index[-1] + 1], near)
+    return out
 
 
 def straight(window: Window) -> bool:
@@ -299,11 +338,12 @@ def _with_feeds(points: FloatArray, segment: IntArray, arc: FloatArray,
 
 def _chord_check(
     window: Window, stream: Stream, chunks: Iterable[_Output], budget: Budget, polyline: float,
-    intervals: FloatArray | None,
+    intervals: FloatArray | None, local: FloatArray | None = None,
 ) -> tuple[list[_Output] | None, float, FloatArray | None]:
     """One pass over the owned output: (the chunks if they fit in :data:`KEEP_STEPS`, else
-    None; the largest distance of the polyline from any step's chord; the bound per owned
-    interval)."""
+    None; the largest distance of the polyline from any step's chord, or, with ``local``
+    (P,), the largest of a step's chord distance plus the polyline bound near it (see
+    :func:`_local_polyline`); the bound per owned interval)."""
     measure = budget.against == "moves" and stream.nurbs is None
     x = stream.curve.vertices_mm
     per_interval = None if intervals is None else intervals.copy()
@@ -314,16 +354,19 @@ def _chord_check(
     kept: list[_Output] | None = []
     steps = 0
     worst = 0.0
+    base = 0.0 if local is not None else polyline
     for chunk in chunks:
         if measure and len(chunk.points) > 1:
             dev = _chord_deviation(x, chunk)
+            if local is not None:  # the polyline bound over each step's vertices
+                dev = dev + _span_max(local, chunk.segment[:-1], chunk.segment[1:] + 1)
             worst = max(worst, float(dev.max()))
             if per_interval is not None and data_arc is not None:
                 mid = 0.5 * (chunk.arc[:-1] + chunk.arc[1:])
                 which = np.minimum(np.maximum(np.searchsorted(data_arc, mid, side="right") - 1,
                                               0), len(per_interval) - 1)
-                np.maximum.at(per_interval, which, polyline + dev)
-            if not polyline + worst <= budget.band_mm:
+                np.maximum.at(per_interval, which, base + dev)
+            if not base + worst <= budget.band_mm:
                 return [], worst, per_interval  # out of the band already: stop walking
         steps += len(chunk.points) - 1
         if kept is not None:
@@ -331,6 +374,16 @@ def _chord_check(
             if steps > KEEP_STEPS:
                 kept = None  # too many to keep: a second pass writes them
     return kept, worst, per_interval
+
+
+def _span_max(values: FloatArray, first: IntArray, last: IntArray) -> FloatArray:
+    """(K,) the largest of ``values`` (P,) from index first[k] to last[k] (inclusive, both
+    non-decreasing in k)."""
+    padded = np.append(values, values[-1])  # reduceat needs an index past the last one
+    bounds = np.empty(2 * len(first), dtype=np.int64)
+    bounds[0::2] = first
+    bounds[1::2] = np.minimum(last + 1, len(values))
+    return np.maximum.reduceat(padded, bounds)[0::2]
 
 
 def _chord_deviation(x: FloatArray, chunk: _Output) -> FloatArray:

@@ -123,6 +123,7 @@ class Preparer:
 
     def __init__(self, job: Job) -> None:
         self.corner_angle_deg = job.curve.corner_angle_deg
+        self.straights = job.output.profile.junction_deviation_mm is not None
         self.arc_error_mm = job.curve.tolerance_mm * ARC_SHARE
         self.graded = job.source == "gcode"
         self._tail: _Tail | None = None
@@ -181,7 +182,7 @@ class Preparer:
         context : leading points that are context only; trail : trailing points that are
         context only (a ring's start after its end; its last part only).  A corner is a wall
         for context too: context stops at the corner nearest the walked points."""
-        corners = corner_mask(points, joins, self.corner_angle_deg)
+        corners = corner_mask(points, joins, self.corner_angle_deg, straights=self.straights)
         walls = corners[corners <= context]
         if context and len(walls):  # the ring's end turns a corner before its start
             cut = int(walls[-1])
@@ -217,7 +218,7 @@ class Preparer:
         count = len(points)
         ring = np.vstack([points[-1:], points, points[:1]])
         every = np.ones(len(ring), dtype=np.int64)
-        corners = corner_mask(ring, every, self.corner_angle_deg) - 1
+        corners = corner_mask(ring, every, self.corner_angle_deg, straights=self.straights) - 1
         if len(corners):
             order = np.roll(np.arange(count), -int(corners[0]))
             loop = np.concatenate([order, order[:1]])

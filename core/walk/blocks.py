@@ -30,23 +30,30 @@ __all__ = ["plan", "plan_blocks", "END_STEPS", "NO_RULE"]
 
 
 def plan(curve: SubdividedCurve, v0: int, v1: int, delta_mm: float, *,
-         least_cos: FloatArray | None = None) -> tuple[FloatArray, IntArray, FloatArray]:
+         least_cos: FloatArray | None = None, noise_mm: float = 0.0,
+         limit_mm: FloatArray | None = None) -> tuple[FloatArray, IntArray, FloatArray]:
     """The block ends of ``curve`` from vertex ``v0`` to ``v1``: (B, D) points on its
     polyline (vertex v0 first, vertex v1 last), the segment each lies on and its arc length;
     every vertex in between within ``delta_mm`` of its block's chord.
 
-    least_cos : (P,) the junction rule per vertex (see :func:`plan_blocks`; None: none)."""
+    least_cos : (P,) the junction rule per vertex, noise_mm the turn the planner's rounding
+    adds times a block's length (see :func:`plan_blocks`; None: no rule).  limit_mm : (P,)
+    the distance per vertex instead of ``delta_mm`` (None: ``delta_mm`` everywhere)."""
     if not (delta_mm > 0.0 and math.isfinite(delta_mm)):
         raise ValueError(f"the block tolerance must be greater than zero, got {delta_mm}")
     x, s = curve.vertices_mm, curve.arc_mm
     rule = np.full(len(x), NO_RULE) if least_cos is None else np.ascontiguousarray(
         least_cos, dtype=np.float64)
-    size = v1 - v0 + 2
-    out_p = np.empty((size, x.shape[1]))
-    out_seg = np.empty(size, dtype=np.int64)
-    out_arc = np.empty(size)
     kernel = plan_blocks
     if use_compiled(v1 - v0):
         kernel = compiled(plan_blocks) or plan_blocks
-    count = kernel(x, s, v0, v1, delta_mm, rule, out_p, out_seg, out_arc)
-    return out_p[:count], out_seg[:count], out_arc[:count]
+    limit = np.zeros(0) if limit_mm is None else np.ascontiguousarray(limit_mm, dtype=np.float64)
+    size = v1 - v0 + 2
+    while True:  # blocks shorter than a segment (the junction rule) may need more room
+        out_p = np.empty((size, x.shape[1]))
+        out_seg = np.empty(size, dtype=np.int64)
+        out_arc = np.empty(size)
+        count = kernel(x, s, v0, v1, delta_mm, limit, rule, noise_mm, out_p, out_seg, out_arc)
+        if count >= 0:
+            return out_p[:count], out_seg[:count], out_arc[:count]
+        size *= 2

@@ -55,37 +55,149 @@ def _least_cos(least_cos: np.ndarray, k: int, f: float) -> float:
     return least_cos[k]
 
 
-def _joins(x: np.ndarray, chord: np.ndarray, other: np.ndarray, least: float, k: int,
-           f: float, tangent: np.ndarray) -> bool:
-    """Whether the unit ``chord`` keeps to the junction rule ``least`` (a least cosine) at
-    position k + f: within twice the half angle of the block before it, ``other``, or where
-    there is none (zeros, or empty) within the half angle of the polyline's direction there
-    (``tangent`` is scratch)."""
+def _misses(x: np.ndarray, chord: np.ndarray, length: float, other: np.ndarray,
+            other_length: float, least: float, k: int, f: float, noise: float,
+            tangent: np.ndarray) -> float:
+    """By how much (rad; <= 0: not at all) the unit ``chord`` (of a block ``length`` long)
+    misses the junction rule ``least`` (a least cosine of the half turn) at position k + f:
+    it may turn from the block before it, ``other`` (``other_length`` long), by twice the
+    half angle, or where there is none (zeros, or empty) leave the polyline's direction
+    there by the half angle; less, in both cases, the spread of the turn that rounding the
+    block ends adds (``noise`` over the lengths: the planner's step times the quantization
+    factor, see :mod:`subtraj.core.walk.junctions`).  ``tangent`` is scratch."""
     if least <= NO_RULE:
-        return True
+        return -1.0
+    half = math.acos(min(max(least, -1.0), 1.0))
     known = False
     for d in range(other.shape[0]):
         if other[d] != 0.0:
             known = True
-    turn = 0.0
+    dot = 0.0
     if known:
         for d in range(chord.shape[0]):
-            turn += chord[d] * other[d]
-        return turn >= 2.0 * least * least - 1.0 if least > 0.0 else True
+            dot += chord[d] * other[d]
+        a, b = 1.0 / length, 1.0 / other_length
+        margin = noise * math.sqrt((a * a + (a + b) * (a + b) + b * b) / 6.0)
+        return math.acos(min(max(dot, -1.0), 1.0)) - (2.0 * half - margin)
     _direction(x, k, f, tangent)
     for d in range(chord.shape[0]):
-        turn += chord[d] * tangent[d]
-    return turn >= least
+        dot += chord[d] * tangent[d]
+    return math.acos(min(max(dot, -1.0), 1.0)) - (half - 0.5 * noise / length)
+
+
+def _chord_at(x: np.ndarray, p: np.ndarray, u: float, q: np.ndarray,
+              chord: np.ndarray) -> float:
+    """The point ``q`` at position u of the polyline, and the unit ``chord`` from ``p`` to it;
+    returns the chord's length."""
+    dim = x.shape[1]
+    k = int(u)
+    f = u - k
+    len2 = 0.0
+    for d in range(dim):
+        q[d] = x[k, d] + f * (x[k + 1, d] - x[k, d]) if f > 0.0 else x[k, d]
+        e = q[d] - p[d]
+        len2 += e * e
+    length = math.sqrt(len2)
+    for d in range(dim):
+        chord[d] = (q[d] - p[d]) / length if length > 0.0 else 0.0
+    return length
+
+
+def _within(x: np.ndarray, p: np.ndarray, j: int, u: float, delta: float,
+            limit: np.ndarray, q: np.ndarray) -> bool:
+    """Whether every vertex strictly between position up (on segment j) and u lies within
+    ``delta`` of the chord from ``p`` to ``q`` (the point at u), or, where ``limit`` (P,) is
+    given (not empty), instead within the smallest of it over the vertices the chord spans."""
+    dim = x.shape[1]
+    k = int(u)
+    inside = k + 1 if u - k > 0.0 else k  # vertices j + 1 .. inside - 1 lie inside
+    if limit.shape[0] > 0:
+        delta = limit[j]
+        for i in range(j + 1, min(k + 2, limit.shape[0])):
+            delta = min(delta, limit[i])
+    len2 = 0.0
+    for d in range(dim):
+        len2 += (q[d] - p[d]) * (q[d] - p[d])
+    for i in range(j + 1, inside):  # the distance of vertex i from the chord p -> q
+        dot = 0.0
+        for d in range(dim):
+            dot += (x[i, d] - p[d]) * (q[d] - p[d])
+        t = dot / len2 if len2 > 0.0 else 0.0
+        t = min(max(t, 0.0), 1.0)
+        dist2 = 0.0
+        for d in range(dim):
+            e = p[d] + t * (q[d] - p[d]) - x[i, d]
+            dist2 += e * e
+        if dist2 > delta * delta:
+            return False
+    return True
+
+
+def _farthest(x: np.ndarray, p: np.ndarray, j: int, up: float, v1: int, delta: float,
+              limit: np.ndarray, least_cos: np.ndarray, noise: float, ruled: bool,
+              prev: np.ndarray,
+              prev_length: float, q: np.ndarray, chord: np.ndarray,
+              tangent: np.ndarray) -> float:
+    """The farthest position u (up < u <= v1) at which a block from ``p`` (at position
+    ``up`` on segment j) may end with every vertex inside within ``delta`` (or ``limit``, see
+    :func:`_within`) of its chord: by
+    doubling from the next vertex, bisection over whole vertices, then END_STEPS halvings into
+    the segment after the last vertex that fits.  If ``ruled``, the farthest of that end and
+    the vertices before it that keeps to the junction rule (``prev``: the block before,
+    ``prev_length`` long, zeros for none; ``noise``: see :func:`_misses`), or, if none does,
+    the one that misses it least.  ``q``, ``chord``, ``tangent`` are scratch."""
+    lo = float(j + 1)  # fits: no vertex inside
+    hi = float(v1 + 1)  # fails (none known yet)
+    halvings = 0
+    while True:
+        if hi > v1:
+            if lo >= v1:
+                break
+            u = float(min(j + 2 * (int(lo) - j), v1))
+        elif hi - lo > 1.0:
+            u = float((int(lo) + int(hi)) // 2)
+        elif halvings < END_STEPS and lo < v1:
+            u = 0.5 * (lo + hi)
+            halvings += 1
+        else:
+            break
+        _chord_at(x, p, u, q, chord)
+        if _within(x, p, j, u, delta, limit, q):
+            lo = u
+        else:
+            hi = u
+    if not ruled:
+        return lo
+    best = lo
+    worst = math.inf
+    u = lo
+    while u > up:
+        length = _chord_at(x, p, u, q, chord)
+        if length > 0.0:
+            k = int(u)
+            miss = _misses(x, chord, length, prev, prev_length,
+                           _least_cos(least_cos, j, up - j), j, up - j, noise, tangent)
+            miss = max(miss, _misses(x, chord, length, tangent[:0], length,
+                                     _least_cos(least_cos, k, u - k), k, u - k, noise,
+                                     tangent))
+            if miss <= 0.0:
+                return u
+            if miss < worst:
+                best, worst = u, miss
+        u = float(int(u) if u > int(u) else int(u) - 1)  # the vertex before
+    return best
 
 
 def plan_blocks(x: np.ndarray, s: np.ndarray, v0: int, v1: int, delta: float,
-                least_cos: np.ndarray, out_p: np.ndarray, out_seg: np.ndarray,
-                out_arc: np.ndarray) -> int:
+                limit: np.ndarray, least_cos: np.ndarray, noise: float, out_p: np.ndarray,
+                out_seg: np.ndarray, out_arc: np.ndarray) -> int:
     """The block ends from vertex ``v0`` to vertex ``v1`` of the polyline ``x`` (P, D) with
     arc lengths ``s`` (P,): writes each end point, the segment it lies on and its arc length
-    into ``out_p`` (M, D), ``out_seg``, ``out_arc`` (M >= v1 - v0 + 1; the first is vertex
-    v0, the last vertex v1) and returns how many.  Every vertex strictly inside a block is
-    within ``delta`` of its chord.  Plain Python that numba compiles unchanged.
+    into ``out_p`` (M, D), ``out_seg``, ``out_arc`` (the first is vertex v0, the last vertex
+    v1) and returns how many, or -1 if M is too small (M = v1 - v0 + 2 is enough without the
+    junction rule).  Every vertex strictly inside a block is within ``delta`` of its chord,
+    or, where ``limit`` (P,) is not empty, within the smallest ``limit`` of the vertices the
+    block spans.  Plain Python that numba compiles unchanged.
 
     The junction rule (a planner whose speed at a join falls with the angle it turns):
     ``least_cos`` (P,) is, per vertex, the least cosine allowed between a block and the
@@ -94,17 +206,19 @@ def plan_blocks(x: np.ndarray, s: np.ndarray, v0: int, v1: int, delta: float,
     leaves the polyline's direction by at most the half angle); its end leaves the
     polyline's direction by at most the half angle, so that the next block can always keep
     to the rule, and a neighbouring window's block, which keeps to it too, meets it within
-    the whole angle.
+    the whole angle.  ``noise`` (mm): the spread the planner's rounding of the block ends
+    adds to each turn, times a block's length (0: none; see :func:`_misses`).
 
     A block's end is a position u along the polyline (vertex floor(u), a fraction of the way
     to the next): doubling u from the start until a chord fails, bisection over whole
-    vertices, then END_STEPS halvings into the segment after the last vertex that fits (or,
-    if the junction rule refuses the next vertex, into the segment the block starts on)."""
+    vertices, then END_STEPS halvings into the segment after the last vertex that fits
+    (:func:`_farthest`)."""
     dim = x.shape[1]
     p = x[v0].copy()
     q = x[v0].copy()
     chord = np.zeros(dim)
     prev = np.zeros(dim)
+    prev_length = 0.0
     tangent = np.zeros(dim)
     j = v0  # p lies on the segment j -> j + 1, at position up
     up = float(v0)
@@ -118,68 +232,10 @@ def plan_blocks(x: np.ndarray, s: np.ndarray, v0: int, v1: int, delta: float,
     out_arc[0] = s[v0]
     n = 1
     while j < v1:
-        lo = float(j + 1)  # fits: no vertex inside (with no junction rule)
-        hi = float(v1 + 1)  # fails (none known yet)
-        tested = not ruled  # whether lo is known to fit
-        halvings = 0
-        while True:
-            if not tested:
-                u = lo
-            elif hi > v1:
-                if lo >= v1:
-                    break
-                u = float(min(j + 2 * (int(lo) - j), v1))
-            elif hi - lo > 1.0:
-                u = float((int(lo) + int(hi)) // 2)
-            elif halvings < END_STEPS and lo < v1:
-                u = 0.5 * (lo + hi)
-                halvings += 1
-            else:
-                break
-            k = int(u)
-            f = u - k
-            inside = k + 1 if f > 0.0 else k  # vertices j + 1 .. inside - 1 lie inside
-            len2 = 0.0
-            for d in range(dim):
-                q[d] = x[k, d] + f * (x[k + 1, d] - x[k, d]) if f > 0.0 else x[k, d]
-                e = q[d] - p[d]
-                len2 += e * e
-            fits = True
-            for i in range(j + 1, inside):  # the distance of vertex i from the chord p -> q
-                dot = 0.0
-                for d in range(dim):
-                    dot += (x[i, d] - p[d]) * (q[d] - p[d])
-                t = dot / len2 if len2 > 0.0 else 0.0
-                t = min(max(t, 0.0), 1.0)
-                dist2 = 0.0
-                for d in range(dim):
-                    e = p[d] + t * (q[d] - p[d]) - x[i, d]
-                    dist2 += e * e
-                if dist2 > delta * delta:
-                    fits = False
-                    break
-            if fits and ruled and len2 > 0.0:
-                length = math.sqrt(len2)
-                for d in range(dim):
-                    chord[d] = (q[d] - p[d]) / length
-                fits = _joins(x, chord, prev, _least_cos(least_cos, j, up - j), j, up - j,
-                              tangent)
-                if fits:
-                    fits = _joins(x, chord, tangent[:0], _least_cos(least_cos, k, f), k, f,
-                                  tangent)
-            if not tested:
-                tested = True
-                if not fits:  # the next vertex is too far: the end lies on segment j
-                    hi = lo
-                    lo = up
-                    halvings = 0
-                continue
-            if fits:
-                lo = u
-            else:
-                hi = u
-        if lo <= up:  # nothing fits: the shortest block tried
-            lo = hi
+        lo = _farthest(x, p, j, up, v1, delta, limit, least_cos, noise, ruled, prev,
+                       prev_length, q, chord, tangent)
+        if n >= out_p.shape[0]:
+            return -1
         k = int(lo)
         f = lo - k
         len2 = 0.0
@@ -188,6 +244,8 @@ def plan_blocks(x: np.ndarray, s: np.ndarray, v0: int, v1: int, delta: float,
             e = q[d] - p[d]
             len2 += e * e
         length = math.sqrt(len2)
+        if length > 0.0:
+            prev_length = length
         for d in range(dim):
             if length > 0.0:
                 prev[d] = (q[d] - p[d]) / length

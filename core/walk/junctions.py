@@ -21,17 +21,20 @@ length L turn by 2 asin(k L / 2) at each join, so there they allow the speed
 (N - 2: the block being run and the slot the ring keeps free).  Grbl plans from the block
 ends rounded to whole steps, so a join turns by more or less than the curve does: each end
 moves by up to half a step per axis, and the turn of a join by about ``QUANTIZATION * step /
-L`` more (twice the spread of that rounding).  The junction limit falls with L and the other
+L`` more (the spread of that rounding).  The junction limit falls with L and the other
 two grow with it: the best blocks are where they meet (where the feed is the limit: the
 longest whose joins allow it), or the longest chord the band allows.  :func:`best_blocks`
 finds that speed and length per vertex.  After the acceleration passes (the machine cannot go
 faster than its ramps from the slowest places allow anyway), :func:`junction_rule` turns the
 speed into the half turn each block may make at its ends, the rule the block planner keeps
-to (:func:`subtraj.core.walk.blocks.plan`).  Lengths mm, speeds mm/s,
+to (:func:`subtraj.core.walk.blocks.plan`, which takes the rounding's turn off each join by
+the lengths of its two blocks).  Lengths mm, speeds mm/s,
 accelerations mm/s^2, times s.
 """
 
 from __future__ import annotations
+
+import math
 
 import numpy as np
 
@@ -40,14 +43,33 @@ from subtraj.core.feed.limit import accel_passes
 from subtraj.core.toolpath import FloatArray
 
 __all__ = ["junction_speed_mm_s", "least_cos_for", "best_blocks", "junction_rule",
-           "QUANTIZATION"]
+           "step_decimals", "QUANTIZATION", "POLYLINE_SHARE", "STEP_ROUNDING"]
 
 #: Bisection steps for the best block length (each halves the bracket).
 LENGTH_STEPS = 60
+#: The curve's polyline gets this share of the band when its blocks keep to a junction rule
+#: (instead of the usual quarter): the rule measures turns against the polyline's direction,
+#: which must then turn by much less than a join may between its vertices (a tolerance t
+#: gives segments turning by about sqrt(8 t k) on a curvature k: 1.5 degrees at 0.1 um and a
+#: radius of 1.2 mm), and the blocks need vertices closer than their own length.
+POLYLINE_SHARE = 0.03
+#: Written coordinates are rounded to at most this share of the planner's step: a coarser
+#: rounding moves block ends across step boundaries and adds its own turn to the joins.
+STEP_ROUNDING = 0.0625
 #: The extra turn of a join from rounding its ends to whole steps, in steps per block length:
-#: twice its spread (the second difference of three roundings of a step's width, uniform:
-#: sqrt(6) / sqrt(12) = 0.71 step over L).
-QUANTIZATION = 1.41
+#: its spread (the second difference of three roundings of a step's width, each uniform:
+#: sqrt(6) / sqrt(12) = 0.71 step over L).  Measured on Grbl itself (circles of radius 0.5 to
+#: 4 mm at 2400 to 6000 mm/min), the block lengths this gives are the fastest ones.
+QUANTIZATION = 0.71
+
+
+def step_decimals(steps_per_mm: float | None, unit_mm: float) -> int:
+    """The fewest decimals (in output units of ``unit_mm`` mm) whose rounding, half a unit of
+    the last digit, stays within STEP_ROUNDING of a step (0: no steps to keep to)."""
+    if not steps_per_mm:
+        return 0
+    step = STEP_ROUNDING / steps_per_mm / unit_mm
+    return max(0, math.ceil(math.log10(0.5 / step) - 1e-9))
 
 
 def junction_speed_mm_s(turn_rad: FloatArray, *, accel_mm_s2: float,
@@ -70,19 +92,22 @@ def least_cos_for(speed_mm_s: FloatArray, *, accel_mm_s2: float,
 
 
 def best_blocks(curvature: FloatArray, feed_mm_s: FloatArray, *, accel_mm_s2: float,
-                deviation_mm: float, buffer_blocks: int | None, block_s: float, band_mm: float,
-                step_mm: float = 0.0) -> tuple[FloatArray, FloatArray]:
+                deviation_mm: float, buffer_blocks: int | None, block_s: float,
+                band_mm: float | FloatArray, step_mm: float = 0.0
+                ) -> tuple[FloatArray, FloatArray]:
     """((P,) speed, (P,) block length) of the best blocks where the curve's curvature is
     ``curvature`` (P,) (1/mm) and the feed ``feed_mm_s`` (P,): the block length L up to the
-    longest chord within ``band_mm`` with the largest min(feed, junction speed (with the turn
-    that rounding to ``step_mm`` adds), look-ahead over ``buffer_blocks`` (None: no limit),
-    one block per ``block_s`` (0: no limit)); inf where the curve is straight."""
+    longest chord within ``band_mm`` (or (P,)) with the largest min(feed, junction speed
+    (with the turn that rounding to ``step_mm`` adds), look-ahead over ``buffer_blocks``
+    (None: no limit), one block per ``block_s`` (0: no limit)); inf where the curve is
+    straight."""
     kappa = np.asarray(curvature, dtype=np.float64)
     feed = np.broadcast_to(np.asarray(feed_mm_s, dtype=np.float64), kappa.shape)
     radius = np.divide(1.0, kappa, out=np.full_like(kappa, np.inf), where=kappa > 0.0)
+    band = np.broadcast_to(np.asarray(band_mm, dtype=np.float64), kappa.shape)
     with np.errstate(invalid="ignore"):
-        longest = np.where(radius > band_mm,
-                           2.0 * np.sqrt(band_mm * np.maximum(2.0 * radius - band_mm, 0.0)),
+        longest = np.where(radius > band,
+                           2.0 * np.sqrt(band * np.maximum(2.0 * radius - band, 0.0)),
                            2.0 * radius)
     queued = None if buffer_blocks is None else max(buffer_blocks - 2, 1)
 
@@ -131,17 +156,18 @@ def best_blocks(curvature: FloatArray, feed_mm_s: FloatArray, *, accel_mm_s2: fl
 
 def junction_rule(vertices_mm: FloatArray, arc_mm: FloatArray, closed: bool,
                   feed_mm_s: FloatArray, *, accel_mm_s2: float, deviation_mm: float,
-                  buffer_blocks: int | None, block_s: float, band_mm: float,
+                  buffer_blocks: int | None, block_s: float, band_mm: float | FloatArray,
                   step_mm: float = 0.0) -> FloatArray:
     """(P,) per vertex of a curve's polyline (P, D) with arc lengths ``arc_mm`` (P,): the least
     cosine allowed between a block and the polyline's direction there (the half turn of a
-    join), so that every join allows the best speed (:func:`best_blocks`) after the
-    acceleration passes over the curve, less the turn rounding to ``step_mm`` adds."""
+    join), so that every join allows the best speed (:func:`best_blocks`, with the turn
+    rounding to ``step_mm`` adds) after the acceleration passes over the curve.  The block
+    planner takes that rounding off each join by the blocks' own lengths
+    (``noise_mm = QUANTIZATION * step_mm``)."""
     kappa = vertex_curvature(vertices_mm, closed)
-    best, length = best_blocks(kappa, feed_mm_s, accel_mm_s2=accel_mm_s2,
+    best, _ = best_blocks(kappa, feed_mm_s, accel_mm_s2=accel_mm_s2,
                                deviation_mm=deviation_mm, buffer_blocks=buffer_blocks,
                                block_s=block_s, band_mm=band_mm, step_mm=step_mm)
     need = accel_passes(best, arc_mm, accel_mm_s2, closed)
-    half = np.arccos(least_cos_for(need, accel_mm_s2=accel_mm_s2, deviation_mm=deviation_mm))
-    half = np.maximum(half - QUANTIZATION * step_mm / (2.0 * length), 0.0)
-    return np.ascontiguousarray(np.cos(half))
+    return np.ascontiguousarray(least_cos_for(need, accel_mm_s2=accel_mm_s2,
+                                              deviation_mm=deviation_mm))
