@@ -101,6 +101,9 @@ class Piece:
     writer alone, see :func:`subtraj.core.pipeline.certify_window`).  blend_mm : how far
     the controller's planner may round the piece's joins and stay inside the band (the
     ``{band}`` of the profile's path mode; None: the profile sets no path mode).
+    end_blend_mm : (first, last) how far the planner may round the joins at the piece's two
+    ends, where its first and its last block meet the neighbouring pieces' (each block's
+    own distance from the input is known), or None: ``blend_mm`` there too.
     """
 
     points_mm: FloatArray
@@ -110,6 +113,7 @@ class Piece:
     run: Run
     stream: Stream | None
     blend_mm: float | None = None
+    end_blend_mm: tuple[float, float] | None = None
 
     @property
     def steps(self) -> int:

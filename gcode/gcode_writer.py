@@ -14,6 +14,7 @@ from __future__ import annotations
 import math
 import os
 from collections.abc import Iterable, Sequence
+from dataclasses import replace
 from functools import lru_cache
 from typing import TextIO
 
@@ -26,7 +27,11 @@ from subtraj.gcode.formatting import ROUNDED, Layout, format_table
 from subtraj.gcode.numbers import feed_text, fixed
 from subtraj.gcode.profiles import check_line
 
-__all__ = ["GcodeWriter", "header_lines", "header_parameters", "format_moves", "path_mode_line"]
+__all__ = ["GcodeWriter", "header_lines", "header_parameters", "format_moves", "path_mode_line",
+           "END_BLEND_GAIN"]
+
+#: A piece's end joins get their own path mode only where it rounds them this much more.
+END_BLEND_GAIN = 1.25
 
 _AXES = "XYZ"
 
@@ -172,7 +177,23 @@ class GcodeWriter:
             self._restore = run.path_mode or self.profile.default_mode
 
     def piece(self, piece: Piece) -> None:
-        """The G1 blocks of one piece (its first point is where the tool is)."""
+        """The G1 blocks of one piece (its first point is where the tool is).  Where the
+        planner may round the joins at the piece's ends by more than those inside it
+        (``Piece.end_blend_mm``, by END_BLEND_GAIN at least) and the piece has three blocks or
+        more, its first and last block get their own path mode: the planner rounds a join
+        by the smaller tolerance of its two blocks."""
+        ends = piece.end_blend_mm
+        if (ends is not None and piece.blend_mm is not None and self.profile.path_mode
+                and len(piece.points_mm) >= 4
+                and max(ends) >= END_BLEND_GAIN * piece.blend_mm):
+            inner = piece.blend_mm
+            points, feeds = piece.points_mm, piece.feed_mm_min
+            for rows, steps, blend in ((slice(0, 2), slice(0, 1), max(ends[0], inner)),
+                                       (slice(1, -1), slice(1, -2), inner),
+                                       (slice(-2, None), slice(-1, None), max(ends[1], inner))):
+                self.piece(replace(piece, points_mm=points[rows], feed_mm_min=feeds[steps],
+                                   blend_mm=blend, end_blend_mm=None))
+            return
         run = piece.run
         scale = 1.0 / run.unit_mm
         template = self.profile.path_mode

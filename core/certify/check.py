@@ -139,16 +139,35 @@ def certify(window: Window, stream: Stream, budget: Budget) -> Verdict:
     if not bound <= budget.band_mm:
         return Verdict(None, bound, per_interval)
     source: Iterable[_Output] = kept if kept is not None else output()
-    return Verdict(_pieces(source, stream, budget, bound, window.reference_error_mm), bound,
-                   per_interval)
+    ends = None
+    if blocks_mm is not None and intervals is not None and kept is not None and \
+            len(kept) == 1 and budget.profile.path_mode is not None:
+        ends = _end_bounds(window, stream, kept[0], intervals, local)
+    return Verdict(_pieces(source, stream, budget, bound, window.reference_error_mm, ends),
+                   bound, per_interval)
+
+
+def _end_bounds(window: Window, stream: Stream, chunk: _Output, intervals: FloatArray,
+                local: FloatArray | None) -> tuple[float, float]:
+    """The proven distance of the first and of the last block of a piece from the programmed
+    moves: its chord's distance from the polyline plus the polyline's bound near it (see
+    :func:`_local_polyline`)."""
+    near = local if local is not None else _local_polyline(window, stream, intervals)
+    dev = _chord_deviation(stream.curve.vertices_mm, chunk)
+    step = dev + _span_max(near, chunk.segment[:-1], chunk.segment[1:] + 1)
+    return float(step[0]), float(step[-1])
 
 
 def _pieces(chunks: Iterable[_Output], stream: Stream, budget: Budget, bound: float,
-            reference_error_mm: float) -> Iterator[Piece]:
+            reference_error_mm: float,
+            ends: tuple[float, float] | None = None) -> Iterator[Piece]:
     """The certified chunks as pieces, each with the path tolerance left for the planner's
     blending: what the band leaves after the proven bound, the arc sampling and the rounding
     (its worst case, or what rounding really moves a piece that comes in one chunk: a corner
-    the program gives in the output's digits is not moved at all)."""
+    the program gives in the output's digits is not moved at all).  ``ends``: the proven
+    distance of a one-chunk piece's first and last block (:func:`_end_bounds`); the joins
+    at its two ends (where it meets the neighbouring piece, often at a corner) may then be
+    rounded by what the band leaves after those (``Piece.end_blend_mm``)."""
     blend = None
     if budget.profile.path_mode is not None and budget.merge_short:
         blend = budget.total_mm - reference_error_mm - budget.rounding_mm - bound
@@ -160,11 +179,14 @@ def _pieces(chunks: Iterable[_Output], stream: Stream, budget: Budget, bound: fl
     if blend is not None and second is None:
         blend += budget.rounding_mm - _rounding_mm(first.points, budget)
     rest = itertools.chain((first, second), source) if second is not None else (first,)
+    end_blend = None
+    if blend is not None and ends is not None and second is None:
+        end_blend = (blend + bound - ends[0], blend + bound - ends[1])
     for chunk in rest:  # one chunk at a time: the second walk of a long window is not kept
         if len(chunk.points) > 1:
             yield Piece(points_mm=chunk.points, feed_mm_min=chunk.feeds, bound_mm=bound,
                         decimals=budget.decimals, run=stream.run, stream=stream,
-                        blend_mm=blend)
+                        blend_mm=blend, end_blend_mm=end_blend)
 
 
 def _rounding_mm(points_mm: FloatArray, budget: Budget) -> float:
