@@ -238,17 +238,12 @@ def plan_blocks(x: np.ndarray, s: np.ndarray, v0: int, v1: int, delta: float,
             return -1
         k = int(lo)
         f = lo - k
-        len2 = 0.0
-        for d in range(dim):
-            q[d] = x[k, d] + f * (x[k + 1, d] - x[k, d]) if f > 0.0 else x[k, d]
-            e = q[d] - p[d]
-            len2 += e * e
-        length = math.sqrt(len2)
+        length = _chord_at(x, p, lo, q, chord)
         if length > 0.0:
             prev_length = length
         for d in range(dim):
             if length > 0.0:
-                prev[d] = (q[d] - p[d]) / length
+                prev[d] = chord[d]
             p[d] = q[d]
             out_p[n, d] = p[d]
         out_seg[n] = k
