@@ -39,6 +39,7 @@ from lcnc_analysis import program_path
 from lcnc_client import convert
 
 from subtraj.cli.main import cli
+from subtraj.core.errors import UsageError
 from subtraj.gcode.profiles import load_profile
 
 pytestmark = pytest.mark.slow
@@ -131,6 +132,23 @@ def test_the_profile_lists_what_grbl_accepts(driver: Path) -> None:
     assert profile.codes == frozenset(ACCEPTED)
     for code, line in ACCEPTED.items():
         assert run(driver, line + "\n", trace=False).replies == [(1, "ok")], code
+
+
+def test_the_profile_carries_the_planner_model(tmp_path: Path) -> None:
+    """The model's parameters, as a user sets them from `$$` in a profile of their own."""
+    profile = load_profile("grbl")
+    assert (profile.junction_deviation_mm, profile.accel_mm_s2, profile.lookahead,
+            profile.baud, profile.block_rate, profile.steps_per_mm) == (0.01, 500.0, 16,
+                                                                        115200, 400, 250.0)
+    text = (ROOT / "gcode" / "builtin_profiles" / "grbl.yaml").read_text()
+    mine = tmp_path / "mine.yaml"
+    mine.write_text(text.replace("junction_deviation: 0.01mm", "junction_deviation: 0.02mm")
+                    .replace("steps_per_mm: 250 ", "steps_per_mm: 80 "))
+    own = load_profile(str(mine))
+    assert own.junction_deviation_mm == 0.02 and own.steps_per_mm == 80.0
+    mine.write_text(text.replace("steps_per_mm: 250 ", "steps_per_mm: -3 "))
+    with pytest.raises(UsageError, match="steps_per_mm.*greater than zero"):
+        load_profile(str(mine))
 
 
 def test_the_profile_refuses_what_grbl_refuses(driver: Path) -> None:
