@@ -105,7 +105,7 @@ def table_text(stream: ServoStream, run: Run) -> str:
 
 def read_table(text: str) -> tuple[FloatArray, FloatArray]:
     """(times (N,), positions (N, 3)) of a CSV servo table as a consumer reads it."""
-    rows = np.loadtxt(io.StringIO(text), delimiter=",", skiprows=1, ndmin=2)
+    rows = np.loadtxt(io.StringIO(text), delimiter=",", skiprows=1, usecols=range(8), ndmin=2)
     return rows[:, 0], rows[:, 1:4]
 
 

@@ -27,6 +27,7 @@ from subtraj.core.paper.metrics import RunMetrics
 from subtraj.core.paper.sweeps import feed_sweep, level_sweep
 from subtraj.core.stream import Stream
 from subtraj.core.trace import Trace
+from subtraj.core.units import plain
 
 __all__ = ["plot_report", "plot_program", "SWEEP_BUBBLES", "SWEEP_FEED_SHARES"]
 
@@ -110,7 +111,7 @@ def plot_program(path: str, trace: Trace, job: Job, name: str) -> None:
                                                                        axis=1))])
         along.plot(s_mm, dist * 1000.0, lw=0.7, color="tab:blue")
         start = float(s_mm[-1])
-    along.axhline(band_um, color="tab:red", ls="--", label=f"band {band_um:.3g} um")
+    along.axhline(band_um, color="tab:red", ls="--", label=f"band {plain(band_um)} um")
     along.set_xlabel("length along the output's runs [mm]")
     along.set_ylabel("distance to the programmed path [um]")
     along.set_ylim(0.0, 1.1 * max(band_um, worst_um))
@@ -172,7 +173,7 @@ def plot_report(
     ax.set_xlabel(feed_label)
     ax.set_ylabel("eps1 RMS [% of step]")
     ax.set_ylim(bottom=0)
-    ax.set_title(f"(c) eps1 against feed, Ts = {1000 * job.period_s:.3g} ms (Fig. 7)")
+    ax.set_title(f"(c) eps1 against feed, Ts = {plain(1000 * job.period_s)} ms (Fig. 7)")
     ax.legend(loc="center right")
     ax = axes[1, 0]
     for i, b in enumerate(sweep.bubbles):

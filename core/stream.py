@@ -102,7 +102,10 @@ class Piece:
     the controller's planner may round the piece's joins and stay inside the band (the
     ``{band}`` of the profile's path mode; None: the profile sets no path mode).
     lines : (K,) int64 the input line of the move each point is on (a table's ``line``
-    column; None: not kept).
+    column; None: not kept).  end_blend_mm : (first, last) how far the planner may round
+    the joins at the piece's two ends, where its first and its last block meet the
+    neighbouring pieces' (each block's own distance from the input is known), or None:
+    ``blend_mm`` there too.
     """
 
     points_mm: FloatArray
@@ -113,6 +116,7 @@ class Piece:
     stream: Stream | None
     blend_mm: float | None = None
     lines: IntArray | None = None
+    end_blend_mm: tuple[float, float] | None = None
 
     @property
     def steps(self) -> int:

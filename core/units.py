@@ -102,3 +102,18 @@ def parse_fraction(text: str) -> float:
         raise UsageError(f"fraction {text!r} must be a number or a percentage such as 10%")
     value = float(match.group(1))
     return value / 100.0 if match.group(2) == "%" else value
+
+
+def plain(value: float, digits: int = 3) -> str:
+    """``value`` to ``digits`` significant digits in fixed notation, never an exponent, with
+    no trailing zeros: ``plain(3490.2) == '3490'``, ``plain(0.000123456) == '0.000123'``,
+    ``plain(2.5) == '2.5'`` (for messages and headers; output numbers have fixed decimals)."""
+    if not math.isfinite(value):
+        return str(value)
+    if value == 0.0:
+        return "0"
+    decimals = max(digits - 1 - math.floor(math.log10(abs(value))), 0)
+    text = f"{round(value, decimals):.{decimals}f}"
+    if "." in text:
+        text = text.rstrip("0").rstrip(".")
+    return "0" if text in ("-0", "") else text

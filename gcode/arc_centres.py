@@ -10,6 +10,8 @@ from __future__ import annotations
 
 import math
 
+from subtraj.core.units import plain
+
 __all__ = ["ArcProblem", "arc_ijk", "arc_r"]
 
 # rs274ngc (LinuxCNC 2.9, interp_internal.hh) tolerances, in program units.
@@ -67,7 +69,7 @@ def _check_radii(
     spiral = _SPIRAL_ABS_TOLERANCE[units] * scale
     if abs_err > spiral * 100.0 or (rel_err > _SPIRAL_REL_TOLERANCE and abs_err > spiral):
         raise ArcProblem(f"Radius to end of arc differs from radius to start: {points()} "
-                         f"abs_err={abs_err / scale:.4g} rel_err={rel_err * 100:.4f}%")
+                         f"abs_err={plain(abs_err / scale, 4)} rel_err={rel_err * 100:.4f}%")
 
 
 def arc_r(

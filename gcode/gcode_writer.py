@@ -14,7 +14,7 @@ from __future__ import annotations
 import math
 import os
 from collections.abc import Iterable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import lru_cache
 from typing import TYPE_CHECKING
 
@@ -24,6 +24,7 @@ from subtraj.core.errors import UsageError
 from subtraj.core.job import Job
 from subtraj.core.stream import Piece
 from subtraj.core.toolpath import FloatArray, IntArray, Run, Verbatim
+from subtraj.core.units import plain
 from subtraj.gcode.codes import code_name
 from subtraj.gcode.formatting import ROUNDED, Layout, format_table
 from subtraj.gcode.lexer import tokenize
@@ -33,10 +34,13 @@ from subtraj.gcode.profiles import Profile, Writing, check_line
 from subtraj.gcode.safe_text import comment_safe
 
 __all__ = ["GcodeWriter", "GcodeFormat", "GCODE", "BlockDigits", "header_lines",
-           "header_parameters", "format_moves", "path_mode_line"]
+           "header_parameters", "format_moves", "path_mode_line", "END_BLEND_GAIN"]
 
 if TYPE_CHECKING:  # the settings name their format: imported for the annotations only
     from subtraj.gcode.settings import Settings
+
+#: A piece's end joins get their own path mode only where it rounds them this much more.
+END_BLEND_GAIN = 1.25
 
 _AXES = "XYZ"
 #: The codes of every converted program's blocks.
@@ -142,11 +146,11 @@ def header_parameters(settings: Settings, source_name: str) -> list[tuple[str, s
     return [
         ("input", os.path.basename(source_name)),
         ("profile", f"{profile.name} [{os.path.basename(profile.source) or 'built in'}]"),
-        ("period", f"{job.period_s * 1000:.6g} ms"),
+        ("period", f"{plain(job.period_s * 1000, 6)} ms"),
         ("blocks", _blocks(job)),
         ("feed", feed),
-        ("tolerance", f"{curve.tolerance_mm * 1000:.6g} um"),
-        ("corner angle", f"{curve.corner_angle_deg:.6g} deg"),
+        ("tolerance", f"{plain(curve.tolerance_mm * 1000, 6)} um"),
+        ("corner angle", f"{plain(curve.corner_angle_deg, 6)} deg"),
         ("curve", method),
         ("generated blocks", "G1, absolute, no N numbers"),
     ]
@@ -278,7 +282,23 @@ class GcodeWriter:
             self._restore = run.path_mode or self.writing.default_mode
 
     def piece(self, piece: Piece) -> None:
-        """The G1 blocks of one piece (its first point is where the tool is)."""
+        """The G1 blocks of one piece (its first point is where the tool is).  Where the
+        planner may round the joins at the piece's ends by more than those inside it
+        (``Piece.end_blend_mm``, by END_BLEND_GAIN at least) and the piece has three blocks or
+        more, its first and last block get their own path mode: the planner rounds a join
+        by the smaller tolerance of its two blocks."""
+        ends = piece.end_blend_mm
+        if (ends is not None and piece.blend_mm is not None and self.writing.path_mode
+                and len(piece.points_mm) >= 4
+                and max(ends) >= END_BLEND_GAIN * piece.blend_mm):
+            inner = piece.blend_mm
+            points, feeds = piece.points_mm, piece.feed_mm_min
+            for rows, steps, blend in ((slice(0, 2), slice(0, 1), max(ends[0], inner)),
+                                       (slice(1, -1), slice(1, -2), inner),
+                                       (slice(-2, None), slice(-1, None), max(ends[1], inner))):
+                self.piece(replace(piece, points_mm=points[rows], feed_mm_min=feeds[steps],
+                                   blend_mm=blend, end_blend_mm=None))
+            return
         run = piece.run
         scale = 1.0 / run.unit_mm
         template = self.writing.path_mode

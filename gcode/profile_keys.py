@@ -17,7 +17,13 @@ from dataclasses import dataclass, field
 from typing import Any, Literal
 
 from subtraj.core.errors import InputError, UsageError
-from subtraj.core.units import parse_accel_mm_s2, parse_duration_s, parse_speed_mm_min
+from subtraj.core.units import (
+    parse_accel_mm_s2,
+    parse_duration_s,
+    parse_length_mm,
+    parse_speed_mm_min,
+    plain,
+)
 from subtraj.gcode.codes import normal_code
 from subtraj.gcode.lexer import tokenize
 
@@ -171,10 +177,17 @@ class PerAxis(Kind):
             raise BadValue(f"must be {self.wants}: {err}") from None
 
 
+def _number(text: str) -> float:
+    """A plain number (no unit)."""
+    try:
+        return float(text)
+    except ValueError:
+        raise UsageError(f"{text!r} is not a number") from None
+
+
 def _short(value: float) -> str:
-    """A bound as written in the docs: 1e-06, 1000000, 0.5."""
-    return f"{value:.0e}" if value and (value < 1e-3 or value >= 1e7) else f"{value:.6f}".rstrip(
-        "0").rstrip(".")
+    """A bound as written in the docs: 0.000001, 10000000, 0.5."""
+    return plain(value, 6)
 
 
 @dataclass(frozen=True)
@@ -308,6 +321,15 @@ KEYS: tuple[Key, ...] = (
         "turns too, and the planner plans blocks for the least of them"),
     Key("path_share", "controller", "blend_share", Share(most=0.9),
         "the share of the band the path mode's blending may use"),
+    Key("junction_deviation", "controller", "junction_deviation_mm",
+        Quantity(parse_length_mm, "mm", "0.01mm", least=1e-6, most=10.0),
+        "Grbl's `$11`: how far its planner's joins may cut; the blocks are chosen so that no "
+        "join turns more than the speed there allows"),
+    Key("baud", "controller", "baud", Count(300, 10**7),
+        "the serial line's speed in bits per second (8N1) that brings the blocks"),
+    Key("steps_per_mm", "controller", "steps_per_mm",
+        Quantity(lambda text: _number(text), "steps/mm", "250", least=1e-3, most=1e7),
+        "the axes' steps per mm (Grbl's `$100`-`$102`): the planner rounds block ends to them"),
 )
 
 #: The keys by YAML name.

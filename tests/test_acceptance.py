@@ -60,7 +60,7 @@ def test_convert_follows_the_true_curve(case: str, feed_mm_min: float, period_s:
         "--period", f"{period_s}s", "--decimals", "9",
     ])
     assert result.exit_code == 0, result.output
-    table = np.loadtxt(io.StringIO(out.read_text()), delimiter=",", skiprows=1)
+    table = np.loadtxt(io.StringIO(out.read_text()), delimiter=",", skiprows=1, usecols=range(8))
     pts = table[:, 1:3]
     chord = feed_mm_min / 60.0 * period_s
     lengths = np.linalg.norm(np.diff(pts, axis=0), axis=1)

@@ -56,12 +56,12 @@ def test_csv_by_suffix_and_by_option(tmp_path: Path) -> None:
     assert result.exit_code == 0, result.output
     lines = out.read_text().splitlines()
     header, first, second = lines[:3]
-    assert header == "t_s,x_mm,y_mm,z_mm,dx_mm,dy_mm,dz_mm,feed_mm_min"
+    assert header == "t_s,x_mm,y_mm,z_mm,dx_mm,dy_mm,dz_mm,feed_mm_min,line,event"
     assert first.startswith("0.000000,")
-    row = np.array(second.split(","), dtype=float)
+    row = np.array(second.split(",")[:8], dtype=float)
     assert row[0] == pytest.approx(0.0025)
     assert 0.0 < np.hypot(row[4], row[5]) < 0.0025  # from rest
-    middle = np.array(lines[len(lines) // 2].split(","), dtype=float)
+    middle = np.array(lines[len(lines) // 2].split(",")[:8], dtype=float)
     assert np.hypot(middle[4], middle[5]) == pytest.approx(0.0025, rel=1e-3)  # at the feed
     assert middle[7] == pytest.approx(60.0)
     listed = run("convert", str(SAMPLES / "spiral.csv"), "--feed", "1mm/s", "--to", "csv")
@@ -78,7 +78,7 @@ def test_units(feed: str, period: str, expected: float, tmp_path: Path) -> None:
     result = run("convert", str(SAMPLES / "flower.csv"), "--feed", feed, "--period", period,
                  "-o", str(out), "--decimals", "9")
     assert result.exit_code == 0, result.output
-    table = np.loadtxt(out, delimiter=",", skiprows=1)
+    table = np.loadtxt(out, delimiter=",", skiprows=1, usecols=range(8))
     steps = np.linalg.norm(np.diff(table[:, 1:3], axis=0), axis=1)
     cruise = np.abs(table[1:, 7] / 60.0 * float(table[1, 0]) - expected) < 1e-6 * expected
     assert cruise.mean() > 0.8  # but where it leaves rest and comes back to it
@@ -156,8 +156,8 @@ def test_closed_and_open_overrides(tmp_path: Path) -> None:
     assert run("convert", str(source), "--feed", "600", "-o", str(out_open)).exit_code == 0
     assert run("convert", str(source), "--feed", "600", "--closed", "-o",
                str(out_closed)).exit_code == 0
-    open_rows = np.loadtxt(out_open, delimiter=",", skiprows=1)
-    closed_rows = np.loadtxt(out_closed, delimiter=",", skiprows=1)
+    open_rows = np.loadtxt(out_open, delimiter=",", skiprows=1, usecols=range(8))
+    closed_rows = np.loadtxt(out_closed, delimiter=",", skiprows=1, usecols=range(8))
     assert not np.allclose(open_rows[-1, 1:3], open_rows[0, 1:3])
     assert np.allclose(closed_rows[-1, 1:3], closed_rows[0, 1:3])
 
@@ -177,7 +177,7 @@ def test_paper_interp_option(tmp_path: Path) -> None:
     result = run("convert", str(SAMPLES / "gears.csv"), "--feed", "600", "--interp", "paper",
                  "-o", str(out), "--decimals", "9")
     assert result.exit_code == 0
-    table = np.loadtxt(out, delimiter=",", skiprows=1)
+    table = np.loadtxt(out, delimiter=",", skiprows=1, usecols=range(8))
     steps = np.linalg.norm(np.diff(table[:, 1:3], axis=0), axis=1)[:-1]
     assert steps.max() <= 0.01 + 1e-9 and steps.min() < 0.01 * (1 - 1e-6)
 

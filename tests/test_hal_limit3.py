@@ -53,7 +53,8 @@ def play(rows: np.ndarray) -> hal_client.Playback:
 
 def read_table(text: str) -> np.ndarray:
     """(N, 3) the positions of a CSV servo table, as a consumer reads them."""
-    return np.loadtxt(io.StringIO(text), delimiter=",", skiprows=1, ndmin=2)[:, 1:4]
+    return np.loadtxt(io.StringIO(text), delimiter=",", skiprows=1, usecols=(1, 2, 3),
+                      ndmin=2)
 
 
 def test_a_fixed_chord_table_is_moved_by_limit3() -> None:

@@ -264,7 +264,7 @@ def test_default_convert_stays_within_half_a_micron(
     result = CliRunner().invoke(cli, ["convert", str(source), "--feed", f"{feed}mm/min",
                                       "-o", str(out)])
     assert result.exit_code == 0, result.output
-    table = np.loadtxt(out, delimiter=",", skiprows=1)
+    table = np.loadtxt(out, delimiter=",", skiprows=1, usecols=range(8))
     points = table[:, 1:3]
     chords = np.linalg.norm(np.diff(points, axis=0), axis=1)
     chord = feed / 60.0 * 1e-3
@@ -279,5 +279,5 @@ def test_default_convert_stays_within_half_a_micron(
     result = CliRunner().invoke(cli, ["convert", str(source), "--feed", f"{feed}mm/min",
                                       "--scheme", "uniform", "-o", str(uniform)])
     assert result.exit_code == 0, result.output
-    old = np.loadtxt(uniform, delimiter=",", skiprows=1)[:, 1:3]
+    old = np.loadtxt(uniform, delimiter=",", skiprows=1, usecols=range(8))[:, 1:3]
     assert distance_to(dense(curve, 0.0, t1), old).max() > deviation.max()

@@ -216,7 +216,7 @@ def test_convert_curve_nurbs_writes_fixed_chord_rows(tmp_path) -> None:  # type:
     result = CliRunner().invoke(cli, ["convert", str(src), "--feed", "6mm/s", "--period", "1ms",
                                       "--curve", "nurbs", "--decimals", "9", "-o", str(out)])
     assert result.exit_code == 0, result.output
-    rows = np.loadtxt(out, delimiter=",", skiprows=1)
+    rows = np.loadtxt(out, delimiter=",", skiprows=1, usecols=range(8))
     chords = np.linalg.norm(np.diff(rows[:, 1:3], axis=0), axis=1)
     np.testing.assert_allclose(chords[:-1], 0.006, atol=2e-9)
     bad = CliRunner().invoke(cli, ["convert", str(src), "--feed", "6mm/s", "--curve", "nurbs",

@@ -19,6 +19,7 @@ from click.testing import CliRunner
 from subtraj.cli.main import cli
 from subtraj.core.errors import InputError
 from subtraj.core.job import make_job
+from subtraj.core.units import plain
 from subtraj.gcode.scan import COUNT_LINES, LineRules, scan_gcode
 
 SUBTRAJ = shutil.which("subtraj") or os.path.join(os.path.dirname(sys.executable), "subtraj")
@@ -249,7 +250,7 @@ def test_an_output_far_bigger_than_its_input_is_warned_about(tmp_path: Path) -> 
     assert ratio > 50
     warning = [line for line in done.stderr.splitlines() if "warning: the output is" in line]
     assert warning == [f"{points}: warning: the output is {out.stat().st_size / 1e6:.1f} MB, "
-                       f"{ratio:.3g}x its input: G-code output (-o FILE.ngc) writes blocks as "
+                       f"{plain(ratio)}x its input: G-code output (-o FILE.ngc) writes blocks as "
                        "long as the band allows, which the controller's planner samples itself"]
 
 
@@ -258,14 +259,14 @@ def test_work_beyond_the_limit_is_refused_before_it_starts(tmp_path: Path) -> No
     status, stderr, out = _run(tmp_path, helix)
     assert status == 2 and not out.exists()
     assert stderr.strip() == (
-        "p.ngc: its feed moves (628320 mm) take 3.77e+08 servo periods of 1 ms at their "
-        "feed (4.4 days): that many servo points to compute; the limit is 1e+08 "
+        "p.ngc: its feed moves (628320 mm) take 376,991,718 servo periods of 1 ms at their "
+        "feed (4.4 days): that many servo points to compute; the limit is 100,000,000 "
         "(--max-steps N raises it)")
     small = "G21 G90\nG0 X0 Y0\nG1 X1 F600\nG1 X101\nM2\n"  # 101 mm at 10 mm/s
     assert _run(tmp_path, small, "--max-steps", "10101")[0] == 0
     status, stderr, _ = _run(tmp_path, small, "--max-steps", "10099")
     assert status == 2
-    assert "take 1.01e+04 servo periods of 1 ms at their feed (10.1 s)" in stderr
+    assert "take 10,100 servo periods of 1 ms at their feed (10.1 s)" in stderr
 
 
 def test_the_scan_sums_arc_lengths_and_periods() -> None:

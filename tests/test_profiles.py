@@ -89,7 +89,7 @@ def test_grbl_limits() -> None:
         ("codes: [G1, X5]\n", r"key 'codes': 'X5' is not a G or M code"),
         ("refuse: all\n", r"key 'refuse': must be a list of codes"),
         ("accel: 1e300\n", r"p.yaml:1: key 'accel': must be a quantity like 1000mm/s\^2, from"),
-        ("period: 10s\n", r"key 'period': must be a quantity like 1ms, from 1e-06 to 1 s"),
+        ("period: 10s\n", r"key 'period': must be a quantity like 1ms, from 0.000001 to 1 s"),
         ("path_mode: G64 P-1\n", r"key 'path_mode': P must be zero or more"),
         ("default_mode: G64 Q-0.5\n", r"key 'default_mode': Q must be zero or more"),
         ("path_mode: G1 X1\n", r"key 'path_mode': must be G61, G61.1 or G64"),

@@ -27,7 +27,7 @@ SAMPLES = Path(__file__).resolve().parent.parent / "samples"
 
 
 def _rows(csv_text: str) -> np.ndarray:
-    return np.loadtxt(io.StringIO(csv_text), delimiter=",", skiprows=1, ndmin=2)
+    return np.loadtxt(io.StringIO(csv_text), delimiter=",", skiprows=1, usecols=range(8), ndmin=2)
 
 
 def test_options_set_the_limits_the_table_keeps() -> None:

@@ -41,7 +41,9 @@ from subtraj.core.nearest_kernel import chord_deviation_loop
 from subtraj.core.prepare.windows import Window
 from subtraj.core.stream import Piece, Stream
 from subtraj.core.toolpath import FloatArray, IntArray
+from subtraj.core.units import plain
 from subtraj.core.walk import blocks
+from subtraj.core.walk.junctions import QUANTIZATION, junction_rule
 from subtraj.core.walk.sampler import chord_per_vertex, walk_until
 
 __all__ = ["Verdict", "certify", "curve_check", "refine", "straight", "DENSIFY_ROUNDS",
@@ -90,7 +92,7 @@ def certify(window: Window, stream: Stream, budget: Budget) -> Verdict:
     curve = stream.curve
     if stream.nurbs is None and curve.choice.capped:
         raise GeometryError(
-            f"the curve cannot reach the tolerance {budget.fit_mm * 1000:.3g} um "
+            f"the curve cannot reach the tolerance {plain(budget.fit_mm * 1000)} um "
             f"within the size limit (level {curve.level}): loosen --tolerance"
         )
     polyline = 0.0
@@ -108,9 +110,20 @@ def certify(window: Window, stream: Stream, budget: Budget) -> Verdict:
     elif stream.nurbs is None:
         polyline = curve.choice.bound_mm
     blocks_mm = None
+    rule = None
+    local = None
     if merge_short and stream.nurbs is None:
         if stream.profile is None:  # one feed: the longest blocks that follow the curve
             blocks_mm = (budget.band_mm - polyline) * BLOCK_SAFETY
+            limit = None
+            if budget.controller.junction_deviation_mm is not None and intervals is not None:
+                # blocks held to a junction rule are short where the curve is tight: each
+                # gets what the band leaves where it is, not what it leaves anywhere
+                local = _local_polyline(window, stream, intervals)
+                limit = (budget.band_mm - local) * BLOCK_SAFETY
+            junctions = _junction_rule(window, stream, budget,
+                                       blocks_mm if limit is None else limit)
+            rule = None if junctions is None else (*junctions, limit)
         else:  # a feed profile: blocks of the profile's period at the feed wanted there
             controller = budget.controller
             chords = block_chords(curve, stream.chord_mm, stream.feed_mm_min_v,
@@ -120,24 +133,43 @@ def certify(window: Window, stream: Stream, budget: Budget) -> Verdict:
             stream = replace(stream, chord_mm=chords)
 
     def output() -> Iterator[_Output]:
-        return _owned(window, stream, merge_short, blocks_mm)
+        return _owned(window, stream, merge_short, blocks_mm, rule)
 
     kept, worst, per_interval = _chord_check(window, stream, output(), budget, polyline,
-                                             intervals)
-    if not polyline + worst <= budget.band_mm:
-        return Verdict(None, polyline + worst, per_interval)
-    bound = polyline + worst
+                                             intervals, local)
+    bound = worst if local is not None else polyline + worst
+    if not bound <= budget.band_mm:
+        return Verdict(None, bound, per_interval)
     source: Iterable[_Output] = kept if kept is not None else output()
-    return Verdict(_pieces(source, stream, budget, bound, window.reference_error_mm), bound,
-                   per_interval)
+    ends = None
+    if blocks_mm is not None and intervals is not None and kept is not None and \
+            len(kept) == 1 and budget.blends:
+        ends = _end_bounds(window, stream, kept[0], intervals, local)
+    return Verdict(_pieces(source, stream, budget, bound, window.reference_error_mm, ends),
+                   bound, per_interval)
+
+
+def _end_bounds(window: Window, stream: Stream, chunk: _Output, intervals: FloatArray,
+                local: FloatArray | None) -> tuple[float, float]:
+    """The proven distance of the first and of the last block of a piece from the programmed
+    moves: its chord's distance from the polyline plus the polyline's bound near it (see
+    :func:`_local_polyline`)."""
+    near = local if local is not None else _local_polyline(window, stream, intervals)
+    dev = _chord_deviation(stream.curve.vertices_mm, chunk)
+    step = dev + _span_max(near, chunk.segment[:-1], chunk.segment[1:] + 1)
+    return float(step[0]), float(step[-1])
 
 
 def _pieces(chunks: Iterable[_Output], stream: Stream, budget: Budget, bound: float,
-            reference_error_mm: float) -> Iterator[Piece]:
+            reference_error_mm: float,
+            ends: tuple[float, float] | None = None) -> Iterator[Piece]:
     """The certified chunks as pieces, each with the path tolerance left for the planner's
     blending: what the band leaves after the proven bound, the arc sampling and the rounding
     (its worst case, or what rounding really moves a piece that comes in one chunk: a corner
-    the program gives in the output's digits is not moved at all)."""
+    the program gives in the output's digits is not moved at all).  ``ends``: the proven
+    distance of a one-chunk piece's first and last block (:func:`_end_bounds`); the joins
+    at its two ends (where it meets the neighbouring piece, often at a corner) may then be
+    rounded by what the band leaves after those (``Piece.end_blend_mm``)."""
     blend = None
     if budget.blends:
         blend = budget.total_mm - reference_error_mm - budget.rounding_mm - bound
@@ -149,11 +181,14 @@ def _pieces(chunks: Iterable[_Output], stream: Stream, budget: Budget, bound: fl
     if blend is not None and second is None:
         blend += budget.rounding_mm - _rounding_mm(first.points, budget)
     rest = itertools.chain((first, second), source) if second is not None else (first,)
+    end_blend = None
+    if blend is not None and ends is not None and second is None:
+        end_blend = (blend + bound - ends[0], blend + bound - ends[1])
     for chunk in rest:  # one chunk at a time: the second walk of a long window is not kept
         if len(chunk.points) > 1:
             yield Piece(points_mm=chunk.points, feed_mm_min=chunk.feeds, bound_mm=bound,
                         decimals=budget.decimals, run=stream.run, stream=stream,
-                        blend_mm=blend)
+                        blend_mm=blend, end_blend_mm=end_blend)
 
 
 def _rounding_mm(points_mm: FloatArray, budget: Budget) -> float:
@@ -185,7 +220,9 @@ def curve_check(window: Window, stream: Stream) -> BandCheck:
 
 
 def _owned(window: Window, stream: Stream, merge_short: bool,
-           blocks_mm: float | None = None) -> Iterator[_Output]:
+           blocks_mm: float | None = None,
+           rule: tuple[FloatArray, float, FloatArray | None] | None = None
+           ) -> Iterator[_Output]:
     """The window's owned output, chunk by chunk, from data point ``own[0]`` exactly to data
     point ``own[1]`` exactly (a closed window: around the whole curve), the walk's points in
     between; each chunk starts with the point the previous one ended on.
@@ -193,7 +230,9 @@ def _owned(window: Window, stream: Stream, merge_short: bool,
     merge_short : a first or last step shorter than the chord is folded into its neighbour
     (the walk meets a data point wherever it is, so the steps next to it are short).
     blocks_mm : instead of the walk, the longest blocks whose chords keep the polyline within
-    this distance (:func:`~subtraj.core.walk.blocks.plan`), in one chunk."""
+    this distance (:func:`~subtraj.core.walk.blocks.plan`), in one chunk; ``rule`` their
+    junction rule and noise (:func:`_junction_rule`) and the distance per vertex (None: the
+    same everywhere), or None."""
     curve = stream.curve
     if stream.nurbs is not None:  # the baseline's walk, whole
         samples = stream.samples
@@ -215,7 +254,9 @@ def _owned(window: Window, stream: Stream, merge_short: bool,
                           np.array([lo, hi]), stream)
         return
     if blocks_mm is not None:
-        points, segment, arc = blocks.plan(curve, v0, v1, blocks_mm)
+        least_cos, noise, limit = rule if rule is not None else (None, 0.0, None)
+        points, segment, arc = blocks.plan(curve, v0, v1, blocks_mm, least_cos=least_cos,
+                                           noise_mm=noise, limit_mm=limit)
         points[0], points[-1] = first_point, last_point  # the data points, exactly
         yield _with_feeds(points, np.minimum(segment, last_seg), arc, stream)
         return
@@ -261,6 +302,52 @@ def _owned(window: Window, stream: Stream, merge_short: bool,
     yield _with_feeds(held_p, held_s, held_a, stream)
 
 
+def _junction_rule(window: Window, stream: Stream, budget: Budget,
+                   band_mm: float | FloatArray) -> tuple[FloatArray, float] | None:
+    """The junction rule of the profile's planner for this window's blocks and its rounding
+    noise (see :func:`~subtraj.core.walk.blocks.plan`; None: the planner has no junction
+    deviation), the blocks staying within ``band_mm`` (or (P,) per vertex) of the polyline:
+    the planner's parameters, and one block's time from the line's bytes over the serial
+    line and the controller's parse rate."""
+    model = budget.controller
+    if model.junction_deviation_mm is None or not model.accel_mm_s2:
+        return None
+    curve = stream.curve
+    digits = len(str(int(float(np.abs(window.points_mm).max()) / budget.unit_mm)))
+    line_bytes = 3 + curve.vertices_mm.shape[1] * (3 + digits + budget.decimals)
+    block_s = max(10.0 * line_bytes / model.baud if model.baud else 0.0,
+                  1.0 / model.block_rate if model.block_rate else 0.0)
+    step_mm = 1.0 / model.steps_per_mm if model.steps_per_mm else 0.0
+    rule = junction_rule(curve.vertices_mm, curve.arc_mm, curve.closed,
+                         stream.feed_mm_min_v / 60.0, accel_mm_s2=model.accel_mm_s2,
+                         deviation_mm=model.junction_deviation_mm,
+                         buffer_blocks=model.lookahead, block_s=block_s, band_mm=band_mm,
+                         step_mm=step_mm)
+    return rule, QUANTIZATION * step_mm
+
+
+def _local_polyline(window: Window, stream: Stream, intervals: FloatArray) -> FloatArray:
+    """(P,) per vertex of the curve's polyline: the largest Fréchet pair distance near it (the
+    bound of the reference intervals its segments are paired with, and their neighbours:
+    the pairing searches one segment either side of the hint), so that a step over vertices
+    v..w is within that distance of the reference wherever the polyline is; vertices
+    outside the owned part get the largest of all."""
+    a, b = window.own
+    curve = stream.curve
+    index = curve.data_index[a : b + 1]
+    count = len(curve.vertices_mm)
+    segment = np.arange(index[0], index[-1])
+    hint = np.searchsorted(index - index[0], segment - index[0], side="right") - 1
+    hint = np.minimum(np.maximum(hint, 0), len(intervals) - 1)
+    padded = np.concatenate([intervals[:1], intervals, intervals[-1:]])
+    near = np.maximum(np.maximum(padded[hint], padded[hint + 1]), padded[hint + 2])
+    out = np.full(count, float(intervals.max()))
+    if len(near):
+        out[index[0] : index[-1]] = near
+        out[index[0] + 1 : index[-1] + 1] = np.maximum(out[index[0] + 1 : index[-1] + 1], near)
+    return out
+
+
 def straight(window: Window) -> bool:
     """The owned points lie on one straight segment, in order (a plunge, a straight line):
     :attr:`Window.straight`, worked out once per window."""
@@ -275,11 +362,12 @@ def _with_feeds(points: FloatArray, segment: IntArray, arc: FloatArray,
 
 def _chord_check(
     window: Window, stream: Stream, chunks: Iterable[_Output], budget: Budget, polyline: float,
-    intervals: FloatArray | None,
+    intervals: FloatArray | None, local: FloatArray | None = None,
 ) -> tuple[list[_Output] | None, float, FloatArray | None]:
     """One pass over the owned output: (the chunks if they fit in :data:`KEEP_STEPS`, else
-    None; the largest distance of the polyline from any step's chord; the bound per owned
-    interval)."""
+    None; the largest distance of the polyline from any step's chord, or, with ``local``
+    (P,), the largest of a step's chord distance plus the polyline bound near it (see
+    :func:`_local_polyline`); the bound per owned interval)."""
     measure = budget.against == "moves" and stream.nurbs is None
     x = stream.curve.vertices_mm
     per_interval = None if intervals is None else intervals.copy()
@@ -290,16 +378,19 @@ def _chord_check(
     kept: list[_Output] | None = []
     steps = 0
     worst = 0.0
+    base = 0.0 if local is not None else polyline
     for chunk in chunks:
         if measure and len(chunk.points) > 1:
             dev = _chord_deviation(x, chunk)
+            if local is not None:  # the polyline bound over each step's vertices
+                dev = dev + _span_max(local, chunk.segment[:-1], chunk.segment[1:] + 1)
             worst = max(worst, float(dev.max()))
             if per_interval is not None and data_arc is not None:
                 mid = 0.5 * (chunk.arc[:-1] + chunk.arc[1:])
                 which = np.minimum(np.maximum(np.searchsorted(data_arc, mid, side="right") - 1,
                                               0), len(per_interval) - 1)
-                np.maximum.at(per_interval, which, polyline + dev)
-            if not polyline + worst <= budget.band_mm:
+                np.maximum.at(per_interval, which, base + dev)
+            if not base + worst <= budget.band_mm:
                 return [], worst, per_interval  # out of the band already: stop walking
         steps += len(chunk.points) - 1
         if kept is not None:
@@ -307,6 +398,16 @@ def _chord_check(
             if steps > KEEP_STEPS:
                 kept = None  # too many to keep: a second pass writes them
     return kept, worst, per_interval
+
+
+def _span_max(values: FloatArray, first: IntArray, last: IntArray) -> FloatArray:
+    """(K,) the largest of ``values`` (P,) from index first[k] to last[k] (inclusive, both
+    non-decreasing in k)."""
+    padded = np.append(values, values[-1])  # reduceat needs an index past the last one
+    bounds = np.empty(2 * len(first), dtype=np.int64)
+    bounds[0::2] = first
+    bounds[1::2] = np.minimum(last + 1, len(values))
+    return np.maximum.reduceat(padded, bounds)[0::2]
 
 
 def _chord_deviation(x: FloatArray, chunk: _Output) -> FloatArray:
@@ -349,8 +450,8 @@ def refine(window: Window, verdict: Verdict, budget: Budget, rounds: int) -> lis
     bad = np.flatnonzero(~(intervals <= budget.band_mm)) + a  # in the window's indices
     if b - a <= 1 or len(bad) == 0:
         raise GeometryError(
-            f"cannot keep a straight move within {budget.band_mm * 1000:.3g} um "
-            f"(bound {verdict.bound_mm * 1000:.3g} um)"
+            f"cannot keep a straight move within {plain(budget.band_mm * 1000)} um "
+            f"(bound {plain(verdict.bound_mm * 1000)} um)"
         )
     if rounds < DENSIFY_ROUNDS:
         near = np.unique(np.minimum(np.maximum(np.concatenate([bad - 1, bad, bad + 1]), a), b - 1))
