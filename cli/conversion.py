@@ -25,6 +25,7 @@ from subtraj.cli.output import atomic_text_output
 from subtraj.cli.spool import Spool
 from subtraj.cli.workers import WindowWorkers, worker_count
 from subtraj.core.pipeline import Recorder, Summary, writes_blocks
+from subtraj.core.units import plain
 from subtraj.gcode import program
 from subtraj.gcode.formats import format_for
 from subtraj.gcode.output_format import Format
@@ -180,7 +181,7 @@ def summary_line(outcome: Outcome) -> str:
     return (
         f"subtraj: {outcome.name}: {s.lines} lines, {s.verbatim} verbatim, {s.runs} runs "
         f"({s.pieces} pieces), {s.steps} steps, {levels}, within "
-        f"{s.max_bound_mm * 1000:.3g} um {against}"
+        f"{plain(s.max_bound_mm * 1000)} um {against}"
         f"{sizes.size_note(outcome.input_bytes, outcome.output_bytes)}"
     )
 

@@ -7,6 +7,7 @@ profile a longer period).
 
 from __future__ import annotations
 
+from subtraj.core.units import plain
 from subtraj.gcode.settings import Settings
 from subtraj.gcode.verdict import human_bytes
 
@@ -23,7 +24,7 @@ def size_note(input_bytes: int, output_bytes: int) -> str:
         return ""
     if not input_bytes:
         return f", output {human_bytes(output_bytes)}"
-    return (f", output {human_bytes(output_bytes)} ({output_bytes / input_bytes:.3g}x the "
+    return (f", output {human_bytes(output_bytes)} ({plain(output_bytes / input_bytes)}x the "
             "input)")
 
 
@@ -40,5 +41,5 @@ def size_warning(name: str, settings: Settings, input_bytes: int,
                    "as the band allows; or a longer --period")
     else:
         cheaper = fmt.cheaper
-    return (f"{name}: warning: the output is {human_bytes(output_bytes)}, {ratio:.3g}x its "
+    return (f"{name}: warning: the output is {human_bytes(output_bytes)}, {plain(ratio)}x its "
             f"input: {cheaper}")

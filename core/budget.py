@@ -19,6 +19,8 @@ from typing import Literal
 
 from subtraj.core.errors import UsageError
 from subtraj.core.job import MAX_DECIMALS, Controller, Digits, Job
+from subtraj.core.units import plain
+from subtraj.core.walk.junctions import POLYLINE_SHARE, step_decimals
 
 __all__ = ["Budget", "budget_for", "decimals_for_chord", "run_decimals", "ARC_SHARE",
            "FIT_SHARE"]
@@ -127,9 +129,9 @@ def _check_resolution(tolerance_mm: float, max_abs_mm: float) -> None:
     floor = RESOLUTION * max(max_abs_mm, 1.0)
     if not tolerance_mm > 100.0 * floor:
         raise UsageError(
-            f"the tolerance {tolerance_mm * 1000:.4g} um is below what float64 arithmetic "
-            f"resolves at coordinates up to {max(max_abs_mm, 1.0):.6g} mm "
-            f"(about {100.0 * floor * 1000:.2g} um): loosen --tolerance"
+            f"the tolerance {plain(tolerance_mm * 1000, 4)} um is below what float64 arithmetic "
+            f"resolves at coordinates up to {plain(max(max_abs_mm, 1.0), 6)} mm "
+            f"(about {plain(100.0 * floor * 1000, 2)} um): loosen --tolerance"
         )
 
 
@@ -158,6 +160,8 @@ def budget_for(
     blocks = output.blocks
     planner = controller.blend_share * tolerance if blocks and controller.blends else 0.0
     kink = _kink_decimals(job, step_s, unit_mm)
+    if blocks:  # whole steps of the axes: the planner rounds block ends to them
+        kink = max(kink, step_decimals(controller.steps_per_mm, unit_mm))
     _check_resolution(tolerance, max_abs_mm)
     if not job.source.programmed:
         requested = output.decimals
@@ -171,9 +175,9 @@ def budget_for(
         if not band > 0:
             least = _decimals_within(tolerance - planner, dims, unit_mm) + 1
             raise UsageError(
-                f"{decimals} output decimals move a point by up to {rounding * 1000:.4g} um, "
-                f"which leaves nothing of the tolerance {tolerance * 1000:.4g} um"
-                + (f" (the planner's share: {planner * 1000:.4g} um)" if planner else "")
+                f"{decimals} output decimals move a point by up to {plain(rounding * 1000, 4)} um, "
+                f"which leaves nothing of the tolerance {plain(tolerance * 1000, 4)} um"
+                + (f" (the planner's share: {plain(planner * 1000, 4)} um)" if planner else "")
                 + (f": give --decimals {least} or more" if requested is not None
                    and least <= MAX_DECIMALS else "")
             )
@@ -188,10 +192,11 @@ def budget_for(
     band = tolerance - reference_error_mm - rounding - planner
     if not band > 0:
         raise UsageError(
-            f"the tolerance {tolerance * 1000:.4g} um is too small for the arc sampling "
-            f"({reference_error_mm * 1000:.3g} um), {decimals} output decimals "
-            f"({rounding * 1000:.3g} um) and the planner's blending ({planner * 1000:.3g} um)"
+            f"the tolerance {plain(tolerance * 1000, 4)} um is too small for the arc sampling "
+            f"({plain(reference_error_mm * 1000)} um), {decimals} output decimals "
+            f"({plain(rounding * 1000)} um) and the planner's blending ({plain(planner * 1000)} um)"
         )
     return Budget(decimals=decimals, unit_mm=unit_mm, rounding_mm=rounding, band_mm=band,
-                  fit_mm=band * FIT_SHARE, against="moves", controller=controller,
+                  fit_mm=band * (FIT_SHARE if controller.junction_deviation_mm is None
+                                 else POLYLINE_SHARE), against="moves", controller=controller,
                   total_mm=tolerance, merge_short=blocks)

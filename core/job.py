@@ -109,7 +109,11 @@ class Controller:
     its planner (None: no limit); lookahead : blocks its planner looks ahead; it plans for
     the axes' acceleration (:attr:`accel_mm_s2`).  blends : its planner blends block joins
     within a tolerance that the output sets (a path mode such as ``G64 P``); blend_share :
-    the share of the band that blending may use.
+    the share of the band that blending may use.  junction_deviation_mm : Grbl's $11, its
+    planner slows at every join by it (None: the planner has none; see
+    :mod:`subtraj.core.walk.junctions`); baud : the serial line that brings the blocks (None:
+    none); steps_per_mm : the axes' resolution ($100...), to which the planner rounds the
+    block ends (None: not known).
     """
 
     period_s: float | None = None
@@ -121,6 +125,9 @@ class Controller:
     lookahead: int | None = None
     blends: bool = False
     blend_share: float = 0.0
+    junction_deviation_mm: float | None = None
+    baud: float | None = None
+    steps_per_mm: float | None = None
 
     @property
     def accel_mm_s2(self) -> float | None:

@@ -14,6 +14,7 @@ import math
 from subtraj.core.errors import InputError, UsageError
 from subtraj.core.prepare.arcs import run_length_mm
 from subtraj.core.toolpath import Run
+from subtraj.core.units import plain
 from subtraj.gcode.scan import Scan
 from subtraj.gcode.settings import Settings
 
@@ -92,9 +93,9 @@ def _too_long(periods: float, length_mm: float, settings: Settings) -> str:
     what = ("that many servo points to compute" if settings.format.blocks
             else f"a {human_bytes(periods * settings.format.step_chars)} table")
     took = _duration(periods * job.period_s)
-    return (f"its feed moves ({length_mm:.6g} mm) take {periods:.3g} servo periods of "
-            f"{period_ms:.6g} ms at their feed ({took}): {what}; the limit is "
-            f"{job.max_steps:.3g} (--max-steps N raises it)")
+    return (f"its feed moves ({plain(length_mm, 6)} mm) take {periods:,.0f} servo periods of "
+            f"{plain(period_ms, 6)} ms at their feed ({took}): {what}; the limit is "
+            f"{job.max_steps:,.0f} (--max-steps N raises it)")
 
 
 def _duration(seconds: float) -> str:

@@ -66,7 +66,8 @@ def test_a_square_point_list_stays_square(tmp_path: Path) -> None:
                                       "10ms", "-o", str(out), "--decimals", "9",
                                       "--corner-angle", "55"])
     assert result.exit_code == 0, result.output
-    xy = np.loadtxt(io.StringIO(out.read_text()), delimiter=",", skiprows=1)[:, 1:3]
+    xy = np.loadtxt(io.StringIO(out.read_text()), delimiter=",", skiprows=1,
+                    usecols=(1, 2))
     on_edge = np.minimum.reduce([np.abs(xy[:, 1]), np.abs(xy[:, 1] - 1), np.abs(xy[:, 0]),
                                  np.abs(xy[:, 0] - 2)])
     assert on_edge.max() < 1e-9  # no point leaves the square's edges

@@ -307,7 +307,7 @@ def test_convert_with_limit_writes_chords_of_the_feed(tmp_path) -> None:  # type
     result = CliRunner().invoke(cli, ["convert", path, "--feed", "6000", "--chord-error", "1um",
                                       "-o", str(out)])
     assert result.exit_code == 0, result.output
-    table = np.loadtxt(out, delimiter=",", skiprows=1)
+    table = np.loadtxt(out, delimiter=",", skiprows=1, usecols=range(8))
     step = np.linalg.norm(table[1:, 4:6], axis=1)
     feed = table[1:, 7]
     assert feed.max() < 6000.0

@@ -14,6 +14,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from subtraj.core.jit import compiled
+from subtraj.core.units import plain
 from subtraj.gcode import formatting
 from subtraj.gcode.formatting import FIXED, PLAIN, ROUNDED, Layout, format_table
 from subtraj.gcode.numbers import fixed
@@ -202,3 +203,12 @@ def test_a_one_block_piece_is_written_as_the_arrays_write_it(seed: int, decimals
         written.append((out.getvalue(), writer.blocks, writer._feed))
     assert written[0] == written[1]
     assert written[0][1] == len(pieces)
+
+
+@pytest.mark.parametrize(("value", "digits", "text"), [
+    (3490.2, 3, "3490"), (0.000123456, 3, "0.000123"), (2.5, 3, "2.5"), (1.0, 6, "1"),
+    (1234567.0, 3, "1234567"), (9.9996, 3, "10"), (-4e-05, 3, "-0.00004"), (0.0, 3, "0"),
+    (-1e-20, 3, "-0.00000000000000000001"),
+])
+def test_plain_numbers_never_have_an_exponent(value: float, digits: int, text: str) -> None:
+    assert plain(value, digits) == text

@@ -25,6 +25,7 @@ from subtraj.core.motion.limits import AxisLimits, decimals_for, rounding_allowa
 from subtraj.core.motion.path import PathGrid, path_grid
 from subtraj.core.motion.profile import SpeedProfile, time_parameterise
 from subtraj.core.toolpath import FloatArray, IntArray, frozen
+from subtraj.core.units import plain
 from subtraj.core.walk.servo_kernel import stream_walk, time_in_cell
 
 __all__ = ["ServoStream", "servo_stream", "entry_speed_mm_s", "walk_profile", "ACCEL_SHARE",
@@ -192,7 +193,7 @@ def _planned_limits(limits: AxisLimits, period_s: float, decimals: int | None,
     allow_v, allow_a, _ = rounding_allowance(digits, period_s)
     if allow_v >= limits.velocity_mm_s.min() or allow_a >= limits.accel_mm_s2.min():
         raise UsageError(f"{digits} decimals are too few at a period of {period_s} s: "
-                         f"rounding alone can add {allow_a:.6g} mm/s^2 to an axis's "
+                         f"rounding alone can add {plain(allow_a, 6)} mm/s^2 to an axis's "
                          f"acceleration (at least {decimals_for(limits, period_s)} decimals)")
     target = limits.reduced(allow_v, allow_a)
     plan = AxisLimits(velocity_mm_s=frozen(target.velocity_mm_s * VELOCITY_SHARE),
