@@ -306,7 +306,7 @@ class GcodeWriter:
             inner = piece.blend_mm
             points, feeds = piece.points_mm, piece.feed_mm_min
             for rows, steps, blend in ((slice(0, 2), slice(0, 1), max(ends[0], inner)),
-                                       (slice(1, -1), slice(1, -2), inner),
+                                       (slice(1, -1), slice(1, -1), inner),
                                        (slice(-2, None), slice(-1, None), max(ends[1], inner))):
                 self.piece(replace(piece, points_mm=points[rows], feed_mm_min=feeds[steps],
                                    blend_mm=blend, end_blend_mm=None))

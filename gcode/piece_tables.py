@@ -19,9 +19,9 @@ import numpy as np
 from subtraj.core.batch.pieces import PieceTable
 from subtraj.core.jit import compiled
 from subtraj.core.stream import Piece
-from subtraj.core.toolpath import Verbatim
+from subtraj.core.toolpath import FloatArray, IntArray, Run, Verbatim
 from subtraj.gcode.format_kernel import LIMIT
-from subtraj.gcode.gcode_writer import blend_step, path_mode_text
+from subtraj.gcode.gcode_writer import END_BLEND_GAIN, blend_step, path_mode_text
 from subtraj.gcode.profiles import check_line
 from subtraj.gcode.table_kernel import (
     F_BEGINS,
@@ -86,8 +86,9 @@ def write_piece_table(writer: GcodeWriter, table: PieceTable) -> None:
         return
     texts = _Texts(writer.newline)
     runs = table.runs
+    points, starts, owner, decimals, blend = _end_blocks(writer, table)
     scale = np.array([1.0 / run.unit_mm for run in runs])
-    run_first = np.searchsorted(table.run, np.arange(len(runs) + 1)).astype(np.int64)
+    run_first = np.searchsorted(owner, np.arange(len(runs) + 1)).astype(np.int64)
     run_feed = np.full(len(runs), -1, dtype=np.int64)
     words: dict[tuple[float, float], int] = {}
     for r in np.flatnonzero(np.diff(run_first)).tolist():  # the runs with pieces here
@@ -107,7 +108,7 @@ def write_piece_table(writer: GcodeWriter, table: PieceTable) -> None:
         restore[r] = texts.of(run.path_mode or default)
     flags[:, F_BEGINS] = table.begins
     flags[:, F_ENDS] = table.ends
-    mode = _modes(writer, table, texts)
+    mode = _modes(writer, table.runs, owner, blend, texts)
     verbatim_text = np.empty(len(verbatims), dtype=np.int64)
     verbatim_moves = np.empty(len(verbatims), dtype=np.uint8)
     for v, block in enumerate(verbatims):
@@ -122,17 +123,16 @@ def write_piece_table(writer: GcodeWriter, table: PieceTable) -> None:
     encoded = [text.encode("latin-1") for text in texts.texts]
     blob = np.frombuffer(b"".join(encoded), dtype=np.uint8)
     ends = np.cumsum([len(text) for text in encoded]).astype(np.int64)
-    longest = int(np.diff(table.starts).max()) if table.pieces else 0
+    longest = int(np.diff(starts).max()) if len(owner) else 0
     widest = int(np.diff(ends, prepend=0).max())
-    room = max(BUFFER_BYTES, 2 * piece_bytes(longest, dims, int(table.decimals.max(initial=0)),
+    room = max(BUFFER_BYTES, 2 * piece_bytes(longest, dims, int(decimals.max(initial=0)),
                                              widest), 8 * widest)
     out = np.empty(room, dtype=np.uint8)
-    points = np.ascontiguousarray(table.points_mm, dtype=np.float64)
     at = np.ascontiguousarray(at, dtype=np.int64)
     while True:
-        size, status = kernel(points, table.starts, table.decimals, mode, _STEPS, run_first,
-                              scale, axes, flags, run_feed, restore, at, verbatim_text,
-                              verbatim_moves, blob, ends, state, out)
+        size, status = kernel(points, starts, decimals, mode, _STEPS, run_first, scale, axes,
+                              flags, run_feed, restore, at, verbatim_text, verbatim_moves, blob,
+                              ends, state, out)
         writer.out.write(out[:size].tobytes().decode("latin-1"))
         if status == TABLE_DONE:
             break
@@ -142,8 +142,8 @@ def write_piece_table(writer: GcodeWriter, table: PieceTable) -> None:
     writer._mode = last[state[S_MODE]] if state[S_MODE] >= 0 else None
     writer._feed = last[state[S_FEED]][2:] if state[S_FEED] >= 0 else None
     writer._restore = last[state[S_RESTORE]] if state[S_RESTORE] >= 0 else None
-    if table.pieces:
-        writer._at = table.points_mm[-1] * (1.0 / runs[int(table.run[-1])].unit_mm)
+    if len(owner):
+        writer._at = points[-1] * (1.0 / runs[int(owner[-1])].unit_mm)
 
 
 def _in_range(table: PieceTable) -> bool:
@@ -154,19 +154,57 @@ def _in_range(table: PieceTable) -> bool:
     return math.isfinite(largest) and largest * 10.0 ** int(table.decimals.max()) < 0.5 * LIMIT
 
 
-def _modes(writer: GcodeWriter, table: PieceTable, texts: _Texts) -> np.ndarray:
+def _end_blocks(writer: GcodeWriter, table: PieceTable
+                ) -> tuple[FloatArray, IntArray, IntArray, IntArray, FloatArray]:
+    """The table's pieces as the writer writes them: (points, starts, run, decimals, blend)
+    with every piece whose end joins may be rounded by END_BLEND_GAIN more than its inner
+    ones (and that has three blocks or more) as three pieces, its first block, its inner
+    ones and its last, each with its own blend (:meth:`GcodeWriter.piece`)."""
+    starts = table.starts
+    points = np.ascontiguousarray(table.points_mm, dtype=np.float64)
+    blend, ends = table.blend_mm, table.end_blend_mm
+    counts = np.diff(starts)
+    if not writer.writing.path_mode or not table.pieces:
+        return points, starts, table.run, table.decimals, blend
+    with np.errstate(invalid="ignore"):
+        split = ((counts >= 4) & ~np.isnan(ends[:, 0]) & ~np.isnan(blend)
+                 & (np.maximum(ends[:, 0], ends[:, 1]) >= END_BLEND_GAIN * blend))
+    if not split.any():
+        return points, starts, table.run, table.decimals, blend
+    parts = np.where(split, 3, 1)
+    piece = np.repeat(np.arange(table.pieces), parts)
+    which = np.arange(len(piece)) - np.repeat(np.cumsum(parts) - parts, parts)  # 0, 1, 2
+    whole = ~split[piece]
+    lo = starts[piece] + np.where(whole | (which == 0), 0, np.where(which == 1, 1,
+                                                                    counts[piece] - 2))
+    hi = np.where(whole, starts[piece + 1], np.where(which == 0, lo + 2, np.where(
+        which == 1, starts[piece + 1] - 1, starts[piece + 1])))
+    sizes = hi - lo
+    rows = np.arange(int(sizes.sum())) - np.repeat(np.cumsum(sizes) - sizes - lo, sizes)
+    inner = blend[piece]
+    first, last = ends[piece, 0], ends[piece, 1]
+    new_blend = np.where(whole | (which == 1), inner,
+                         np.where(which == 0, np.where(inner > first, inner, first),
+                                  np.where(inner > last, inner, last)))
+    new_starts = np.concatenate([[0], np.cumsum(sizes)]).astype(np.int64)
+    return (points[rows], new_starts, table.run[piece].astype(np.int64),
+            table.decimals[piece].astype(np.int64), new_blend)
+
+
+def _modes(writer: GcodeWriter, runs: tuple[Run, ...], owner: IntArray, blend: FloatArray,
+           texts: _Texts) -> np.ndarray:
     """Each piece's path mode line as a text (-1: none), its ``{band}`` rounded down as
     :func:`~subtraj.gcode.gcode_writer.path_mode_line` rounds it."""
-    mode = np.full(table.pieces, -1, dtype=np.int64)
+    mode = np.full(len(owner), -1, dtype=np.int64)
     template = writer.writing.path_mode
-    if template is None or not table.pieces:
+    if template is None or not len(owner):
         return mode
-    has = ~np.isnan(table.blend_mm)
-    unit = np.array([run.unit_mm for run in table.runs])[table.run]
+    has = ~np.isnan(blend)
+    unit = np.array([run.unit_mm for run in runs])[owner]
     for unit_mm in np.unique(unit[has]).tolist():
         chosen = has & (unit == unit_mm)
         step = blend_step(unit_mm)
-        value = np.maximum(np.floor(table.blend_mm[chosen] / unit_mm / step * (1.0 + 1e-12)),
+        value = np.maximum(np.floor(blend[chosen] / unit_mm / step * (1.0 + 1e-12)),
                            1.0) * step
         found, which = np.unique(value, return_inverse=True)
         text_of = np.array([texts.of(path_mode_text(template, band, unit_mm))
@@ -188,11 +226,13 @@ def _entry_by_entry(writer: GcodeWriter, table: PieceTable, verbatims: list[Verb
         for i in np.flatnonzero(table.run == r).tolist():
             points = table.points_mm[table.starts[i] : table.starts[i + 1]]
             blend = float(table.blend_mm[i])
+            first, last = table.end_blend_mm[i].tolist()
             writer.piece(Piece(points_mm=points,
                                feed_mm_min=np.full(len(points) - 1,
                                                    float(table.feed_mm_min[r])),
                                bound_mm=0.0, decimals=int(table.decimals[i]), run=run,
-                               stream=None, blend_mm=None if math.isnan(blend) else blend))
+                               stream=None, blend_mm=None if math.isnan(blend) else blend,
+                               end_blend_mm=None if math.isnan(first) else (first, last)))
         if table.ends[r]:
             writer.run_end(run)
     for block in verbatims[v:]:

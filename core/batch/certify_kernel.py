@@ -37,13 +37,14 @@ from ..certify.pairs_kernel import pair_bound
 from ..curves.adaptive_kernel import adaptive_loop, capacity
 from ..curves.fit_kernel import FIT_SOLVED, fit_open
 from ..nearest_kernel import chord_deviation_loop, nearest_loop
-from ..walk.blocks_kernel import plan_blocks
+from ..walk.blocks_kernel import NO_RULE, plan_blocks
 
 __all__ = ["certify_windows", "PARAMS", "LIMITS", "RECORD", "VALUES", "DONE", "FALLBACK",
            "P_CHORD", "P_RULE_CHORD", "P_FIT", "P_BAND", "P_TOTAL", "P_REFERENCE",
            "P_ROUNDING", "P_UNIT", "P_STEP", "P_BLENDS", "L_MAX_LEVEL", "L_MAX_VERTICES",
            "L_BLOCK_SAFETY", "L_BACKTRACK", "L_DENSIFY_ROUNDS", "L_REPEAT", "L_STRAIGHT",
-           "L_DENSE", "R_START", "R_WINDOW", "R_LOW", "R_HIGH", "V_BOUND", "V_BLEND"]
+           "L_DENSE", "L_KEEP_STEPS", "R_START", "R_WINDOW", "R_LOW", "R_HIGH", "V_BOUND",
+           "V_BLEND", "V_END_FIRST", "V_END_LAST"]
 
 # the columns of ``params``, one row a window: the chord build_curve checks, the chord of the
 # paper's level rule (inf: none), the budget's fit, band, total tolerance, the window's
@@ -53,17 +54,18 @@ P_CHORD, P_RULE_CHORD, P_FIT, P_BAND, P_TOTAL, P_REFERENCE, P_ROUNDING, P_UNIT, 
     P_BLENDS = range(10)
 PARAMS = 10
 # the entries of ``limits``: MAX_LEVEL, MAX_VERTICES, BLOCK_SAFETY, BACKTRACK,
-# DENSIFY_ROUNDS, REPEAT_MM, the straightness tolerance, the shortest interval densified
+# DENSIFY_ROUNDS, REPEAT_MM, the straightness tolerance, the shortest interval densified,
+# KEEP_STEPS (a longer piece's ends get no blend of their own)
 L_MAX_LEVEL, L_MAX_VERTICES, L_BLOCK_SAFETY, L_BACKTRACK, L_DENSIFY_ROUNDS, L_REPEAT, \
-    L_STRAIGHT, L_DENSE = range(8)
-LIMITS = 8
+    L_STRAIGHT, L_DENSE, L_KEEP_STEPS = range(9)
+LIMITS = 9
 # a record (one certified window or part of one, :meth:`Summary.add`'s unit): its first
 # point in ``out_points``, its window, its lowest and highest level; its values: the proven
-# bound and the blend (NaN: none)
+# bound, the blend, and the blends of the joins at its first and last block (NaN: none)
 R_START, R_WINDOW, R_LOW, R_HIGH = range(4)
 RECORD = 4
-V_BOUND, V_BLEND = range(2)
-VALUES = 2
+V_BOUND, V_BLEND, V_END_FIRST, V_END_LAST = range(4)
+VALUES = 4
 #: A window's status: certified here (its records written), or left to the per-window path.
 DONE, FALLBACK = 0, 1
 
@@ -276,14 +278,14 @@ def _after(values: np.ndarray, x: float) -> int:
 
 def _chords(vertices: np.ndarray, arc: np.ndarray, index: np.ndarray, a: int, b: int,
             points: np.ndarray, segment: np.ndarray, block_arc: np.ndarray, polyline: float,
-            per_interval: np.ndarray, backtrack: float) -> float:
+            per_interval: np.ndarray, backtrack: float, dev: np.ndarray) -> float:
     """:func:`subtraj.core.certify.check._chord_check` of one chunk of blocks: the largest
-    distance of the polyline from a block's chord (the bound per owned interval raised to
-    ``polyline`` + each block's, into ``per_interval``)."""
+    distance of the polyline from a block's chord (each block's into ``dev`` (K - 1,), the
+    bound per owned interval raised to ``polyline`` + each block's, into
+    ``per_interval``)."""
     steps = points.shape[0] - 1
     if steps < 1:
         return 0.0
-    dev = np.empty(steps)
     chord_deviation_loop(vertices, points, segment, backtrack, dev)
     data_arc = np.empty(b - a + 1)
     for k in range(b - a + 1):
@@ -307,6 +309,54 @@ def _chords(vertices: np.ndarray, arc: np.ndarray, index: np.ndarray, a: int, b:
     if not nan and largest > worst:  # max(0.0, dev.max()), Python's max
         worst = largest
     return worst
+
+
+def _largest(a: float, b: float) -> float:
+    """``np.maximum(a, b)``: NaN if either is."""
+    if a != a:
+        return a
+    if b != b:
+        return b
+    return a if a >= b else b
+
+
+def _near(index: np.ndarray, a: int, b: int, intervals: np.ndarray, count: int) -> np.ndarray:
+    """:func:`subtraj.core.certify.check._local_polyline`: (count,) per polyline vertex the
+    largest band bound of the owned intervals its segments pair with and their neighbours
+    (``intervals`` (b - a,) the band proof's), the largest of all outside the owned part."""
+    intervals_n = intervals.shape[0]
+    most = intervals[0]
+    for k in range(1, intervals_n):
+        most = _largest(most, intervals[k])
+    out = np.full(count, most)
+    first = index[a]
+    last = index[b]
+    near = np.empty(last - first)
+    h = 0
+    for k in range(last - first):  # hint: searchsorted(index - first, k, 'right') - 1
+        while h + 1 <= b - a and index[a + h + 1] - first <= k:
+            h += 1
+        hint = min(max(h, 0), intervals_n - 1)
+        value = intervals[max(hint - 1, 0)]  # padded[hint], padded[hint + 1], ...
+        value = _largest(value, intervals[hint])
+        near[k] = _largest(value, intervals[min(hint + 1, intervals_n - 1)])
+    for k in range(last - first):
+        out[first + k] = near[k]
+    for k in range(last - first):  # on the copy before: out[first + 1 : last + 1]
+        v = first + k + 1
+        held = near[k + 1] if k + 1 < last - first else most
+        out[v] = _largest(held, near[k])
+    return out
+
+
+def _span(values: np.ndarray, first: int, last: int) -> float:
+    """:func:`subtraj.core.certify.check._span_max` of one step: the largest of ``values``
+    from ``first`` to ``last`` (inclusive, clipped to the end)."""
+    stop = min(last + 1, values.shape[0])
+    value = values[first]
+    for k in range(first + 1, stop):
+        value = _largest(value, values[k])
+    return value
 
 
 def _refined(pts: np.ndarray, lo: int, count: int, a: int, b: int, per_interval: np.ndarray,
@@ -371,8 +421,9 @@ def certify_windows(points: np.ndarray, starts: np.ndarray, own: np.ndarray,
     it is written); a window marked FALLBACK on entry is skipped.  Each certified window (or part, in order) is a record: its
     points (the first where the tool is) at ``out_points[out_records[r, R_START] ..
     out_records[r + 1, R_START] - 1]`` (the record after the last is left open: its start is
-    ``used[0]``), the window ``R_WINDOW``, its levels ``R_LOW``, ``R_HIGH``, its proven bound
-    and blend (NaN: none) in ``out_values[r]``.  used (4,) int64: the points and records
+    ``used[0]``), the window ``R_WINDOW``, its levels ``R_LOW``, ``R_HIGH``; its proven
+    bound, blend and the blends of its first and last join (NaN: none) in
+    ``out_values[r]``.  used (4,) int64: the points and records
     written so far, read and advanced (a call that stops early keeps what it finished), and
     the windows and parts of windows tried and refined (counted, redone ones included)."""
     dim = points.shape[1]
@@ -384,6 +435,8 @@ def certify_windows(points: np.ndarray, starts: np.ndarray, own: np.ndarray,
     repeat = limits[L_REPEAT]
     straight_mm = limits[L_STRAIGHT]
     dense_mm = limits[L_DENSE]
+    keep_steps = int(limits[L_KEEP_STEPS])
+    no_limit = np.zeros(0)
     windows = starts.shape[0] - 1
     stack = np.empty((16, 5), dtype=np.int64)  # (arena start, count, a, b, rounds)
     arena = np.empty((64, dim))
@@ -426,6 +479,9 @@ def certify_windows(points: np.ndarray, starts: np.ndarray, own: np.ndarray,
             bound = 0.0
             per_interval = np.empty(0)
             certified = False
+            ends = False
+            end_first = 0.0
+            end_last = 0.0
             if _straight(arena, at, a, b, straight_mm):  # the segment itself, one block
                 blocks = np.empty((2, dim))
                 for d in range(dim):
@@ -453,10 +509,16 @@ def certify_windows(points: np.ndarray, starts: np.ndarray, own: np.ndarray,
                     v0 = index[a]
                     v1 = index[b]
                     size = v1 - v0 + 2
-                    plan = np.empty((size, dim))
-                    segment = np.empty(size, dtype=np.int64)
-                    block_arc = np.empty(size)
-                    made = plan_blocks(vertices, arc, v0, v1, delta, plan, segment, block_arc)
+                    rule = np.full(vertices.shape[0], NO_RULE)
+                    while True:
+                        plan = np.empty((size, dim))
+                        segment = np.empty(size, dtype=np.int64)
+                        block_arc = np.empty(size)
+                        made = plan_blocks(vertices, arc, v0, v1, delta, no_limit, rule, 0.0,
+                                           plan, segment, block_arc)
+                        if made >= 0:
+                            break
+                        size *= 2
                     last_seg = vertices.shape[0] - 2
                     for d in range(dim):
                         plan[0, d] = arena[at + a, d]
@@ -464,11 +526,19 @@ def certify_windows(points: np.ndarray, starts: np.ndarray, own: np.ndarray,
                     for k in range(made):
                         segment[k] = min(segment[k], last_seg)
                     blocks = plan[:made]
+                    band_intervals = per_interval.copy()
+                    dev = np.empty(max(made - 1, 0))
                     worst = _chords(vertices, arc, index, a, b, blocks, segment[:made],
-                                    block_arc[:made], polyline, per_interval, backtrack)
+                                    block_arc[:made], polyline, per_interval, backtrack, dev)
                     if polyline + worst <= band:
                         bound = polyline + worst
                         certified = True
+                        if blends and 0 < made - 1 <= keep_steps:  # check._end_bounds
+                            near = _near(index, a, b, band_intervals, vertices.shape[0])
+                            end_first = dev[0] + _span(near, segment[0], segment[1] + 1)
+                            end_last = dev[made - 2] + _span(near, segment[made - 2],
+                                                             segment[made - 1] + 1)
+                            ends = True
             if certified:
                 records = used[1]
                 if records >= out_records.shape[0] or \
@@ -476,17 +546,24 @@ def certify_windows(points: np.ndarray, starts: np.ndarray, own: np.ndarray,
                     full = True
                     break
                 blend = np.nan
+                first_blend = np.nan
+                last_blend = np.nan
                 if blends:
                     blend = params[w, P_TOTAL] - params[w, P_REFERENCE] \
                         - params[w, P_ROUNDING] - bound
                     blend += params[w, P_ROUNDING] - _rounding(blocks, 0, blocks.shape[0],
                                                                unit, step)
+                    if ends:
+                        first_blend = blend + bound - end_first
+                        last_blend = blend + bound - end_last
                 out_records[records, R_START] = used[0]
                 out_records[records, R_WINDOW] = w
                 out_records[records, R_LOW] = low
                 out_records[records, R_HIGH] = high
                 out_values[records, V_BOUND] = bound
                 out_values[records, V_BLEND] = blend
+                out_values[records, V_END_FIRST] = first_blend
+                out_values[records, V_END_LAST] = last_blend
                 for k in range(blocks.shape[0]):
                     for d in range(dim):
                         out_points[used[0] + k, d] = blocks[k, d]

@@ -49,7 +49,8 @@ class Records:
     """The certified windows (and parts of windows, in order) of a group: status (K,) of each
     window; points (Q, D), record r's at starts[r] .. starts[r + 1] - 1 (starts (N + 1,));
     window (N,), low / high (N,) its levels, bound (N,) its proven bound, blend (N,) its
-    blend (NaN: none); tried, refined : windows and parts of windows tried and refined."""
+    blend, end_blend (N, 2) the blends of its first and last join (NaN: none); tried, refined :
+    windows and parts of windows tried and refined."""
 
     status: IntArray
     points: FloatArray
@@ -59,6 +60,7 @@ class Records:
     high: IntArray
     bound: FloatArray
     blend: FloatArray
+    end_blend: FloatArray
     tried: int = 0
     refined: int = 0
 
@@ -221,15 +223,16 @@ class Emitter:
             feed_mm_min=np.array(stretch.feeds, dtype=np.float64), points_mm=points,
             starts=piece_starts.astype(np.int64), run=owner.astype(np.int64),
             decimals=decimals[records.window[chosen]].astype(np.int64),
-            blend_mm=records.blend[chosen], verbatims=tuple(stretch.verbatims),
+            blend_mm=records.blend[chosen], end_blend_mm=records.end_blend[chosen],
+            verbatims=tuple(stretch.verbatims),
             verbatim_at=np.array(stretch.verbatim_at, dtype=np.int64))
         for array in (table.begins, table.ends, table.feed_mm_min, table.points_mm,
                       table.starts, table.run, table.decimals, table.blend_mm,
-                      table.verbatim_at):
+                      table.end_blend_mm, table.verbatim_at):
             array.setflags(write=False)
         self.sink.piece_table(table)
 
 
 NO_RECORDS = Records(np.zeros(0, dtype=np.int64), np.zeros((0, 3)), np.zeros(1, dtype=np.int64),
-                      np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64),
-                      np.zeros(0, dtype=np.int64), np.zeros(0), np.zeros(0))
+                     np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64),
+                     np.zeros(0, dtype=np.int64), np.zeros(0), np.zeros(0), np.zeros((0, 2)))

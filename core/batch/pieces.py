@@ -30,8 +30,10 @@ class PieceTable:
     more, the first where the tool is).  run : (N,) int64 each piece's run (index into
     ``runs``, non-decreasing).  decimals : (N,) int64 the digits each is written with (output
     units); blend_mm : (N,) float64 how far the planner may round its joins (NaN: no path
-    mode is set for it).  verbatims : the V verbatim blocks, in order; verbatim_at : (V,)
-    int64 the run each comes before (R: after the last run), non-decreasing.
+    mode is set for it); end_blend_mm : (N, 2) float64 how far it may round the joins at the
+    piece's first and last block (``Piece.end_blend_mm``; NaN: as the others).  verbatims :
+    the V verbatim blocks, in order; verbatim_at : (V,) int64 the run each comes before (R:
+    after the last run), non-decreasing.
     """
 
     runs: tuple[Run, ...]
@@ -43,6 +45,7 @@ class PieceTable:
     run: IntArray
     decimals: IntArray
     blend_mm: FloatArray
+    end_blend_mm: FloatArray
     verbatims: tuple[Verbatim, ...] = ()
     verbatim_at: IntArray = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
 

@@ -39,6 +39,7 @@ from subtraj.core.batch.certify_kernel import (
     L_BLOCK_SAFETY,
     L_DENSE,
     L_DENSIFY_ROUNDS,
+    L_KEEP_STEPS,
     L_MAX_LEVEL,
     L_MAX_VERTICES,
     L_REPEAT,
@@ -52,6 +53,8 @@ from subtraj.core.batch.certify_kernel import (
     RECORD,
     V_BLEND,
     V_BOUND,
+    V_END_FIRST,
+    V_END_LAST,
     VALUES,
     certify_windows,
 )
@@ -68,7 +71,7 @@ from subtraj.core.batch.prepare_kernel import (
     WINDOW_FIELDS,
     prepare_windows,
 )
-from subtraj.core.certify.check import BLOCK_SAFETY, DENSE_MM, DENSIFY_ROUNDS
+from subtraj.core.certify.check import BLOCK_SAFETY, DENSE_MM, DENSIFY_ROUNDS, KEEP_STEPS
 from subtraj.core.certify.pairs_kernel import BACKTRACK
 from subtraj.core.curves.levels import MAX_VERTICES
 from subtraj.core.errors import SubtrajError
@@ -87,14 +90,15 @@ _R = TypeVar("_R")
 
 def batchable(job: Job, sink: object) -> bool:
     """Whether :func:`convert_batched` does ``job`` into ``sink``: G-code in, G-code blocks
-    at one feed out (adaptive levels, no servo stream), a sink that takes tables, and kernels
-    built ahead of time."""
+    at one feed out (adaptive levels, no servo stream, a planner without a junction rule), a
+    sink that takes tables, and kernels built ahead of time."""
     from subtraj.core.pipeline import writes_blocks
     from subtraj.core.servo import streams_servo
 
     curve = job.curve
     return (job.source.programmed and writes_blocks(job) and not streams_servo(job)
             and curve.scheme == "nonuniform" and curve.adaptive and curve.level is None
+            and job.output.controller.junction_deviation_mm is None
             and isinstance(sink, TableSink) and ahead_of_time())
 
 
@@ -223,6 +227,7 @@ def _limits() -> FloatArray:
     limits[L_REPEAT] = REPEAT_MM
     limits[L_STRAIGHT] = STRAIGHT_MM
     limits[L_DENSE] = DENSE_MM
+    limits[L_KEEP_STEPS] = KEEP_STEPS
     return limits
 
 
@@ -289,7 +294,8 @@ def certify_arrays(points: FloatArray, starts: IntArray, own: IntArray, params: 
     values = out_values[: used[1]]
     return Records(status, out_points[: used[0]], np.append(table[:, R_START], used[0]),
                    table[:, R_WINDOW].copy(), table[:, R_LOW].copy(), table[:, R_HIGH].copy(),
-                   values[:, V_BOUND].copy(), values[:, V_BLEND].copy(), int(used[2]),
+                   values[:, V_BOUND].copy(), values[:, V_BLEND].copy(),
+                   np.ascontiguousarray(values[:, [V_END_FIRST, V_END_LAST]]), int(used[2]),
                    int(used[3]))
 
 
