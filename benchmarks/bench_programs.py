@@ -9,7 +9,13 @@ subtraj's peak RSS.  Real CAM programs
 (many short runs, arcs, tool changes) are the hard case: each run is fitted and proven on its
 own, whatever its size.
 
-Usage: ``python benchmarks/bench_programs.py FILE... [--repeat N] [--json OUT]``.
+``--tolerance 0.01mm`` is passed to subtraj; ``--zigzag MOVES`` adds a generated zig-zag
+(:func:`programs.zigzag_program`); ``--against EXE`` converts each program once more with
+another subtraj (another install: the per-window path of a build without the batch stage, say)
+and reports whether its output has the same bytes.
+
+Usage: ``python benchmarks/bench_programs.py FILE... [--repeat N] [--tolerance T]
+[--zigzag MOVES] [--against EXE] [--json OUT]``.
 """
 
 from __future__ import annotations
@@ -22,6 +28,7 @@ import tempfile
 from pathlib import Path
 
 from bench_cam import executables, figures, interleaved, report, three_ways
+from programs import zigzag_program
 
 
 def first_run(command: list[str], home: str) -> tuple[int, str]:
@@ -34,20 +41,32 @@ def first_run(command: list[str], home: str) -> tuple[int, str]:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("programs", nargs="+", type=Path)
+    parser.add_argument("programs", nargs="*", type=Path)
     parser.add_argument("--repeat", type=int, default=2)
+    parser.add_argument("--tolerance", help="subtraj's --tolerance (default: its own)")
+    parser.add_argument("--zigzag", type=int, default=0, help="add a zig-zag of MOVES moves")
+    parser.add_argument("--against", help="another subtraj whose output must be the same")
     parser.add_argument("--json", type=Path)
     args = parser.parse_args()
     subtraj, rs274 = executables()
+    options = [] if args.tolerance is None else ["--tolerance", args.tolerance]
     rows = []
     with tempfile.TemporaryDirectory() as home:
-        out = str(Path(home) / "out.ngc")
-        for program in (path.resolve() for path in args.programs):
-            command = [subtraj, "convert", str(program), "-o", out]
+        out, other = str(Path(home) / "out.ngc"), str(Path(home) / "other.ngc")
+        programs = [path.resolve() for path in args.programs]
+        if args.zigzag:
+            programs.append(Path(home) / f"zigzag_{args.zigzag}.ngc")
+            zigzag_program(programs[-1], args.zigzag)
+        for program in programs:
+            command = [subtraj, "convert", str(program), *options, "-o", out]
             status, said = first_run(command, home)
             row: dict[str, object] = {"program": program.name, "bytes": program.stat().st_size,
                                       "status": status, "summary": said[-160:]}
             if status == 0:  # a refused program is reported, not timed
+                if args.against:
+                    first_run([args.against, "convert", str(program), *options, "-o", other],
+                              home)
+                    row["same_bytes"] = Path(out).read_bytes() == Path(other).read_bytes()
                 row.update(figures(interleaved(three_ways(command, rs274, program), home,
                                                args.repeat)))
             rows.append(row)

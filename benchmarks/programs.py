@@ -5,6 +5,9 @@ optional long lead-in line, then thousands of short ``G1`` segments along a smoo
 wavy spiral, with the digits and feed of a real post.  Run as a script it writes one:
 ``python benchmarks/programs.py OUT.ngc --lines 200000 [--lead-in-mm 20] [--feed 600]``.
 
+:func:`zigzag_program` writes a zig-zag of short 3-D moves with a corner every third move (a
+raster's worst case: thousands of runs of three moves): ``--zigzag 150000``.
+
 :func:`spiral_points` writes a point list (``x,y`` rows): an Archimedean spiral with its points
 evenly spaced along it, optionally with one long straight segment among the short ones, or a
 closed ring (a wavy circle whose last row repeats the first).  A ``.csv``/``.xy`` OUTPUT
@@ -19,7 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["cam_program", "spiral_points"]
+__all__ = ["cam_program", "spiral_points", "zigzag_program"]
 
 
 def cam_program(
@@ -68,6 +71,28 @@ def cam_program(
         if chunk:
             out.write("\n".join(chunk) + "\n")
         out.write("\n".join(tail) + "\n")
+    return path.stat().st_size
+
+
+def zigzag_program(path: Path, moves: int, *, feed_mm_min: float = 1200.0) -> int:
+    """Write a zig-zag of ``moves`` moves to ``path``; returns its size in bytes.
+
+    Each leg is three moves 0.2 mm apart in x, 0.6 mm each in y (a turn of about 142 degrees
+    between legs), slightly wavy in y and z so that no two legs are alike.
+    """
+    with open(path, "w", encoding="ascii") as out:
+        out.write(f"G21 G90 G94 G17\nS12000 M3\nG0 X0 Y0 Z1\nG1 Z0 F{feed_mm_min:.1f}\n")
+        chunk: list[str] = []
+        for i in range(1, moves + 1):
+            leg, k = divmod(i, 3)
+            x = i * 0.2
+            y = (k if leg % 2 == 0 else 3 - k) * 0.6 + 0.01 * math.sin(0.37 * i)
+            z = -0.1 + 0.02 * math.sin(0.05 * x)
+            chunk.append(f"X{x:.3f} Y{y:.3f} Z{z:.3f}")
+            if len(chunk) >= 65536:
+                out.write("\n".join(chunk) + "\n")
+                chunk.clear()
+        out.write("\n".join([*chunk, "G0 Z5", "M5", "M2"]) + "\n")
     return path.stat().st_size
 
 
@@ -127,7 +152,11 @@ def main() -> None:
     parser.add_argument("--points", type=int, default=200_000, help="point lists: rows")
     parser.add_argument("--long-mm", type=float, default=0.0, help="point lists: long segment")
     parser.add_argument("--closed", action="store_true", help="point lists: a closed ring")
+    parser.add_argument("--zigzag", type=int, default=0, help="a zig-zag of this many moves")
     args = parser.parse_args()
+    if args.zigzag:
+        print(f"{args.output}: {zigzag_program(args.output, args.zigzag)} bytes")
+        return
     if args.output.suffix.lower() in (".csv", ".txt", ".xy", ".xyz"):
         size = spiral_points(args.output, args.points, long_mm=args.long_mm,
                              closed=args.closed, decimals=max(args.decimals, 5))

@@ -24,12 +24,13 @@ from __future__ import annotations
 
 import collections
 import contextlib
+import importlib
 import os
 import queue
 import signal
 import sys
 import threading
-from collections.abc import Callable, Iterable, Iterator
+from collections.abc import Iterable, Iterator
 from types import TracebackType
 from typing import Any
 
@@ -193,14 +194,14 @@ class WindowWorkers:
         while ahead:
             yield self._back(ahead.popleft(), taken, count)
 
-    def ordered(self, function: Callable[..., Any],
-                tasks: Iterable[tuple[Any, tuple[Any, ...] | None]]
+    def ordered(self, function: str, tasks: Iterable[tuple[Any, tuple[Any, ...] | None]]
                 ) -> Iterator[tuple[Any, Any]]:
         """``(key, function(*arguments))`` for each ``(key, arguments)`` of ``tasks``, in
         order, the calls made by the workers in turn (a
-        :class:`~subtraj.core.batch.stage.TaskMap`; ``function`` is sent by name, the
-        arguments as arrays).  At most :data:`AHEAD` tasks per worker are out at a time;
-        a key without arguments waits behind them (at most :data:`MAX_WAITING`)."""
+        :class:`~subtraj.core.batch.stage.TaskMap`; ``function`` is ``"module:name"``, found
+        in the worker, the arguments go as arrays).  At most :data:`AHEAD` tasks per worker
+        are out at a time; a key without arguments waits behind them (at most
+        :data:`MAX_WAITING`)."""
         count = self.count
         ahead: collections.deque[tuple[Any, int | None]] = collections.deque()
         sent = 0
@@ -302,10 +303,11 @@ def _serve(conn: Any, parent: int, job: Job) -> None:
     batches: queue.SimpleQueue[Any] = queue.SimpleQueue()
     threading.Thread(target=_read, args=(conn, batches), daemon=True).start()
     while (batch := batches.get()) is not None:
-        if isinstance(batch, tuple):  # a task: ("call", function, arguments)
-            _, function, arguments = batch
+        if isinstance(batch, tuple):  # a task: ("call", "module:name", arguments)
+            _, name, arguments = batch
             try:
-                result = function(*arguments)
+                module, attribute = name.split(":")
+                result = getattr(importlib.import_module(module), attribute)(*arguments)
             except Exception as error:  # noqa: BLE001 - the parent raises it at its task
                 result = error
             conn.send(result)

@@ -41,13 +41,14 @@ def test_each_kernel_is_pure_and_exported(module: str, function: str) -> None:
     imported |= {(node.module or "").split(".")[0] for node in ast.walk(tree)
                  if isinstance(node, ast.ImportFrom) and node.level == 0}
     assert imported <= PURE_IMPORTS, f"{module} imports {sorted(imported - PURE_IMPORTS)}"
-    # relative imports: only of other kernels' modules (the build loads them from the tree)
-    package = module.rsplit(".", 1)[0]
+    # relative imports: only of other kernels' modules (the build loads them from the tree),
+    # of this package (``.x``) or of another one of the same folder (``..curves.x``)
     kernel_modules = {m for m, _, _, _ in KERNELS}
     for node in ast.walk(tree):
         if isinstance(node, ast.ImportFrom) and node.level > 0:
-            assert node.level == 1 and f"{package}.{node.module}" in kernel_modules, (
-                f"{module} imports .{node.module}, not a kernel's module")
+            package = module.rsplit(".", node.level)[0]
+            assert package.count(".") >= 1 and f"{package}.{node.module}" in kernel_modules, (
+                f"{module} imports {'.' * node.level}{node.module}, not a kernel's module")
     if jit.ahead_of_time():
         assert hasattr(importlib.import_module(EXTENSION), export_name(module, function))
         assert jit.compiled(kernel) is not kernel

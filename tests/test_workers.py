@@ -13,6 +13,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 from stops import PATIENCE_S, alive, children, skip_if_ignored, temporary_files, wait_for
 
@@ -65,15 +66,19 @@ def test_the_workers_write_the_same_bytes(tmp_path: Path, count: int) -> None:
 
 @needs_workers
 @pytest.mark.parametrize("failure", ["bad input", "a bug"])
+@pytest.mark.parametrize("batched", [False, True], ids=["window by window", "batched"])
 def test_a_window_error_is_reported_as_in_one_process(tmp_path: Path, failure: str,
+                                                      batched: bool,
                                                       monkeypatch: pytest.MonkeyPatch) -> None:
     """A window that fails in a worker (the workers are forked from this process, the failure
     patched in) fails the conversion as it does in one process: the same exit status and
-    message, located at the window's line, and no output."""
+    message, located at the window's line, and no output.  Batched, a group's task fails in
+    its worker (a bug); a refusal comes from the per-window path, in the parent."""
     from click.testing import CliRunner
 
     from subtraj.cli.main import cli
     from subtraj.core import pipeline
+    from subtraj.core.batch import stage
     from subtraj.core.errors import GeometryError
 
     certified = pipeline._certified
@@ -86,6 +91,17 @@ def test_a_window_error_is_reported_as_in_one_process(tmp_path: Path, failure: s
         return certified(window, job, summary)
 
     monkeypatch.setattr(pipeline, "_certified", failing)
+    if batched:
+        arrays = stage.certify_arrays
+
+        def failing_arrays(points, starts, own, params, fallback):  # type: ignore[no-untyped-def]
+            if failure == "a bug" and points[:, 1].max() > 15.0:  # the second run's group
+                raise ZeroDivisionError("simulated bug")
+            return arrays(points, starts, own, params, np.ones_like(fallback))
+
+        monkeypatch.setattr(stage, "certify_arrays", failing_arrays)
+    else:
+        monkeypatch.setattr(stage, "batchable", lambda job, sink: False)
     source = program(tmp_path / "p.ngc", runs=2, moves=6_000)
     results = []
     for count in ("0", "2"):

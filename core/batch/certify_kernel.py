@@ -418,12 +418,12 @@ def certify_windows(points: np.ndarray, starts: np.ndarray, own: np.ndarray,
         first and last point each window owns (its own indices); params : (K, PARAMS) its
         budget (the ``P_*`` columns); limits : (LIMITS,) the constants (``L_*``).
     status (K,) int64: DONE, or FALLBACK (the per-window path does that window; nothing of
-    it is written); a window marked FALLBACK on entry is skipped.  Each certified window (or part, in order) is a record: its
-    points (the first where the tool is) at ``out_points[out_records[r, R_START] ..
-    out_records[r + 1, R_START] - 1]`` (the record after the last is left open: its start is
-    ``used[0]``), the window ``R_WINDOW``, its levels ``R_LOW``, ``R_HIGH``; its proven
-    bound, blend and the blends of its first and last join (NaN: none) in
-    ``out_values[r]``.  used (4,) int64: the points and records
+    it is written); a window marked FALLBACK on entry is skipped.  Each certified window (or
+    part, in order) is a record: its points (the first where the tool is) at
+    ``out_points[out_records[r, R_START] .. out_records[r + 1, R_START] - 1]`` (the record
+    after the last is left open: its start is ``used[0]``), the window ``R_WINDOW``, its
+    levels ``R_LOW``, ``R_HIGH``; its proven bound, blend and the blends of its first and
+    last join (NaN: none) in ``out_values[r]``.  used (4,) int64: the points and records
     written so far, read and advanced (a call that stops early keeps what it finished), and
     the windows and parts of windows tried and refined (counted, redone ones included)."""
     dim = points.shape[1]

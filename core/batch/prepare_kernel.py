@@ -181,9 +181,9 @@ def prepare_windows(points: np.ndarray, lines: np.ndarray, sources: np.ndarray, 
     straight moves, cut at its corners, turns whose cosine is below ``limit`` where
     ``corners_on``, into windows of about ``window_points`` with ``overlap`` points of
     context, graded by ``growth``), a RANGE (one window owning ``S_OWN_A .. S_OWN_B``,
-    graded) or a WINDOW (one window, copied as it is).  Each window goes to ``out_windows[used[1]]`` (the ``W_*`` columns), its
-    points and lines from ``out_points[used[0]]``, ``out_lines[used[0]]``; used (2,) int64 is
-    read and advanced."""
+    graded) or a WINDOW (one window, copied as it is).  Each window goes to
+    ``out_windows[used[1]]`` (the ``W_*`` columns), its points and lines from
+    ``out_points[used[0]]``, ``out_lines[used[0]]``; used (2,) int64 is read and advanced."""
     dim = points.shape[1]
     for s in range(first, sources.shape[0]):
         start = sources[s, S_START]

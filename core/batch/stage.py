@@ -82,10 +82,9 @@ from subtraj.core.prepare.spacing import GROWTH
 from subtraj.core.prepare.windows import OVERLAP_POINTS, STRAIGHT_MM, WINDOW_POINTS, Preparer
 from subtraj.core.toolpath import FloatArray, IntArray, Item, Verbatim
 
-__all__ = ["convert_batched", "batchable", "certify_arrays", "TaskMap"]
+__all__ = ["convert_batched", "batchable", "certify_arrays", "TaskMap", "CERTIFY_TASK"]
 
 _K = TypeVar("_K")
-_R = TypeVar("_R")
 
 
 def batchable(job: Job, sink: object) -> bool:
@@ -106,11 +105,16 @@ def batchable(job: Job, sink: object) -> bool:
 class TaskMap(Protocol):
     """Runs tasks elsewhere (worker processes), giving their results back in order."""
 
-    def ordered(self, function: Callable[..., _R],
-                tasks: Iterable[tuple[_K, tuple[Any, ...] | None]]) -> Iterator[tuple[_K, _R | None]]:
+    def ordered(self, function: str, tasks: Iterable[tuple[_K, tuple[Any, ...] | None]]
+                ) -> Iterator[tuple[_K, Any]]:
         """``(key, function(*arguments))`` for each ``(key, arguments)`` of ``tasks``, in
-        order (``(key, None)`` where the arguments are None); ``tasks`` is read ahead."""
+        order (``(key, None)`` where the arguments are None); ``tasks`` is read ahead.
+        function : ``"module:name"`` (found where the task runs: no code is sent)."""
         ...
+
+
+#: The task of a group, by name (:class:`TaskMap`).
+CERTIFY_TASK = f"{__name__}:certify_arrays"
 
 
 @dataclass
@@ -148,7 +152,7 @@ def convert_batched(items: Iterable[Item], job: Job, sink: Any, *,
         done = ((prepared, None if task is None else certify_arrays(*task))
                 for prepared, task in ready)
     else:
-        done = tasks.ordered(certify_arrays, ready)
+        done = tasks.ordered(CERTIFY_TASK, ready)
     for prepared, records in done:
         emitter.group(prepared.group, prepared.windows,
                       _NO_RECORDS if records is None else records, prepared.params,
@@ -168,7 +172,7 @@ def _groups(items: Iterable[Item], job: Job) -> Iterator[_Ready]:
     preparer = Preparer(job)
     group = Group()
     for item in items:
-        if type(item) is Verbatim:
+        if isinstance(item, Verbatim):
             group.events.append(item)
         else:
             adding = group.add(item, preparer, job.source.programmed)

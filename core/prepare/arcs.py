@@ -82,7 +82,7 @@ class _ArcPlan(NamedTuple):
     sweep: float
     r0: float
     r1: float
-    count: int
+    samples: int
     error_mm: float
 
 
@@ -112,7 +112,7 @@ def sampled_arcs(start: FloatArray, end: FloatArray, centre: FloatArray,
     as its plan says, back to back (each arc's last point exactly its end): the operations
     of :func:`sample_arc` on all of them at once."""
     u, v, w = axes
-    counts = np.array([plan.count for plan in plans], dtype=np.int64)
+    counts = np.array([plan.samples for plan in plans], dtype=np.int64)
     total = int(counts.sum())
     first = np.cumsum(counts) - counts
     of = np.repeat(np.arange(len(plans)), counts)
@@ -149,7 +149,7 @@ def sample_arcs(points_mm: FloatArray, arcs: Arcs, moves: IntArray, lines: IntAr
                                    max_error_mm))
         except GeometryError as exc:
             raise exc.located(line=int(lines[moves[k] + 1]), col=1) from None
-    counts = np.array([plan.count for plan in plans], dtype=np.int64)
+    counts = np.array([plan.samples for plan in plans], dtype=np.int64)
     error = max(plan.error_mm for plan in plans)
     return sampled_arcs(start, end, centre, plans, arcs.plane), counts, error
 

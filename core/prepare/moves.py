@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from subtraj.core.errors import GeometryError
 from subtraj.core.prepare.arcs import sample_arcs
 from subtraj.core.toolpath import FloatArray, IntArray, Run
 
