@@ -26,8 +26,10 @@ import numpy as np
 from subtraj.core.budget import ARC_SHARE, Budget
 from subtraj.core.certify import Verdict, curve_check, refine
 from subtraj.core.errors import GeometryError, InputError, quote
+from subtraj.core.geometry import cumulative_length
 from subtraj.core.job import MAX_DECIMALS, Job
 from subtraj.core.motion.check import LimitRatios, limit_ratios
+from subtraj.core.motion.corners import round_corner
 from subtraj.core.motion.limits import AxisLimits, axis_limits, decimals_for
 from subtraj.core.motion.profile import polyline_tolerance_mm
 from subtraj.core.motion.servo import entry_speed_mm_s, servo_stream
@@ -153,7 +155,13 @@ class ServoRuns:
     def window(self, window: Window) -> Iterator[tuple[Piece, Stream | None, float]]:
         """The rows of what came before ``window`` (pieces with their stream and bound):
         every stretch but the last, which waits for the one after it."""
+        first = max(len(self._pending) - 1, 0)
         self._pending.extend(self._plan(window))
+        for k in range(first, len(self._pending) - 1):
+            if self._pending[k].stops_at_end:
+                joined = self._round(self._pending[k], self._pending[k + 1])
+                if joined is not None:
+                    self._pending[k], self._pending[k + 1] = joined
         while len(self._pending) > 1:
             yield from self._stream(self._pending.popleft(), following=self._pending[0])
 
@@ -266,6 +274,39 @@ class ServoRuns:
         return [_Planned(window, xs, ss - ss[0], cs, False, stops and n == len(x_cut) - 1,
                          data_arc - ss[0], data_lines, stream, bound, budget)
                 for n, (xs, ss, cs) in enumerate(zip(x_cut, s_cut, c_cut, strict=True))]
+
+    def _round(self, tail: _Planned, head: _Planned) -> tuple[_Planned, _Planned] | None:
+        """A stop between two stretches of one run that meet (a corner, a split) rounded
+        inside the band instead (:func:`~subtraj.core.motion.corners.round_corner`): the
+        tail then ends on the head, moving; None where it cannot be."""
+        if (tail.closed or head.closed or tail.window.run is not head.window.run
+                or tail.budget is None or head.budget is None
+                or not np.array_equal(tail.vertices_mm[-1], head.vertices_mm[0])):
+            return None
+        limits = run_limits(self.job, tail.window.run.dims)
+        sagitta = max(polyline_tolerance_mm(limits, self.job.period_s), 1e-9)
+        band = min(tail.budget.band_mm, head.budget.band_mm)
+        if self.job.source.programmed:
+            reference = _programmed_near(tail.window, head.window)
+        else:  # a point list's band is measured from its curve
+            reference = np.vstack([tail.vertices_mm, head.vertices_mm[1:]])
+        rounded = round_corner(tail.vertices_mm, head.vertices_mm, reference, band,
+                               sagitta_mm=sagitta)
+        if rounded is None:
+            return None
+        tail_x, head_x = rounded.tail_mm, rounded.head_mm
+        tail_s, head_s = cumulative_length(tail_x), cumulative_length(head_x)
+        cut, end = rounded.head_cut_mm, float(tail.arc_mm[-1]) - rounded.head_cut_mm
+        corner_cap = min(float(np.interp(end, tail.arc_mm, tail.cap_mm_s)),
+                         float(np.interp(cut, head.arc_mm, head.cap_mm_s)))
+        tail_cap = np.interp(np.minimum(tail_s, end), tail.arc_mm, tail.cap_mm_s)
+        tail_cap = np.where(tail_s > end, np.minimum(tail_cap, corner_cap), tail_cap)
+        head_cap = np.interp(head_s + cut, head.arc_mm, head.cap_mm_s)
+        bound = max(tail.bound_mm, head.bound_mm, rounded.bound_mm)
+        return (replace(tail, vertices_mm=tail_x, arc_mm=tail_s, cap_mm_s=tail_cap,
+                        stops_at_end=False, bound_mm=bound),
+                replace(head, vertices_mm=head_x, arc_mm=head_s, cap_mm_s=head_cap,
+                        data_arc_mm=head.data_arc_mm - cut, bound_mm=bound))
 
     def _move_path(self, move: Move, line: int
                    ) -> tuple[FloatArray, FloatArray, list[int]] | None:
@@ -390,6 +431,16 @@ class ServoRuns:
         """After the last run and block: the machine stays where the stream ends."""
         if self._check is not None:
             self._check.rest()
+
+
+def _programmed_near(tail: Window, head: Window, most: int = 64) -> FloatArray:
+    """The programmed polyline around the corner where ``tail``'s owned points end and
+    ``head``'s begin (machine coordinates): at most ``most`` points each side."""
+    end, start = tail.own[1], head.own[0]
+    before = tail.points_mm[max(end - most, 0):end + 1]
+    after = head.points_mm[start + 1:start + 1 + most]
+    offset = np.asarray(tail.run.offset_mm[: tail.points_mm.shape[1]])
+    return np.ascontiguousarray(np.vstack([before, after]) + offset)
 
 
 def _light_run(dims: int) -> Run:

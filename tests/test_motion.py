@@ -25,7 +25,7 @@ from subtraj.core.motion import (
     sharp_vertices,
     time_parameterise,
 )
-from subtraj.core.motion.corners import fillet_corners, fillet_radius_mm
+from subtraj.core.motion.corners import corner_arc, fillet_corners, fillet_radius_mm
 from subtraj.core.motion.profile import kink_allowance, polyline_tolerance_mm
 from subtraj.core.motion.servo import ACCEL_SHARE, ServoStream
 
@@ -290,19 +290,32 @@ def test_compiled_and_python_give_the_same_rows(monkeypatch: pytest.MonkeyPatch)
 
 # -- corners --------------------------------------------------------------------------------
 
-def test_fillet_stays_in_the_band() -> None:
+def test_fillet_stays_in_the_band_both_ways() -> None:
     x, _ = line((0.0, 0.0), (4.0, 0.0), (4.0, 4.0))
     band = 0.01
     rounded, arc = fillet_corners(x, np.array([1]), band, sagitta_mm=1e-6)
     radius = fillet_radius_mm(math.pi / 2, band)
-    assert radius == pytest.approx(band / (1.0 - math.cos(math.pi / 4)))
-    # the farthest point from the two segments is the arc's middle, band away; the vertex
-    # nearest it is within half an angular step of it
-    away = np.minimum(np.abs(rounded[:, 1]), np.abs(rounded[:, 0] - 4.0))
+    half = math.cos(math.pi / 4)
+    assert radius == pytest.approx(band * half / (1.0 - half))
+    # the corner is the band away from the arc's middle; the arc's middle is band cos(45)
+    # from the two segments (the vertex nearest it within half an angular step of it)
+    corner = np.linalg.norm(rounded - x[1], axis=1).min()
     step = 2.0 * math.acos(1.0 - 1e-6 / radius)
-    assert band - radius * step <= away.max() <= band * (1 + 1e-12)
+    assert band * (1 - 1e-12) <= corner <= band + radius * step
+    away = np.minimum(np.abs(rounded[:, 1]), np.abs(rounded[:, 0] - 4.0))
+    assert band * half - radius * step <= away.max() <= band * half * (1 + 1e-12)
     assert np.array_equal(rounded[0], x[0]) and np.array_equal(rounded[-1], x[-1])
     assert np.all(np.diff(arc) > 0)
+
+
+def test_a_corner_arc_fits_its_segments_and_skips_reversals() -> None:
+    short = corner_arc(np.array([-0.001, 0.0]), np.zeros(2), np.array([0.0, 1.0]), 0.01,
+                       sagitta_mm=1e-7)
+    assert short is not None and np.allclose(short[0], [-0.001, 0.0])  # lowered to fit
+    assert corner_arc(np.array([-1.0, 0.0]), np.zeros(2), np.array([-1.0, 0.01]), 0.01,
+                      sagitta_mm=1e-7) is None  # a turn of 179.4 degrees
+    assert corner_arc(np.array([-1.0, 0.0]), np.zeros(2), np.array([1.0, 0.0]), 0.01,
+                      sagitta_mm=1e-7) is None  # straight
 
 
 # -- properties -----------------------------------------------------------------------------

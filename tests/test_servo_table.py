@@ -18,7 +18,7 @@ from hypothesis import strategies as st
 
 from subtraj.cli.main import cli
 from subtraj.core.errors import UsageError
-from subtraj.core.motion import axis_limits, limit_ratios
+from subtraj.core.motion import axis_limits, limit_ratios, servo_stream
 from subtraj.gcode.program import convert_text
 
 from curves import smooth_points
@@ -99,3 +99,69 @@ def test_random_curves_stream_within_the_limits(curve: tuple[np.ndarray, bool],
     steps = np.linalg.norm(np.diff(rows, axis=0), axis=1)
     assert steps.max() <= feed / 60.0 * period * (1 + 1e-6) + rounding
     assert np.allclose(table[:, 0], np.arange(len(table)) * period)
+
+
+def _polygon_program(points: np.ndarray, feed: float) -> str:
+    lines = ["G21 G90 G17", f"G0 X{points[0, 0]:.4f} Y{points[0, 1]:.4f}",
+             f"G1 X{points[1, 0]:.4f} Y{points[1, 1]:.4f} F{feed:.1f}"]
+    lines += [f"G1 X{x:.4f} Y{y:.4f}" for x, y in points[2:]]
+    return "\n".join([*lines, "M2", ""])
+
+
+def _distance_to_polyline(points: np.ndarray, polyline: np.ndarray) -> np.ndarray:
+    """(N,) each point's distance from the polyline (M, D)."""
+    step = np.linalg.norm(np.diff(polyline, axis=0), axis=1)
+    polyline = polyline[np.concatenate([[True], step > 0.0])]
+    a, b = polyline[None, :-1, :], polyline[None, 1:, :]
+    ab = b - a
+    out = []
+    for lo in range(0, len(points), 256):
+        p = points[lo:lo + 256, None, :]
+        t = np.clip(((p - a) * ab).sum(-1) / (ab * ab).sum(-1), 0.0, 1.0)
+        out.append(np.linalg.norm(p - (a + t[..., None] * ab), axis=-1).min(axis=1))
+    return np.concatenate(out)
+
+
+def _turns(count: int) -> np.ndarray:
+    angles = np.linspace(0.0, 2.0 * np.pi, count + 1)
+    return np.round(np.c_[5.0 * np.cos(angles), 5.0 * np.sin(angles)], 4)
+
+
+CORNER_PATHS = {
+    "square": np.array([[0.0, 0.0], [10.0, 0.0], [10.0, 10.0], [0.0, 10.0], [0.0, 0.0]]),
+    "hexagon": _turns(6),
+    "zigzag": np.array([[0.0, 0.0], [2.0, 1.0], [4.0, 0.0], [6.0, 1.0], [8.0, 0.0]]),
+    "hairpins": np.array([[0.0, 0.0], [5.0, 0.0], [0.0, 0.2], [5.0, 0.4], [0.0, 0.6]]),
+}
+
+
+@pytest.mark.parametrize("name", sorted(CORNER_PATHS))
+def test_corners_are_rounded_inside_the_band_not_stopped_at(name: str) -> None:
+    """Each sharp corner is taken moving on an arc inside the band (a hairpin, nearly a
+    reversal, is a stop): the rows stay within the band of the program, the program within
+    the band of the rows (both ways), within the limits, faster than stopping."""
+    points, band, feed = CORNER_PATHS[name], 0.01, 1200.0
+    table = _rows(convert_text(_polygon_program(points, feed), kind="gcode", to="csv",
+                               tolerance_mm=band, max_velocity_mm_s=100.0,
+                               max_accel_mm_s2=1000.0, corner_angle_deg=20.0))
+    rows = table[:, 1:3]
+    assert limit_ratios(rows, 0.001, axis_limits(100.0, 1000.0, axes=2)).within
+    start = int(np.flatnonzero(np.all(np.abs(rows - points[0]) < 1e-9, axis=1))[0])
+    cut = rows[start:]  # from the rapid's end
+    assert _distance_to_polyline(cut, points).max() <= band
+    dense = np.vstack([a + np.linspace(0, 1, 2001)[:, None] * (b - a)
+                       for a, b in zip(points[:-1], points[1:], strict=True)])
+    assert _distance_to_polyline(dense, cut).max() <= band
+    speed = np.linalg.norm(np.diff(cut, axis=0), axis=1) / 0.001
+    near = [np.linalg.norm(cut - corner, axis=1).argmin() for corner in points[1:-1]]
+    at_corner = np.array([speed[max(k - 1, 0):k + 1].max() for k in near])
+    if name == "hairpins":
+        assert at_corner.max() < 1.0  # turns of about 175 degrees: stops
+        return
+    assert at_corner.min() > 2.0  # moving through every corner
+    vertices = np.asarray(points, dtype=np.float64)
+    arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(vertices, axis=0), axis=1))])
+    stopped = servo_stream(vertices, arc, axis_limits(100.0, 1000.0, axes=2), period_s=0.001,
+                           feed_cap_mm_s=feed / 60.0,
+                           stops=np.arange(1, len(vertices) - 1, dtype=np.int64))
+    assert len(cut) - 1 < stopped.steps
