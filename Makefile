@@ -28,9 +28,12 @@ install: $(STAMP)
 
 demo: install
 	@mkdir -p out
+	$(BIN)/subtraj convert samples/fusion_flower.nc --tolerance 0.01mm -o out/fusion_flower.ngc
+	$(BIN)/subtraj convert samples/fusion_flower.nc --tolerance 0.01mm --max-velocity 100mm/s \
+	    --max-accel 1000mm/s^2 -o out/fusion_flower.csv
 	$(BIN)/subtraj convert samples/gears.csv --feed 600mm/min --period 1ms -o out/gears.ngc
-	$(BIN)/subtraj convert samples/gears.csv --feed 600mm/min --period 1ms -o out/gears.csv
-	@echo "wrote out/gears.ngc and out/gears.csv"; head -n 12 out/gears.ngc
+	@echo "wrote out/fusion_flower.ngc (G-code), out/fusion_flower.csv (its servo table), out/gears.ngc"
+	@head -n 14 out/fusion_flower.ngc; head -n 3 out/fusion_flower.csv
 
 lint: install
 	$(BIN)/ruff check core gcode cli tests benchmarks samples setup.py

@@ -179,11 +179,17 @@ def summary_line(outcome: Outcome) -> str:
     levels = (f"level {s.levels[0]}" if s.levels[0] == s.levels[1]
               else f"levels {s.levels[0]}-{s.levels[1]}") if s.pieces else "no curve"
     return (
-        f"subtraj: {outcome.name}: {s.lines} lines, {s.verbatim} verbatim, {s.runs} runs "
-        f"({s.pieces} pieces), {s.steps} steps, {levels}, within "
+        f"subtraj: {outcome.name}: {_count(s.lines, 'line')}, {s.verbatim} verbatim, "
+        f"{_count(s.runs, 'run')} ({_count(s.pieces, 'piece')}), {_count(s.steps, 'step')}, "
+        f"{levels}, within "
         f"{plain(s.max_bound_mm * 1000)} um {against}"
         f"{sizes.size_note(outcome.input_bytes, outcome.output_bytes)}"
     )
+
+
+def _count(count: int, noun: str) -> str:
+    """'1 run', '3 runs'."""
+    return f"{count} {noun}" if count == 1 else f"{count} {noun}s"
 
 
 def warnings_of(outcome: Outcome) -> list[str]:

@@ -59,9 +59,11 @@ CORE_OPTIONS: list[Callable[[Callable[..., Any]], Callable[..., Any]]] = [
                       "Taylor step."),
     click.option("--corner-angle", type=click.FloatRange(0, 180, min_open=True),
                  show_default="30 G-code, 180 (none) point lists",
-                 help="Turns sharper than this (degrees) are corners, reached exactly."),
+                 help="Turns sharper than this (degrees) are corners: reached exactly by "
+                      "blocks, rounded inside the band by a servo table."),
     click.option("--profile", default=DEFAULT_PROFILE, show_default=True, metavar="NAME|FILE.yaml",
-                 help="G-code output: machine profile (linuxcnc, grbl, generic or a YAML file)."),
+                 help="The machine: its controller's period, axis limits and G-code rules "
+                      "(linuxcnc, grbl, generic or a YAML file)."),
     click.option("--start", "start", metavar="X,Y,Z",
                  help="A table of a program: where the machine starts (machine coordinates, "
                       "mm; default 0,0,0, a homed machine)."),
@@ -69,7 +71,7 @@ CORE_OPTIONS: list[Callable[[Callable[..., Any]], Callable[..., Any]]] = [
                  help="A table of a program: LinuxCNC's tool table, for G43's tool length "
                       "offsets (default: every tool's is 0)."),
     click.option("--max-steps", type=click.FloatRange(min=1), default=DEFAULT_MAX_STEPS,
-                 show_default="1e8", metavar="N",
+                 show_default="100,000,000", metavar="N",
                  help="Refuse (before any work) an input whose moves take more servo periods "
                       "than this at their feed."),
 ]

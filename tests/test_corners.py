@@ -86,4 +86,4 @@ def test_point_lists_are_one_smooth_run_by_default(tmp_path: Path) -> None:
     for extra in ([], ["--corner-angle", "180"]):
         result = CliRunner().invoke(cli, ["convert", str(source), "--feed", "600", *extra])
         assert result.exit_code == 0, result.output
-        assert "1 runs (1 pieces)" in result.stderr
+        assert "1 run (1 piece)" in result.stderr

@@ -185,7 +185,7 @@ def test_laser_sample_converts_without_z(tmp_path: Path) -> None:
     blocks = [line for line in out.read_text().splitlines() if line.startswith("G1 ")]
     source = (SAMPLES / "sheetcam_laser.ngc").read_text().splitlines()
     moves = [line for line in source if line.startswith(("G1 ", "G01 ", "X"))]
-    assert "1 runs" not in result.stderr and " 0 runs" not in result.stderr
+    assert " 1 run " not in result.stderr and " 0 runs" not in result.stderr
     # smoothed, not passed through: generated blocks (5 decimals) in place of the moves
     assert len(blocks) > 100 and not set(blocks) & set(moves)
     assert not any("Z" in line for line in blocks)
