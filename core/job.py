@@ -258,7 +258,8 @@ class Output:
     decimals : digits after the point (None: automatic).  digits : what the output's syntax
         lets a number hold (:class:`Digits`).
     whole_motion : every motion of a program is streamed, in machine coordinates: the moves
-        written back verbatim (rapids, moves left alone) and the dwells too (a servo table).
+        written back verbatim (rapids, moves left alone) and the dwells too (a servo table),
+        from ``start_mm`` (x, y, z machine coordinates, mm), where the machine rests first.
     """
 
     blocks: bool = True
@@ -266,6 +267,7 @@ class Output:
     decimals: int | None = None
     digits: Digits = ANY_DIGITS
     whole_motion: bool = False
+    start_mm: tuple[float, float, float] = (0.0, 0.0, 0.0)
 
 
 @dataclass(frozen=True)
@@ -358,6 +360,7 @@ def make_job(
     decimals: int | None = None,
     digits: Digits = ANY_DIGITS,
     whole_motion: bool = False,
+    start_mm: tuple[float, float, float] = (0.0, 0.0, 0.0),
     bubble: float | None = None,
     seed: int = 0,
     max_steps: float = DEFAULT_MAX_STEPS,
@@ -440,7 +443,7 @@ def make_job(
             strict=strict,
         ),
         output=Output(blocks=blocks, controller=machine, decimals=decimals, digits=digits,
-                      whole_motion=whole_motion and not blocks),
+                      whole_motion=whole_motion and not blocks, start_mm=start_mm),
         simulation=Simulation(bubble=bubble, seed=seed),
         max_steps=max_steps,
     )

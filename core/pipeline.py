@@ -257,7 +257,7 @@ def convert(items: Iterable[Item], job: Job, sink: Sink, *,
                     sink.piece(with_run(piece, event.run))
             summary.lines = max(summary.lines, int(event.lines[event.own[1]]))
     if servo is not None:
-        servo.finish()
+        _servo_pieces(servo.finish(), sink, summary, job)
     return summary
 
 

@@ -43,6 +43,9 @@ __all__ = ["ServoRuns", "RowCheck", "streams_servo", "STRETCH_ROWS"]
 #: A window is streamed in stretches of at most this many periods at its speed cap (a long
 #: move at a low feed would otherwise be walked, planned and held whole).
 STRETCH_ROWS = 1 << 16
+#: Two stretches joined moving round a corner meet this many rows (at the speed cap) past
+#: the corner's arc: the rows either side of a join are checked only where they meet.
+JOIN_ROWS = 4
 
 
 def streams_servo(job: Job) -> bool:
@@ -150,7 +153,10 @@ class ServoRuns:
         self._check: RowCheck | None = None
         self._decimals: int | None = None  # the table's digits, fixed at its first rows
         self._last: FloatArray | None = None  # the last row, where the stream goes on moving
-        self._at: FloatArray | None = None  # where the machine rests (machine coordinates)
+        # where the machine rests (machine coordinates); a whole program's starts at the start
+        self._at: FloatArray | None = (np.array(job.output.start_mm)
+                                       if job.output.whole_motion else None)
+        self._moved = False  # a row has been given out
 
     def window(self, window: Window) -> Iterator[tuple[Piece, Stream | None, float]]:
         """The rows of what came before ``window`` (pieces with their stream and bound):
@@ -290,14 +296,18 @@ class ServoRuns:
             reference = _programmed_near(tail.window, head.window)
         else:  # a point list's band is measured from its curve
             reference = np.vstack([tail.vertices_mm, head.vertices_mm[1:]])
+        # they meet a few rows past the arc, so that no row near the join sees its turns
+        speed = min(float(tail.cap_mm_s[-1]), float(head.cap_mm_s[0]),
+                    float(limits.velocity_mm_s.max()))
         rounded = round_corner(tail.vertices_mm, head.vertices_mm, reference, band,
-                               sagitta_mm=sagitta)
+                               sagitta_mm=sagitta, clear_mm=JOIN_ROWS * speed * self.job.period_s)
         if rounded is None:
             return None
         tail_x, head_x = rounded.tail_mm, rounded.head_mm
         tail_s, head_s = cumulative_length(tail_x), cumulative_length(head_x)
-        cut, end = rounded.head_cut_mm, float(tail.arc_mm[-1]) - rounded.head_cut_mm
+        cut, end = rounded.head_cut_mm, float(tail.arc_mm[-1]) - rounded.cut_mm
         corner_cap = min(float(np.interp(end, tail.arc_mm, tail.cap_mm_s)),
+                         float(np.interp(rounded.cut_mm, head.arc_mm, head.cap_mm_s)),
                          float(np.interp(cut, head.arc_mm, head.cap_mm_s)))
         tail_cap = np.interp(np.minimum(tail_s, end), tail.arc_mm, tail.cap_mm_s)
         tail_cap = np.where(tail_s > end, np.minimum(tail_cap, corner_cap), tail_cap)
@@ -365,6 +375,7 @@ class ServoRuns:
             feeds = np.concatenate([[0.0], feeds])
         check.rows(points, decimals)
         self._at = points[-1]
+        self._moved = True
         run = _light_run(points.shape[1])
         piece = Piece(points_mm=points, feed_mm_min=feeds, bound_mm=0.0, decimals=decimals,
                       run=run, stream=None, lines=np.full(len(points), line, dtype=np.int64))
@@ -419,6 +430,7 @@ class ServoRuns:
         self._last = None if reached == 0.0 else points[-1]
         check.rows(points, decimals)
         self._at = points[-1]
+        self._moved = True
         index = np.searchsorted(planned.data_arc_mm, arcs, side="left")
         lines = planned.data_lines[np.clip(index, 0, len(planned.data_lines) - 1)]
         rounding = 0.5 * 10.0 ** (-decimals) * math.sqrt(planned.vertices_mm.shape[1])
@@ -427,8 +439,11 @@ class ServoRuns:
                       stream=planned.stream, lines=lines)
         yield piece, planned.stream, planned.bound_mm + rounding
 
-    def finish(self) -> None:
-        """After the last run and block: the machine stays where the stream ends."""
+    def finish(self) -> Iterator[tuple[Piece, Stream | None, float]]:
+        """After the last run and block: the machine stays where the stream ends.  A whole
+        program that never moved is one row at its start (the row its events sit on)."""
+        if not self._moved and self._at is not None:
+            yield from self._rows(self._at[None, :], 0)
         if self._check is not None:
             self._check.rest()
 

@@ -82,18 +82,20 @@ def make_settings(
         raise UsageError(f"--blocks must be band or chord, got {blocks!r}")
     if decimals is None and fmt.uses_profile:
         decimals = machine.writing.decimals
+    if len(start_mm) != 3 or not all(math.isfinite(v) for v in start_mm):
+        raise UsageError(f"the start must be three finite coordinates X,Y,Z, got {start_mm}")
+    start = (float(start_mm[0]), float(start_mm[1]), float(start_mm[2]))
     job = make_job(source, blocks=fmt.blocks and blocks == "band",  # type: ignore[arg-type]
                    controller=machine.controller, decimals=decimals,
-                   digits=fmt.digits(machine), whole_motion=fmt.streams_motion, **options)
+                   digits=fmt.digits(machine), whole_motion=fmt.streams_motion,
+                   start_mm=start, **options)
     if not job.output.blocks and not job.output.controller.has_limits:
         raise UsageError(f"one point per servo period goes straight to the drives: it keeps "
                          f"each axis within the machine's limits, and profile "
                          f"{machine.name!r} gives none: give --max-velocity and --max-accel "
                          f"(your machine's)")
-    if len(start_mm) != 3 or not all(math.isfinite(v) for v in start_mm):
-        raise UsageError(f"the start must be three finite coordinates X,Y,Z, got {start_mm}")
     settings = Settings(job=job, format=fmt, profile=machine, version=version,
-                        start_mm=(float(start_mm[0]), float(start_mm[1]), float(start_mm[2])),
+                        start_mm=start,
                         tool_lengths=tuple(sorted((tool_lengths or {}).items())))
     fmt.check(settings)
     return settings

@@ -25,7 +25,12 @@ from subtraj.core.motion import (
     sharp_vertices,
     time_parameterise,
 )
-from subtraj.core.motion.corners import corner_arc, fillet_corners, fillet_radius_mm
+from subtraj.core.motion.corners import (
+    corner_arc,
+    fillet_corners,
+    fillet_radius_mm,
+    round_corner,
+)
 from subtraj.core.motion.profile import kink_allowance, polyline_tolerance_mm
 from subtraj.core.motion.servo import ACCEL_SHARE, ServoStream
 
@@ -316,6 +321,27 @@ def test_a_corner_arc_fits_its_segments_and_skips_reversals() -> None:
                       sagitta_mm=1e-7) is None  # a turn of 179.4 degrees
     assert corner_arc(np.array([-1.0, 0.0]), np.zeros(2), np.array([1.0, 0.0]), 0.01,
                       sagitta_mm=1e-7) is None  # straight
+
+
+def test_a_rounded_corner_onto_an_arc_joins_inside_a_segment() -> None:
+    # a line into a small clockwise arc (r = 0.275 mm): the corner arc meets the head's chord,
+    # not its tangent, so the two polylines must meet past that kink, on a straight segment
+    centre, radius = np.array([0.165, -0.22]), 0.275
+    start = math.atan2(-centre[1], -centre[0])
+    angles = start - np.linspace(0.0, 1.1, 200)
+    head = centre + radius * np.column_stack([np.cos(angles), np.sin(angles)])
+    head[0] = 0.0
+    tail = np.column_stack([np.linspace(-2.73, 0.0, 50), np.linspace(-8.58, 0.0, 50)])
+    reference = np.vstack([tail, head[1:]])
+    rounded = round_corner(tail, head, reference, 0.01, sagitta_mm=1e-6)
+    assert rounded is not None
+    assert np.array_equal(rounded.tail_mm[-1], rounded.head_mm[0])
+    assert rounded.head_cut_mm > rounded.cut_mm > 0.0
+    last = rounded.tail_mm[-1] - rounded.tail_mm[-2]
+    first = rounded.head_mm[1] - rounded.head_mm[0]
+    cos = float(last @ first) / float(np.linalg.norm(last) * np.linalg.norm(first))
+    assert cos == pytest.approx(1.0, abs=1e-12)  # no turn where they meet
+    assert rounded.bound_mm <= 0.01
 
 
 # -- properties -----------------------------------------------------------------------------

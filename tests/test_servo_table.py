@@ -135,6 +135,18 @@ CORNER_PATHS = {
 }
 
 
+def test_a_corner_into_a_small_arc_streams_within_the_limits() -> None:
+    """A line into a small arc (r = 0.275 mm) at one feed: the corner between them is rounded
+    (the arc leaves the head's chord, not its tangent) and streamed within the limits."""
+    program = ("G21 G90 G17 G94\nG1 X2.73 Y8.58 F1200\n"
+               "G2 X3.0162 Y8.6068 I0.1650 J-0.2200\nM2\n")
+    table = _rows(convert_text(program, kind="gcode", to="csv", tolerance_mm=0.01,
+                               max_velocity_mm_s=80.0, max_accel_mm_s2=800.0))
+    assert limit_ratios(table[:, 1:4], 0.001, axis_limits(80.0, 800.0, axes=3)).within
+    near = int(np.linalg.norm(table[:, 1:3] - [2.73, 8.58], axis=1).argmin())
+    assert np.linalg.norm(table[near + 1, 1:3] - table[near, 1:3]) > 0.002  # moving there
+
+
 @pytest.mark.parametrize("name", sorted(CORNER_PATHS))
 def test_corners_are_rounded_inside_the_band_not_stopped_at(name: str) -> None:
     """Each sharp corner is taken moving on an arc inside the band (a hairpin, nearly a

@@ -105,13 +105,15 @@ def fillet_corners(vertices_mm: FloatArray, corners: IntArray, band_mm: float, *
 class RoundedCorner:
     """Two polylines that met at a corner, joined by its arc.
 
-    tail_mm : (P', D) the first polyline up to the arc, then the arc (it ends on the second
-    polyline); head_mm : (Q', D) the second polyline from there; head_cut_mm : the arc
-    length cut from the second polyline's start; bound_mm : the arc's proven distance from
-    the reference, both ways."""
+    tail_mm : (P', D) the first polyline up to the arc, then the arc and a little of the
+    second polyline (it ends inside a segment of it); head_mm : (Q', D) the second polyline
+    from there; cut_mm : how far the arc's tangent points are from the corner, along each
+    polyline; head_cut_mm : the arc length cut from the second polyline's start; bound_mm :
+    the arc's proven distance from the reference, both ways."""
 
     tail_mm: FloatArray
     head_mm: FloatArray
+    cut_mm: float
     head_cut_mm: float
     bound_mm: float
 
@@ -127,14 +129,17 @@ BACK_SPACING = 0.02
 
 
 def round_corner(tail_mm: FloatArray, head_mm: FloatArray, reference_mm: FloatArray,
-                 band_mm: float, *, sagitta_mm: float) -> RoundedCorner | None:
+                 band_mm: float, *, sagitta_mm: float, clear_mm: float = 0.0
+                 ) -> RoundedCorner | None:
     """Round the corner where ``tail_mm`` (P, D) ends and ``head_mm`` (Q, D) starts (the same
     point) with a :func:`corner_arc` proven within ``band_mm`` of ``reference_mm`` (K, D, the
     path the polylines follow around the corner, through it) both ways: every vertex of the
     arc near the reference, and every point of the reference the arc replaces near the
     joined polylines, each with a margin of half the sampling step (distance is 1-Lipschitz).
     The band is halved until that holds (:data:`TRIES` times); None where the corner is
-    straight, nearly a reversal, or cannot be proven."""
+    straight, nearly a reversal, or cannot be proven.  The two polylines returned meet at
+    least ``clear_mm`` past the arc's end, never on a vertex of the head (so that a stream
+    of each one sees every turn: its ends have none)."""
     tail = np.asarray(tail_mm, dtype=np.float64)
     head = np.asarray(head_mm, dtype=np.float64)
     reference = np.asarray(reference_mm, dtype=np.float64)
@@ -165,10 +170,29 @@ def round_corner(tail_mm: FloatArray, head_mm: FloatArray, reference_mm: FloatAr
         kept_head = head[s_head > cut]
         bound = _both_ways(rounded, kept_tail, kept_head, reference, corner, cut, delta)
         if bound <= band_mm:
-            return RoundedCorner(np.ascontiguousarray(np.vstack([kept_tail, rounded])),
-                                 np.ascontiguousarray(np.vstack([end[None, :], kept_head])),
-                                 cut, bound)
+            # where they meet, the stream sees no turn (an open end has none): past the
+            # arc's end (a kink where the head curves) by ``clear_mm``, inside a segment
+            meet = _meeting(s_head, cut, clear_mm)
+            join = _at(head, s_head, meet)
+            after = head[s_head > meet]
+            return RoundedCorner(np.ascontiguousarray(np.vstack([kept_tail, rounded,
+                                                                 head[(s_head > cut)
+                                                                      & (s_head < meet)],
+                                                                 join])),
+                                 np.ascontiguousarray(np.vstack([join[None, :], after])),
+                                 cut, meet, bound)
     return None
+
+
+def _meeting(s_head: FloatArray, cut: float, clear: float) -> float:
+    """The arc length of the head where the rounded polylines meet: ``clear`` past ``cut``
+    (at most half of what is left), moved half way on to the next vertex where it is on the
+    arc's end or on a vertex."""
+    meet = cut + min(max(clear, 0.0), 0.5 * (float(s_head[-1]) - cut))
+    following = float(s_head[int(np.searchsorted(s_head, meet, side="right"))])
+    if meet == cut or bool(np.any(s_head == meet)):
+        meet = 0.5 * (meet + following)
+    return meet
 
 
 def _turn(before: FloatArray, after: FloatArray) -> float | None:
