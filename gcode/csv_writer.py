@@ -36,8 +36,8 @@ class CsvFormat(Format):
     help = "a CSV servo table, one row per servo period"
     streams_motion = True
     step_chars = 40
-    cheaper = ("G-code output (-o FILE.ngc) writes blocks as long as the band allows, which "
-               "the controller's planner samples itself")
+    cheaper = ("a longer --period writes fewer rows; G-code output (-o FILE.ngc) writes "
+               "blocks as long as the band allows, which the controller's planner samples")
 
     def writer(self, out: TextOut, settings: Settings, *, source_name: str,
                newline: str = "\n") -> CsvWriter:

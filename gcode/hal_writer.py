@@ -38,8 +38,8 @@ class HalFormat(Format):
     help = "halstreamer's input, one row of positions per servo period"
     streams_motion = True
     step_chars = 36
-    cheaper = ("G-code output (-o FILE.ngc) writes blocks as long as the band allows, which "
-               "the controller's planner samples itself")
+    cheaper = ("a longer --period writes fewer rows; G-code output (-o FILE.ngc) writes "
+               "blocks as long as the band allows, which the controller's planner samples")
 
     def writer(self, out: TextOut, settings: Settings, *, source_name: str,
                newline: str = "\n") -> HalWriter:

@@ -17,10 +17,12 @@ import pytest
 from click.testing import CliRunner
 
 from subtraj.cli.main import cli
+from subtraj.cli.sizes import size_warning
 from subtraj.core.errors import InputError
 from subtraj.core.job import make_job
 from subtraj.core.units import plain
 from subtraj.gcode.scan import COUNT_LINES, LineRules, scan_gcode
+from subtraj.gcode.settings import make_settings
 
 SUBTRAJ = shutil.which("subtraj") or os.path.join(os.path.dirname(sys.executable), "subtraj")
 RS274 = shutil.which("rs274")
@@ -242,16 +244,35 @@ def test_the_summary_states_the_output_size_and_ratio(tmp_path: Path) -> None:
 def test_an_output_far_bigger_than_its_input_is_warned_about(tmp_path: Path) -> None:
     points = tmp_path / "p.csv"
     points.write_text("x,y\n0,0\n10,0\n10,10\n")
-    out = tmp_path / "o.csv"
-    done = subprocess.run([SUBTRAJ, "convert", str(points), "--feed", "60mm/min", "-o",
-                           str(out)], capture_output=True, text=True, timeout=60)
+    out = tmp_path / "o.ngc"
+    done = subprocess.run([SUBTRAJ, "convert", str(points), "--feed", "60mm/min",
+                           "--chord-error", "1um", "-o", str(out)],
+                          capture_output=True, text=True, timeout=60)
     assert done.returncode == 0
     ratio = out.stat().st_size / points.stat().st_size
     assert ratio > 50
     warning = [line for line in done.stderr.splitlines() if "warning: the output is" in line]
-    assert warning == [f"{points}: warning: the output is {out.stat().st_size / 1e6:.1f} MB, "
-                       f"{plain(ratio)}x its input: G-code output (-o FILE.ngc) writes blocks as "
-                       "long as the band allows, which the controller's planner samples itself"]
+    assert warning == [f"{points}: warning: the output is {out.stat().st_size / 1e3:.1f} kB, "
+                       f"{plain(ratio)}x its input: without --chord-error the moves at one "
+                       "feed are written as blocks as long as the band allows; or a longer "
+                       "--period"]
+
+
+def test_a_servo_table_is_warned_about_by_its_size_alone(tmp_path: Path) -> None:
+    """A table is as long as its motion lasts: many times its input is what was asked for."""
+    points = tmp_path / "p.csv"
+    points.write_text("x,y\n0,0\n10,0\n10,10\n")
+    out = tmp_path / "o.csv"
+    done = subprocess.run([SUBTRAJ, "convert", str(points), "--feed", "60mm/min", "-o",
+                           str(out)], capture_output=True, text=True, timeout=60)
+    assert done.returncode == 0 and out.stat().st_size > 50 * points.stat().st_size
+    assert "warning" not in done.stderr
+    settings = make_settings("points", to="csv")
+    assert size_warning("p.csv", settings, 20, 10**6, warn_bytes=10**7) is None
+    assert size_warning("p.csv", settings, 20, 2 * 10**7, warn_bytes=10**7) == (
+        "p.csv: warning: the output is 20.0 MB, one row per servo period: a longer --period "
+        "writes fewer rows; G-code output (-o FILE.ngc) writes blocks as long as the band "
+        "allows, which the controller's planner samples")
 
 
 def test_work_beyond_the_limit_is_refused_before_it_starts(tmp_path: Path) -> None:
