@@ -26,8 +26,10 @@ import numpy as np
 from subtraj.core.budget import ARC_SHARE, Budget
 from subtraj.core.certify import Verdict, curve_check, refine
 from subtraj.core.errors import GeometryError, InputError, quote
+from subtraj.core.geometry import cumulative_length
 from subtraj.core.job import MAX_DECIMALS, Job
 from subtraj.core.motion.check import LimitRatios, limit_ratios
+from subtraj.core.motion.corners import round_corner
 from subtraj.core.motion.limits import AxisLimits, axis_limits, decimals_for
 from subtraj.core.motion.profile import polyline_tolerance_mm
 from subtraj.core.motion.servo import entry_speed_mm_s, servo_stream
@@ -41,6 +43,9 @@ __all__ = ["ServoRuns", "RowCheck", "streams_servo", "STRETCH_ROWS"]
 #: A window is streamed in stretches of at most this many periods at its speed cap (a long
 #: move at a low feed would otherwise be walked, planned and held whole).
 STRETCH_ROWS = 1 << 16
+#: Two stretches joined moving round a corner meet this many rows (at the speed cap) past
+#: the corner's arc: the rows either side of a join are checked only where they meet.
+JOIN_ROWS = 4
 
 
 def streams_servo(job: Job) -> bool:
@@ -148,12 +153,21 @@ class ServoRuns:
         self._check: RowCheck | None = None
         self._decimals: int | None = None  # the table's digits, fixed at its first rows
         self._last: FloatArray | None = None  # the last row, where the stream goes on moving
-        self._at: FloatArray | None = None  # where the machine rests (machine coordinates)
+        # where the machine rests (machine coordinates); a whole program's starts at the start
+        self._at: FloatArray | None = (np.array(job.output.start_mm)
+                                       if job.output.whole_motion else None)
+        self._moved = False  # a row has been given out
 
     def window(self, window: Window) -> Iterator[tuple[Piece, Stream | None, float]]:
         """The rows of what came before ``window`` (pieces with their stream and bound):
         every stretch but the last, which waits for the one after it."""
+        first = max(len(self._pending) - 1, 0)
         self._pending.extend(self._plan(window))
+        for k in range(first, len(self._pending) - 1):
+            if self._pending[k].stops_at_end:
+                joined = self._round(self._pending[k], self._pending[k + 1])
+                if joined is not None:
+                    self._pending[k], self._pending[k + 1] = joined
         while len(self._pending) > 1:
             yield from self._stream(self._pending.popleft(), following=self._pending[0])
 
@@ -267,6 +281,43 @@ class ServoRuns:
                          data_arc - ss[0], data_lines, stream, bound, budget)
                 for n, (xs, ss, cs) in enumerate(zip(x_cut, s_cut, c_cut, strict=True))]
 
+    def _round(self, tail: _Planned, head: _Planned) -> tuple[_Planned, _Planned] | None:
+        """A stop between two stretches of one run that meet (a corner, a split) rounded
+        inside the band instead (:func:`~subtraj.core.motion.corners.round_corner`): the
+        tail then ends on the head, moving; None where it cannot be."""
+        if (tail.closed or head.closed or tail.window.run is not head.window.run
+                or tail.budget is None or head.budget is None
+                or not np.array_equal(tail.vertices_mm[-1], head.vertices_mm[0])):
+            return None
+        limits = run_limits(self.job, tail.window.run.dims)
+        sagitta = max(polyline_tolerance_mm(limits, self.job.period_s), 1e-9)
+        band = min(tail.budget.band_mm, head.budget.band_mm)
+        if self.job.source.programmed:
+            reference = _programmed_near(tail.window, head.window)
+        else:  # a point list's band is measured from its curve
+            reference = np.vstack([tail.vertices_mm, head.vertices_mm[1:]])
+        # they meet a few rows past the arc, so that no row near the join sees its turns
+        speed = min(float(tail.cap_mm_s[-1]), float(head.cap_mm_s[0]),
+                    float(limits.velocity_mm_s.max()))
+        rounded = round_corner(tail.vertices_mm, head.vertices_mm, reference, band,
+                               sagitta_mm=sagitta, clear_mm=JOIN_ROWS * speed * self.job.period_s)
+        if rounded is None:
+            return None
+        tail_x, head_x = rounded.tail_mm, rounded.head_mm
+        tail_s, head_s = cumulative_length(tail_x), cumulative_length(head_x)
+        cut, end = rounded.head_cut_mm, float(tail.arc_mm[-1]) - rounded.cut_mm
+        corner_cap = min(float(np.interp(end, tail.arc_mm, tail.cap_mm_s)),
+                         float(np.interp(rounded.cut_mm, head.arc_mm, head.cap_mm_s)),
+                         float(np.interp(cut, head.arc_mm, head.cap_mm_s)))
+        tail_cap = np.interp(np.minimum(tail_s, end), tail.arc_mm, tail.cap_mm_s)
+        tail_cap = np.where(tail_s > end, np.minimum(tail_cap, corner_cap), tail_cap)
+        head_cap = np.interp(head_s + cut, head.arc_mm, head.cap_mm_s)
+        bound = max(tail.bound_mm, head.bound_mm, rounded.bound_mm)
+        return (replace(tail, vertices_mm=tail_x, arc_mm=tail_s, cap_mm_s=tail_cap,
+                        stops_at_end=False, bound_mm=bound),
+                replace(head, vertices_mm=head_x, arc_mm=head_s, cap_mm_s=head_cap,
+                        data_arc_mm=head.data_arc_mm - cut, bound_mm=bound))
+
     def _move_path(self, move: Move, line: int
                    ) -> tuple[FloatArray, FloatArray, list[int]] | None:
         """A verbatim move as a polyline (machine coordinates), its speed cap per vertex and
@@ -324,6 +375,7 @@ class ServoRuns:
             feeds = np.concatenate([[0.0], feeds])
         check.rows(points, decimals)
         self._at = points[-1]
+        self._moved = True
         run = _light_run(points.shape[1])
         piece = Piece(points_mm=points, feed_mm_min=feeds, bound_mm=0.0, decimals=decimals,
                       run=run, stream=None, lines=np.full(len(points), line, dtype=np.int64))
@@ -378,6 +430,7 @@ class ServoRuns:
         self._last = None if reached == 0.0 else points[-1]
         check.rows(points, decimals)
         self._at = points[-1]
+        self._moved = True
         index = np.searchsorted(planned.data_arc_mm, arcs, side="left")
         lines = planned.data_lines[np.clip(index, 0, len(planned.data_lines) - 1)]
         rounding = 0.5 * 10.0 ** (-decimals) * math.sqrt(planned.vertices_mm.shape[1])
@@ -386,10 +439,23 @@ class ServoRuns:
                       stream=planned.stream, lines=lines)
         yield piece, planned.stream, planned.bound_mm + rounding
 
-    def finish(self) -> None:
-        """After the last run and block: the machine stays where the stream ends."""
+    def finish(self) -> Iterator[tuple[Piece, Stream | None, float]]:
+        """After the last run and block: the machine stays where the stream ends.  A whole
+        program that never moved is one row at its start (the row its events sit on)."""
+        if not self._moved and self._at is not None:
+            yield from self._rows(self._at[None, :], 0)
         if self._check is not None:
             self._check.rest()
+
+
+def _programmed_near(tail: Window, head: Window, most: int = 64) -> FloatArray:
+    """The programmed polyline around the corner where ``tail``'s owned points end and
+    ``head``'s begin (machine coordinates): at most ``most`` points each side."""
+    end, start = tail.own[1], head.own[0]
+    before = tail.points_mm[max(end - most, 0):end + 1]
+    after = head.points_mm[start + 1:start + 1 + most]
+    offset = np.asarray(tail.run.offset_mm[: tail.points_mm.shape[1]])
+    return np.ascontiguousarray(np.vstack([before, after]) + offset)
 
 
 def _light_run(dims: int) -> Run:
