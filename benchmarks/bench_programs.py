@@ -64,9 +64,10 @@ def main() -> None:
                                       "status": status, "summary": said[-160:]}
             if status == 0:  # a refused program is reported, not timed
                 if args.against:
-                    first_run([args.against, "convert", str(program), *options, "-o", other],
-                              home)
-                    row["same_bytes"] = Path(out).read_bytes() == Path(other).read_bytes()
+                    done, said = first_run([args.against, "convert", str(program), *options,
+                                            "-o", other], home)
+                    row["same_bytes"] = (Path(out).read_bytes() == Path(other).read_bytes()
+                                         if done == 0 else f"the other failed: {said[-100:]}")
                 row.update(figures(interleaved(three_ways(command, rs274, program), home,
                                                args.repeat)))
             rows.append(row)
