@@ -16,8 +16,8 @@ import numpy as np
 
 from subtraj.core.toolpath import FloatArray
 from subtraj.gcode.formatting import FIXED, PLAIN, Layout, format_table
-from subtraj.gcode.output_format import Format, TextOut
-from subtraj.gcode.table_writer import TableWriter
+from subtraj.gcode.output_format import TextOut
+from subtraj.gcode.table_writer import TableFormat, TableWriter
 
 __all__ = ["CsvWriter", "CsvFormat", "CSV", "CSV_COLUMNS"]
 
@@ -28,16 +28,13 @@ CSV_COLUMNS = ("t_s", "x_mm", "y_mm", "z_mm", "dx_mm", "dy_mm", "dz_mm", "feed_m
                "event")
 
 
-class CsvFormat(Format):
+class CsvFormat(TableFormat):
     """The CSV servo table: one row per servo period."""
 
     name = "csv"
     suffixes = (".csv",)
     help = "a CSV servo table, one row per servo period"
-    streams_motion = True
     step_chars = 40
-    cheaper = ("a longer --period writes fewer rows; G-code output (-o FILE.ngc) writes "
-               "blocks as long as the band allows, which the controller's planner samples")
 
     def writer(self, out: TextOut, settings: Settings, *, source_name: str,
                newline: str = "\n") -> CsvWriter:

@@ -18,9 +18,9 @@ import numpy as np
 from subtraj.core.stream import Piece
 from subtraj.core.toolpath import FloatArray
 from subtraj.gcode.formatting import FIXED, Layout, format_table
-from subtraj.gcode.output_format import Format, TextOut
+from subtraj.gcode.output_format import TextOut
 from subtraj.gcode.safe_text import comment_safe
-from subtraj.gcode.table_writer import TableWriter
+from subtraj.gcode.table_writer import TableFormat, TableWriter
 
 if TYPE_CHECKING:
     from subtraj.gcode.settings import Settings
@@ -30,16 +30,13 @@ __all__ = ["HalWriter", "HalFormat", "HAL"]
 _AXES = "xyz"
 
 
-class HalFormat(Format):
+class HalFormat(TableFormat):
     """``halstreamer``'s input: one row of positions per servo period."""
 
     name = "hal"
     suffixes = (".stream",)
     help = "halstreamer's input, one row of positions per servo period"
-    streams_motion = True
     step_chars = 36
-    cheaper = ("a longer --period writes fewer rows; G-code output (-o FILE.ngc) writes "
-               "blocks as long as the band allows, which the controller's planner samples")
 
     def writer(self, out: TextOut, settings: Settings, *, source_name: str,
                newline: str = "\n") -> HalWriter:

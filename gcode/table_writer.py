@@ -16,11 +16,20 @@ import numpy as np
 
 from subtraj.core.stream import Piece
 from subtraj.core.toolpath import FloatArray, Run, Verbatim
+from subtraj.gcode.output_format import Format
 
-__all__ = ["TableWriter", "event_text", "ROW_COLUMNS"]
+__all__ = ["TableWriter", "TableFormat", "event_text", "ROW_COLUMNS"]
 
 #: The numbers of a row, in order: t, x, y, z, dx, dy, dz, feed, line.
 ROW_COLUMNS = 9
+
+
+class TableFormat(Format):
+    """A servo table's format: one row per servo period of every motion."""
+
+    streams_motion = True
+    cheaper = ("a longer --period writes fewer rows; G-code output (-o FILE.ngc) writes "
+               "blocks as long as the band allows, which the controller's planner samples")
 
 
 def event_text(block: Verbatim) -> str | None:
