@@ -77,7 +77,7 @@ def cam_program(
 def zigzag_program(path: Path, moves: int, *, feed_mm_min: float = 1200.0) -> int:
     """Write a zig-zag of ``moves`` moves to ``path``; returns its size in bytes.
 
-    Each leg is three moves 0.2 mm apart in x, 0.6 mm each in y (a turn of about 142 degrees
+    Each leg is three moves 0.2 mm apart in x, 0.6 mm each in y (a turn of about 143 degrees
     between legs), slightly wavy in y and z so that no two legs are alike.
     """
     with open(path, "w", encoding="ascii") as out:

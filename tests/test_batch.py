@@ -35,13 +35,20 @@ built = pytest.mark.skipif(not jit.ahead_of_time(),
 def _convert(text: str, batched: bool, **options: object) -> tuple[str, pipeline.Summary]:
     """``text`` converted by the pipeline into a G-code writer, batched or window by
     window; returns (output, summary)."""
+    return _convert_any(text, batched, check=True, **options)
+
+
+def _convert_any(text: str, batched: bool = True, check: bool = False,
+                 **options: object) -> tuple[str, pipeline.Summary]:
+    """:func:`_convert`, ``check``: that the job is one the batch stage takes."""
     chosen = make_settings("gcode", **options)  # type: ignore[arg-type]
     data = text.encode("latin-1")
     program = read_program(Source("p.ngc", "gcode", binary=io.BytesIO(data), size=len(data)),
                            chosen)
     out = io.StringIO()
     writer = chosen.format.writer(out, chosen, source_name="p.ngc")
-    assert stage.batchable(chosen.job, writer)  # else both ways would be the per-window one
+    # else both ways would be the per-window one
+    assert stage.batchable(chosen.job, writer) or not check
     summary = pipeline.convert(program.items, chosen.job, writer, batched=batched)
     writer.close()
     return out.getvalue(), summary
@@ -260,3 +267,15 @@ def test_a_piece_with_end_blends_of_three_blocks_is_written() -> None:
         "G64 P0.004 Q0", "G1 X1.0000 Y0.1000 F600.0", "G64 P0.002 Q0", "G1 X2.0000 Y0.3000",
         "G64 P0.003 Q0", "G1 X3.0000 Y0.6000"]
 
+
+
+def test_a_tolerance_no_coordinate_resolves_goes_window_by_window() -> None:
+    """Refused by the first window (located there), before an arc is sampled that finely:
+    the batch stage, which samples a run's arcs first, leaves such a job alone."""
+    text = (SAMPLES / "fusion_flower.nc").read_text("latin-1")
+    chosen = make_settings("gcode", tolerance_mm=1e-30)
+    writer = chosen.format.writer(io.StringIO(), chosen, source_name="p.ngc")
+    assert not stage.batchable(chosen.job, writer)
+    with pytest.raises(SubtrajError, match="below what float64 arithmetic resolves") as caught:
+        _convert_any(text, tolerance_mm=1e-30)
+    assert caught.value.line == 17

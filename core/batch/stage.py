@@ -71,6 +71,7 @@ from subtraj.core.batch.prepare_kernel import (
     WINDOW_FIELDS,
     prepare_windows,
 )
+from subtraj.core.budget import RESOLUTION
 from subtraj.core.certify.check import BLOCK_SAFETY, DENSE_MM, DENSIFY_ROUNDS, KEEP_STEPS
 from subtraj.core.certify.pairs_kernel import BACKTRACK
 from subtraj.core.curves.levels import MAX_VERTICES
@@ -90,12 +91,15 @@ _K = TypeVar("_K")
 def batchable(job: Job, sink: object) -> bool:
     """Whether :func:`convert_batched` does ``job`` into ``sink``: G-code in, G-code blocks
     at one feed out (adaptive levels, no servo stream, a planner without a junction rule), a
-    sink that takes tables, and kernels built ahead of time."""
+    sink that takes tables, and kernels built ahead of time.  A tolerance float64 resolves
+    at no coordinate goes window by window: the first window refuses it before an arc is
+    sampled that finely."""
     from subtraj.core.pipeline import writes_blocks
     from subtraj.core.servo import streams_servo
 
     curve = job.curve
     return (job.source.programmed and writes_blocks(job) and not streams_servo(job)
+            and curve.tolerance_mm > 100.0 * RESOLUTION
             and curve.scheme == "nonuniform" and curve.adaptive and curve.level is None
             and job.output.controller.junction_deviation_mm is None
             and isinstance(sink, TableSink) and ahead_of_time())
