@@ -10,9 +10,9 @@ from typing import TYPE_CHECKING
 import click
 import numpy as np
 
-from subtraj.cli.figures import plot_format, require_matplotlib
+from subtraj.cli.figures import plot_format, require_matplotlib, save_figure
 from subtraj.cli.files import check_files
-from subtraj.cli.output import atomic_bytes_output, atomic_text_output
+from subtraj.cli.output import atomic_text_output
 from subtraj.cli.params import FRACTION
 from subtraj.core.errors import InputError, UsageError
 from subtraj.core.toolpath import FloatArray
@@ -125,7 +125,7 @@ def _summary(rows: list[BenchRow]) -> list[str]:
 def write_plot(rows: list[BenchRow], path: str) -> None:
     """Figs. 5-6 the paper's way: time per step vs period (top) and vs feed (bottom), drawn
     in the format of ``path``'s suffix (.png, .svg, .pdf)."""
-    kind = plot_format(path)
+    plot_format(path)
     plt = require_matplotlib()
 
     from subtraj.core.baseline.bench import SWEEP_FEED_MM_S, SWEEP_PERIOD_S
@@ -165,11 +165,7 @@ def write_plot(rows: list[BenchRow], path: str) -> None:
     fig.suptitle("Time per step of trajectory generation (small numbers: subdivision level)",
                  fontsize=10, x=0.01, ha="left")
     fig.tight_layout(rect=(0.0, 0.0, 1.0, 0.96))
-    try:
-        with atomic_bytes_output(path) as out:
-            fig.savefig(out, format=kind, dpi=110)
-    finally:
-        plt.close(fig)
+    save_figure(fig, path, plt)
 
 
 @click.command()

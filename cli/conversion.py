@@ -60,16 +60,21 @@ def convert_input(
     output: str | None,
     line: CommandLine,
     *,
-    fmt: Format,
+    fmt: Format | None,
     version: str,
     recorder: Recorder | None = None,
     show: bool = True,
+    tap: Callable[[Settings], None] | None = None,
 ) -> Outcome:
     """Convert ``path`` ('-' = stdin) to ``output`` ('-' = stdout; None = nothing written,
-    for the metrics alone) in format ``fmt``."""
+    for the metrics alone) in format ``fmt`` (None: the metrics alone, with the default
+    format's numbers).  tap : told the settings before the conversion runs (the metrics add
+    their sinks to ``recorder`` there)."""
     with open_input(path, line.input_kind) as opened:
-        settings = line.settings(opened.kind, fmt if output is not None else None,
-                                 version=version, metrics=recorder is not None)
+        settings = line.settings(opened.kind, fmt, version=version,
+                                 metrics=recorder is not None)
+        if tap is not None:
+            tap(settings)
         with contextlib.ExitStack() as stack:
             advance = stack.enter_context(_progress(opened, show))
             source = _source(opened, advance)

@@ -71,13 +71,16 @@ def convert(input_paths: tuple[str, ...], output: str, to: str | None,
         outputs.append(("metrics report", metrics_path))
     check_files(run_inputs(input_paths, line.values.get("profile"),
                            line.values.get("tool_table")), outputs)
-    recorder = Recorder() if metrics_path is not None else None
+    recorder = tap = None
+    if metrics_path is not None:
+        from subtraj.cli.report import TableTap, deliver
+
+        recorder = Recorder()
+        tap = TableTap(recorder)  # a servo table's rows, for the report
     outcome = convert_input(input_paths[0], output, line, fmt=output_format(to, output),
-                            version=package_version(), recorder=recorder)
+                            version=package_version(), recorder=recorder, tap=tap)
     warn(outcome)
     click.echo(summary_line(outcome), err=True)
-    if recorder is not None:
-        from subtraj.cli.report import deliver
-
+    if recorder is not None and tap is not None:
         deliver(recorder.streams, outcome.settings.job, outcome.name, metrics_path=metrics_path,
-                left_alone=outcome.summary.left_alone)
+                left_alone=outcome.summary.left_alone, rows=tap.close())

@@ -8,12 +8,16 @@ from __future__ import annotations
 import os
 from typing import Any
 
+from subtraj.cli.output import atomic_bytes_output
 from subtraj.core.errors import UsageError
 
-__all__ = ["PLOT_SUFFIXES", "plot_format", "require_matplotlib"]
+__all__ = ["PLOT_SUFFIXES", "DPI", "plot_format", "axes_plot_path", "require_matplotlib",
+           "save_figure"]
 
 #: The suffixes a figure may have, each matplotlib's format of the same name.
 PLOT_SUFFIXES = (".png", ".svg", ".pdf")
+#: Dots per inch of the figures (a PNG's pixels are its inches times this).
+DPI = 110
 
 
 def plot_format(path: str) -> str:
@@ -24,6 +28,13 @@ def plot_format(path: str) -> str:
         raise UsageError(f"--plot {path}: the file must end in {', '.join(PLOT_SUFFIXES)} "
                          f"(the format is the suffix's), not {suffix or 'no suffix'}")
     return suffix[1:]
+
+
+def axes_plot_path(path: str) -> str:
+    """Where the figure of a servo table's axes goes beside the figure ``path``:
+    ``FILE.png`` -> ``FILE-axes.png`` (same folder, same format)."""
+    root, suffix = os.path.splitext(path)
+    return f"{root}-axes{suffix}"
 
 
 def require_matplotlib() -> Any:
@@ -38,3 +49,13 @@ def require_matplotlib() -> Any:
     import matplotlib.pyplot as plt
 
     return plt
+
+
+def save_figure(fig: Any, path: str, plt: Any) -> None:
+    """``fig`` written atomically to ``path`` in its suffix's format (at :data:`DPI`), then
+    closed."""
+    try:
+        with atomic_bytes_output(path) as out:
+            fig.savefig(out, format=plot_format(path), dpi=DPI)
+    finally:
+        plt.close(fig)

@@ -2,7 +2,9 @@
 
 A G-code program (:func:`plot_program`): the whole program in plan, the programmed path and
 the output coloured by its distance from it, the moves written back verbatim marked, and
-that distance along the output against the band.
+that distance along the output against the band.  For a servo table of a program the plan is
+in machine coordinates, the output its rows and the verbatim moves the rows streamed for them
+(rapids, arcs and moves left alone); the axes over time are :mod:`subtraj.cli.axes_plot`'s.
 
 A point list, the paper's figures (:func:`plot_report`): six panels for the first run:
 (a) the path coloured by the commanded feed; (b) arc - chord per step (the paper's Fig. 11);
@@ -19,8 +21,7 @@ from typing import Any
 
 import numpy as np
 
-from subtraj.cli.figures import plot_format, require_matplotlib
-from subtraj.cli.output import atomic_bytes_output
+from subtraj.cli.figures import require_matplotlib, save_figure
 from subtraj.core.errors import UsageError
 from subtraj.core.job import Job
 from subtraj.core.paper.metrics import RunMetrics
@@ -85,9 +86,10 @@ def plot_program(path: str, trace: Trace, job: Job, name: str) -> None:
         plan.plot(part[:, 0], part[:, 1], color="0.6", lw=0.6, zorder=1)
     plan.plot([], [], color="0.6", lw=0.6, label="programmed feed moves")
     if trace.verbatim_moves:
+        label = ("streamed verbatim (rapids, arcs and moves left alone): their rows"
+                 if trace.machine else "written back verbatim (rapids, moves left alone)")
         moves = LineCollection([m[:, :2] for m in trace.verbatim_moves], colors="tab:orange",
-                               linestyles="dashed", linewidths=0.8, zorder=2,
-                               label="written back verbatim (rapids, moves left alone)")
+                               linestyles="dashed", linewidths=0.8, zorder=2, label=label)
         plan.add_collection(moves)
     segments = [np.stack([p[:-1, :2], p[1:, :2]], axis=1) for p in trace.output if len(p) > 1]
     colour = [np.maximum(d[:-1], d[1:]) * 1000.0 for d, p in zip(distances, trace.output,
@@ -99,12 +101,14 @@ def plot_program(path: str, trace: Trace, job: Job, name: str) -> None:
     plan.add_collection(output)
     plan.autoscale()
     plan.set_aspect("equal")
-    plan.set_xlabel("x [mm]")
-    plan.set_ylabel("y [mm]")
+    where = " (machine coordinates)" if trace.machine else ""
+    plan.set_xlabel(f"x [mm]{where}")
+    plan.set_ylabel(f"y [mm]{where}")
     plan.legend(loc="upper right", fontsize="small")
-    fig.colorbar(output, ax=plan, label="output's distance to the programmed path [um]")
-    plan.set_title(f"(a) {trace.runs} runs smoothed; the output stays within {worst_um:.2f} um "
-                   f"of the programmed path")
+    what, whose = ("rows stay", "rows'") if trace.machine else ("output stays", "output's")
+    fig.colorbar(output, ax=plan, label=f"the {whose} distance to the programmed path [um]")
+    plan.set_title(f"(a) {trace.runs} runs smoothed; the {what} within {worst_um:.2f} um of "
+                   f"the programmed path")
     start = 0.0
     for part, dist in zip(trace.output, distances, strict=True):
         s_mm = start + np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(part, axis=0),
@@ -119,16 +123,7 @@ def plot_program(path: str, trace: Trace, job: Job, name: str) -> None:
     along.set_title("(b) the distance along the output, against the band")
     fig.suptitle(f"subtraj metrics: {os.path.basename(name)}")
     fig.tight_layout()
-    _save(fig, path, plt)
-
-
-def _save(fig: Any, path: str, plt: Any) -> None:
-    """``fig`` written atomically to ``path`` in its suffix's format, then closed."""
-    try:
-        with atomic_bytes_output(path) as out:
-            fig.savefig(out, format=plot_format(path), dpi=110)
-    finally:
-        plt.close(fig)
+    save_figure(fig, path, plt)
 
 
 def plot_report(
@@ -201,4 +196,4 @@ def plot_report(
     ax.legend()
     fig.suptitle(f"subtraj metrics: {stream.run.label or 'run 1'}")
     fig.tight_layout()
-    _save(fig, path, plt)
+    save_figure(fig, path, plt)

@@ -1,8 +1,10 @@
 """The metrics report: computed from the streams, shown as a rich table, written as JSON.
 
-JSON layout: ``{"subtraj", "input", "settings", "metrics", "runs", "warnings", "notes"}``;
-``metrics`` has ``eps1`` ... ``eps5`` (each ``{"rms_mm", "rms_pct_of_step", "max_abs_mm"}``),
-``chord_error_max_mm``, ``steps``, ``feed_limited_steps``, ``subdivision_level`` and more.
+JSON layout: ``{"subtraj", "input", "settings", "metrics", "left_alone", "runs", "table",
+"warnings", "notes"}``; ``metrics`` has ``eps1`` ... ``eps5`` (each ``{"rms_mm",
+"rms_pct_of_step", "max_abs_mm"}``), ``chord_error_max_mm``, ``steps``,
+``feed_limited_steps``, ``subdivision_level`` and more; ``table`` is None, or for a servo
+table its rows and each axis's worst ratios to the limits (:func:`table_entry`).
 """
 
 from __future__ import annotations
@@ -14,15 +16,20 @@ from typing import TYPE_CHECKING, Any
 from subtraj.cli.output import atomic_text_output
 from subtraj.cli.version import package_version
 from subtraj.core.job import Job
+from subtraj.core.motion.limits import AXIS_NAMES
 from subtraj.core.paper.machine import simulate
 from subtraj.core.paper.metrics import RunMetrics, run_metrics, summary
+from subtraj.core.pipeline import Recorder
 from subtraj.core.stream import Stream
 from subtraj.core.trace import Trace
+from subtraj.core.units import plain
+from subtraj.gcode.settings import Settings
+from subtraj.gcode.table_rows import TableRows
 
 if TYPE_CHECKING:  # rich is imported when a table is drawn
     from rich.console import Console
 
-__all__ = ["build_report", "render_table", "deliver", "NOTES"]
+__all__ = ["build_report", "table_entry", "TableTap", "render_table", "deliver", "NOTES"]
 
 NOTES = [
     "eps1..eps5 are root-mean-square values: the paper writes <a-b> as the root of a sum, "
@@ -55,9 +62,11 @@ def _ball(dims: int) -> str:
 def build_report(
     streams: Sequence[Stream], job: Job, source_name: str,
     left_alone: dict[str, tuple[int, int]] | None = None,
+    rows: TableRows | None = None,
 ) -> tuple[dict[str, Any], list[RunMetrics]]:
     """Compute every stream's metrics (simulated if the job asks) and the JSON-ready report
-    (``left_alone``: reason -> (moves, first line) of the feed moves written verbatim)."""
+    (``left_alone``: reason -> (moves, first line) of the feed moves written verbatim;
+    ``rows``: a servo table's rows as read, for its ``table`` entry)."""
     runs: list[RunMetrics] = []
     bubble = job.simulation.bubble
     measured = [stream for stream in streams if stream.nurbs is None]  # the NURBS baseline
@@ -93,6 +102,7 @@ def build_report(
         "left_alone": [{"reason": reason, "moves": count, "first_line": first}
                        for reason, (count, first) in (left_alone or {}).items()],
         "runs": [_run_entry(r, s) for r, s in zip(runs, measured, strict=True)],
+        "table": None if rows is None else table_entry(rows),
         "warnings": [
             {
                 "kind": w.kind,
@@ -110,6 +120,53 @@ def build_report(
         "notes": NOTES,
     }
     return report, runs
+
+
+class TableTap:
+    """The tap of :func:`~subtraj.cli.conversion.convert_input` for a report: where the output
+    is a servo table, its rows as read (:class:`~subtraj.gcode.table_rows.TableRows`) are
+    teed from ``recorder``; :meth:`close` ends them after the run and gives them (None: no
+    table)."""
+
+    def __init__(self, recorder: Recorder) -> None:
+        self.recorder = recorder
+        self.rows: TableRows | None = None
+
+    def __call__(self, settings: Settings) -> None:
+        if settings.format.streams_motion:
+            self.rows = TableRows(settings)
+            self.recorder.tee(self.rows)
+
+    def close(self) -> TableRows | None:
+        if self.rows is not None:
+            self.rows.close()
+        return self.rows
+
+
+def table_entry(rows: TableRows) -> dict[str, Any]:
+    """The ``table`` entry of a report: a servo table's rows, decimals, limits and each axis's
+    worst velocity and acceleration ratio to its limit with its row (finite differences of
+    the written rows, at rest before the first and after the last), and its events."""
+    trace = rows.trace
+    entry: dict[str, Any] = {"format": rows.settings.format.name,
+                             "rows": 0 if trace is None else trace.rows,
+                             "period_s": rows.period_s, "decimals": rows.decimals,
+                             "events": rows.events, "event_kinds": dict(rows.kinds)}
+    if trace is None:
+        return entry
+    ratios = trace.ratios()
+    entry.update({
+        "duration_s": (trace.rows - 1) * rows.period_s,
+        "axes": [AXIS_NAMES[a].lower() for a in range(trace.limits.axes)],
+        "velocity_limit_mm_s": trace.limits.velocity_mm_s.tolist(),
+        "accel_limit_mm_s2": trace.limits.accel_mm_s2.tolist(),
+        "velocity_ratio": ratios.velocity.tolist(),
+        "velocity_ratio_row": ratios.velocity_row.tolist(),
+        "accel_ratio": ratios.accel.tolist(),
+        "accel_ratio_row": ratios.accel_row.tolist(),
+        "within_limits": ratios.within,
+    })
+    return entry
 
 
 def _run_entry(metrics: RunMetrics, stream: Stream) -> dict[str, Any]:
@@ -173,6 +230,36 @@ def render_table(report: dict[str, Any], console: Console) -> None:
             )
     if len(report["warnings"]) > 20:
         console.print(f"... {len(report['warnings']) - 20} more warnings in --json")
+    if report.get("table") is not None:
+        _render_limits(report["table"], console)
+
+
+def _render_limits(entry: dict[str, Any], console: Console) -> None:
+    """A servo table's worst velocity and acceleration per axis against its limits."""
+    from rich.table import Table
+
+    if "axes" not in entry:
+        console.print(f"{entry['format']} table: no row")
+        return
+    period = entry["period_s"]
+    table = Table(title=f"{entry['format']} table: {entry['rows']} rows "
+                        f"({plain(entry['duration_s'], 6)} s at {plain(period * 1000)} ms), "
+                        f"{entry['decimals']} decimals; the worst velocity v and "
+                        f"acceleration a of each axis (limits in mm/s, mm/s^2; at: when)",
+                  title_justify="left")
+    for column in ("axis", "v limit", "|v| / limit", "at s", "a limit", "|a| / limit", "at s"):
+        table.add_column(column, justify="left" if column == "axis" else "right")
+    for a, axis in enumerate(entry["axes"]):
+        table.add_row(axis.upper(), plain(entry["velocity_limit_mm_s"][a]),
+                      f"{entry['velocity_ratio'][a]:.4f}",
+                      plain(entry["velocity_ratio_row"][a] * period, 6),
+                      plain(entry["accel_limit_mm_s2"][a]), f"{entry['accel_ratio'][a]:.4f}",
+                      plain(entry["accel_ratio_row"][a] * period, 6))
+    console.print(table)
+    verdict = ("within the limits" if entry["within_limits"]
+               else "[red]beyond a limit[/]: a consumer would refuse or distort it")
+    console.print(f"finite differences of the written rows (at rest before the first and "
+                  f"after the last): {verdict}; {entry['events']} events")
 
 
 def deliver(
@@ -186,10 +273,12 @@ def deliver(
     plot_path: str | None = None,
     left_alone: dict[str, tuple[int, int]] | None = None,
     trace: Trace | None = None,
+    rows: TableRows | None = None,
 ) -> None:
     """Compute the report and send it where it was asked for (file, stdout, table, plot: of
-    the whole program from ``trace`` for G-code, the paper's figures for a point list)."""
-    report, runs = build_report(streams, job, source_name, left_alone)
+    the whole program from ``trace`` for G-code, the paper's figures for a point list; a
+    servo table's axes from ``rows`` beside it, :func:`~subtraj.cli.figures.axes_plot_path`)."""
+    report, runs = build_report(streams, job, source_name, left_alone, rows)
     text = json.dumps(report, indent=2, allow_nan=False, default=_jsonable) + "\n"
     if metrics_path is not None:
         with atomic_text_output(metrics_path, encoding="utf-8") as out:
@@ -208,6 +297,11 @@ def deliver(
             plot_program(plot_path, trace, job, source_name)
         else:
             plot_report(plot_path, streams, runs, job)
+        if rows is not None:
+            from subtraj.cli.axes_plot import plot_axes
+            from subtraj.cli.figures import axes_plot_path
+
+            plot_axes(axes_plot_path(plot_path), rows, source_name)
 
 
 def _jsonable(value: Any) -> Any:

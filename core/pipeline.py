@@ -36,7 +36,7 @@ from subtraj.core.servo import ServoRuns, streams_servo, with_servo_tolerance
 from subtraj.core.stream import Piece, Stream
 from subtraj.core.toolpath import FloatArray, IntArray, Item, Run, Verbatim, frozen
 
-__all__ = ["Sink", "Recorder", "tee", "Summary", "Certified", "WindowMap", "convert",
+__all__ = ["Sink", "Passing", "Recorder", "tee", "Summary", "Certified", "WindowMap", "convert",
            "certify_window", "light_window", "light_run", "with_run", "writes_blocks",
            "curve_of"]
 
@@ -68,18 +68,19 @@ def tee(first: Sink | None, then: Sink) -> Sink:
     return chain(then)
 
 
-class Recorder:
-    """A sink that keeps the stream of every piece (for the metrics report), passing the
-    pieces on to ``inner`` (a writer) if given.  Pieces cut from one stream record it once."""
+_Chain = TypeVar("_Chain", bound="Passing")
+
+
+class Passing:
+    """A sink that passes everything on to ``inner`` (a writer, or a chain of sinks) if given;
+    subclasses look at the stream and call these methods to pass it on."""
 
     def __init__(self, inner: Sink | None = None) -> None:
         self.inner = inner
-        self.streams: list[Stream] = []
-        self._seen: set[int] = set()
 
-    def tee(self, inner: Sink) -> Recorder:
-        """This recorder, passing everything on to ``inner`` (after the sink it already
-        passes to, if that one tees too: a chain)."""
+    def tee(self: _Chain, inner: Sink) -> _Chain:
+        """This sink, passing everything on to ``inner`` (after the sink it already passes
+        to, if that one tees too: a chain, :func:`tee`)."""
         self.inner = tee(self.inner, inner)
         return self
 
@@ -92,15 +93,29 @@ class Recorder:
             self.inner.run_start(run)
 
     def piece(self, piece: Piece) -> None:
-        if piece.stream is not None and id(piece.stream) not in self._seen:
-            self._seen.add(id(piece.stream))
-            self.streams.append(piece.stream)
         if self.inner is not None:
             self.inner.piece(piece)
 
     def run_end(self, run: Run) -> None:
         if self.inner is not None:
             self.inner.run_end(run)
+
+
+class Recorder(Passing):
+    """A sink that keeps the stream of every piece (for the metrics report), passing
+    everything on to ``inner`` (a writer) if given.  Pieces cut from one stream record it
+    once."""
+
+    def __init__(self, inner: Sink | None = None) -> None:
+        super().__init__(inner)
+        self.streams: list[Stream] = []
+        self._seen: set[int] = set()
+
+    def piece(self, piece: Piece) -> None:
+        if piece.stream is not None and id(piece.stream) not in self._seen:
+            self._seen.add(id(piece.stream))
+            self.streams.append(piece.stream)
+        super().piece(piece)
 
 
 @dataclass

@@ -3,10 +3,14 @@
 A :class:`Trace` is a pipeline sink (pass it a writer to tee) that keeps, in program order,
 the programmed path of every run (arcs sampled within 1 um), the output of every run (the
 pieces' points), and the moves written back verbatim between known positions (rapids and
-feed moves left alone).  Long programs are thinned as they come, so a trace holds at most
-about ``max_points`` points of each kind whatever the program's size; the runs' ends and
-every verbatim move are kept.  :meth:`Trace.distances_mm` gives each kept output point's
-distance to the programmed path (exact to the segment, through a k-d tree).
+feed moves left alone).  For an output that streams every motion in machine coordinates (a
+servo table of a program: ``machine=True``) the programmed path is placed there too (each
+run's offset added), and the verbatim moves are the rows streamed for them (a rapid's
+straight line, an arc left alone, a G28's way through its point).  Long programs are thinned
+as they come, so a trace holds at most about ``max_points`` points of each kind whatever the
+program's size; the runs' ends and every verbatim move are kept.  :meth:`Trace.distances_mm`
+gives each kept output point's distance to the programmed path (exact to the segment,
+through a k-d tree).
 """
 
 from __future__ import annotations
@@ -16,7 +20,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from subtraj.core.pipeline import Sink, tee
+from subtraj.core.pipeline import Passing, Sink
 from subtraj.core.prepare.moves import polyline_of
 from subtraj.core.stream import Piece
 from subtraj.core.toolpath import FloatArray, Run, Verbatim
@@ -59,28 +63,27 @@ def _every(points: FloatArray, stride: int) -> FloatArray:
     return points[index]
 
 
-class Trace:
+class Trace(Passing):
     """The whole program, programmed and converted (see the module docstring).
 
     After the conversion: ``programmed`` and ``output`` are lists of (K, 3) float64 mm
-    polylines, one per run (thinned); ``verbatim_moves`` a list of (2, 3) segments, from the
-    position before each verbatim move to the one after it; ``runs`` the runs seen.
+    polylines, one per run (thinned); ``verbatim_moves`` a list of (K, 3) polylines: from the
+    position before each verbatim move to the one after it (K = 2), or with ``machine`` the
+    rows of each (thinned); ``runs`` the runs seen.
     """
 
-    def __init__(self, inner: Sink | None = None, *, max_points: int = TRACE_POINTS) -> None:
-        self.inner = inner
+    def __init__(self, inner: Sink | None = None, *, max_points: int = TRACE_POINTS,
+                 machine: bool = False) -> None:
+        super().__init__(inner)
+        self.machine = machine
         self._programmed = _Thinned(max_points)
         self._output = _Thinned(max_points)
-        self.verbatim_moves: list[FloatArray] = []
+        self._segments: list[FloatArray] = []  # verbatim moves between known positions
+        self._moved = _Thinned(max_points)  # verbatim moves' rows (machine)
         self.runs = 0
         self._at: FloatArray | None = None  # where the tool is, if known
         self._piece: list[FloatArray] = []
-
-    def tee(self, inner: Sink) -> Trace:
-        """This trace, passing everything on to ``inner`` (a writer; after the sink it
-        already passes to, if any: :func:`subtraj.core.pipeline.tee`)."""
-        self.inner = tee(self.inner, inner)
-        return self
+        self._in_run = False
 
     @property
     def programmed(self) -> list[FloatArray]:
@@ -90,41 +93,51 @@ class Trace:
     def output(self) -> list[FloatArray]:
         return self._output.parts
 
+    @property
+    def verbatim_moves(self) -> list[FloatArray]:
+        return self._moved.parts if self.machine else self._segments
+
     # ------------------------------------------------------------------ the sink
     def verbatim(self, block: Verbatim) -> None:
         position = block.position_mm
-        if position is not None and all(math.isfinite(v) for v in position):
+        if self.machine:
+            pass  # its rows come as pieces
+        elif position is not None and all(math.isfinite(v) for v in position):
             here = np.array(position, dtype=np.float64)
             if block.moves and self._at is not None and not np.array_equal(here, self._at):
-                self.verbatim_moves.append(np.vstack([self._at, here]))
+                self._segments.append(np.vstack([self._at, here]))
             self._at = here
         elif block.moves:
             self._at = None
-        if self.inner is not None:
-            self.inner.verbatim(block)
+        super().verbatim(block)
 
     def run_start(self, run: Run) -> None:
         points, _, _, _ = polyline_of(run, ARC_DRAW_MM)
-        self._programmed.add(np.ascontiguousarray(points[:, :3]))
+        points = np.ascontiguousarray(points[:, :3])
+        if self.machine:
+            points = points + np.asarray(run.offset_mm[: points.shape[1]])
+        self._programmed.add(points)
         self._piece = []
-        if self.inner is not None:
-            self.inner.run_start(run)
+        self._in_run = True
+        super().run_start(run)
 
     def piece(self, piece: Piece) -> None:
         points = np.zeros((len(piece.points_mm), 3))
         points[:, : piece.points_mm.shape[1]] = piece.points_mm
-        self._piece.append(points if not self._piece else points[1:])
-        if self.inner is not None:
-            self.inner.piece(piece)
+        if self._in_run:
+            self._piece.append(points if not self._piece else points[1:])
+        elif len(points) > 1 and np.ptp(points, axis=0).any():  # a verbatim move (not a dwell)
+            self._moved.add(points)
+        super().piece(piece)
 
     def run_end(self, run: Run) -> None:
         if self._piece:
             self._output.add(np.vstack(self._piece))
             self._at = self._piece[-1][-1].copy()
         self._piece = []
+        self._in_run = False
         self.runs += 1
-        if self.inner is not None:
-            self.inner.run_end(run)
+        super().run_end(run)
 
     # ---------------------------------------------------------------- the measure
     def distances_mm(self) -> list[FloatArray]:
