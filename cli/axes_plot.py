@@ -21,7 +21,7 @@ from subtraj.core.errors import UsageError
 from subtraj.core.motion.bins import coarsen
 from subtraj.core.motion.limits import AXIS_NAMES
 from subtraj.core.toolpath import FloatArray
-from subtraj.core.units import plain
+from subtraj.core.units import plain, plural
 from subtraj.gcode.table_rows import EVENT_KINDS, TableRows
 
 __all__ = ["plot_axes", "columns_for"]
@@ -52,49 +52,57 @@ def plot_axes(path: str, rows: TableRows, name: str) -> None:
     period = trace.period_s
     ratios = trace.ratios()
     signals = [(trace.velocity, trace.limits.velocity_mm_s, ratios.velocity,
-                ratios.velocity_row, "velocity"),
+                ratios.velocity_row, "v [mm/s]"),
                (trace.accel, trace.limits.accel_mm_s2, ratios.accel, ratios.accel_row,
-                "acceleration")]
-    fig, panels = plt.subplots(2 * axes, 1, sharex=True, figsize=(15.0, 1.75 * 2 * axes + 1.3),
-                               dpi=DPI)
+                "a [mm/s^2]")]
+    height_in = 1.75 * 2 * axes + 1.3
+    fig, panels = plt.subplots(2 * axes, 1, sharex=True, figsize=(15.0, height_in), dpi=DPI)
     end_s = trace.rows * period
     names = [AXIS_NAMES[a] if a < len(AXIS_NAMES) else str(a) for a in range(axes)]
     binned = []
-    for k, (bins, limit, _, _, _) in enumerate(signals):
+    for k, (bins, limit, worst, where, unit) in enumerate(signals):
         lo, hi = bins.bins()
         binned.append((lo, hi))
-        for a in range(axes):
+        for a in range(axes):  # all text before the layout: its size counts
             ax = panels[k * axes + a]
             reach = 1.12 * max(float(limit[a]), float(np.abs(lo[:, a]).max()),
                                float(np.abs(hi[:, a]).max()))
-            ax.set_ylim(-reach, reach)  # before the layout: the tick labels' widths count
-            ax.set_ylabel(f"{names[a]} {'v [mm/s]' if k == 0 else 'a [mm/s^2]'}")
+            ax.set_ylim(-reach, reach)
+            ax.set_ylabel(f"{names[a]} {unit}")
+            ax.set_title(f"{names[a]} limit {plain(float(limit[a]))} {unit.split()[1][1:-1]}; "
+                         f"the worst {worst[a]:.4f} of it at {plain(where[a] * period, 6)} s",
+                         loc="right", fontsize="small",
+                         color="tab:red" if worst[a] > 1.0 else "0.2")
     panels[-1].set_xlabel("time [s]")
-    panels[0].set_xlim(0.0, end_s)
-    fig.tight_layout(rect=(0.0, 0.0, 1.0, 0.95))
+    margin = 0.005 * end_s  # events on the first and the last row stay in sight
+    panels[0].set_xlim(-margin, end_s + margin)
+    fig.suptitle(f"subtraj metrics: {os.path.basename(name)}: {plural(trace.rows, 'row')} "
+                 f"({plain(end_s - period, 6)} s at {plain(period * 1000)} ms)\n"
+                 f"each axis's velocity v and acceleration a as the consumer reads them "
+                 f"(finite differences of the written rows), against the limits",
+                 fontsize="medium")
+    _legend(fig, rows, top=1.0 - 0.5 / height_in)
+    density = panels[0].set_title("every row drawn", loc="left", fontsize="small",
+                                  color="0.3")
+    fig.tight_layout(rect=(0.0, 0.0, 1.0, 1.0 - 0.45 / height_in))  # the title, the legend
     pixels = int(panels[0].get_window_extent().width)  # columns of a panel, at DPI
     per_column = 1
-    for k, ((bins, limit, worst, where, kind), (lo, hi)) in enumerate(
-            zip(signals, binned, strict=True)):
+    for k, ((bins, limit, _, _, _), (lo, hi)) in enumerate(zip(signals, binned, strict=True)):
         lo, hi, columns = columns_for(lo, hi, bins.width, pixels)
         per_column = max(per_column, columns)
         for a in range(axes):
-            _panel(panels[k * axes + a], lo[:, a], hi[:, a], columns, period,
-                   float(limit[a]), float(worst[a]), int(where[a]), kind)
+            _panel(panels[k * axes + a], lo[:, a], hi[:, a], columns, period, float(limit[a]))
     _events(panels, rows, period)
-    rows_text = f"{trace.rows:,} rows ({plain(end_s - period, 6)} s at {plain(period * 1000)} ms)"
-    column = ("every row drawn" if per_column == 1 else
-              f"each column the min and max of {per_column:,} rows")
-    fig.suptitle(f"subtraj metrics: {os.path.basename(name)}: {rows_text}, velocity and "
-                 f"acceleration as the consumer reads them (finite differences of the "
-                 f"written rows); {column}", fontsize="medium")
+    if per_column > 1:
+        density.set_text(f"each pixel column drawn from the min to the max of its "
+                         f"{per_column:,} rows")
     save_figure(fig, path, plt)
 
 
 def _panel(ax: Any, lo: FloatArray, hi: FloatArray, per_column: int, period_s: float,
-           limit: float, worst: float, where: int, kind: str) -> None:
-    """One axis's velocity or acceleration: columns from min to max, the limits, the worst
-    ratio."""
+           limit: float) -> None:
+    """One axis's velocity or acceleration: columns from min to max (red beyond the limit),
+    the limits."""
     start = np.arange(len(lo)) * per_column
     t = (start + 0.5 * (per_column - 1)) * period_s
     beyond = (np.maximum(np.abs(lo), np.abs(hi)) > limit)
@@ -105,30 +113,35 @@ def _panel(ax: Any, lo: FloatArray, hi: FloatArray, per_column: int, period_s: f
     ax.plot(t, lo, color="tab:blue", lw=0.6, zorder=2)
     for sign in (1.0, -1.0):
         ax.axhline(sign * limit, color="tab:red", ls="--", lw=0.8, zorder=1)
-    unit = "mm/s" if kind == "velocity" else "mm/s^2"
-    ax.text(0.995, 0.96, f"limit {plain(limit)} {unit}; worst {worst:.4f} of it at "
-            f"{plain(where * period_s, 6)} s", transform=ax.transAxes, ha="right", va="top",
-            fontsize="small", color="tab:red" if worst > 1.0 else "0.2",
-            bbox={"facecolor": "white", "alpha": 0.8, "lw": 0})
     ax.grid(True, alpha=0.3)
 
 
 def _events(panels: Any, rows: TableRows, period_s: float) -> None:
-    """The events marked as vertical lines through every panel, a legend of their kinds."""
+    """The events marked as vertical lines through every panel."""
     assert rows.trace is not None
     marks = rows.trace.marks()
-    handles = []
     for kind, colour in _EVENT_COLOURS.items():
-        if kind not in marks:
-            continue
-        times = marks[kind] * period_s
-        for ax in panels:
-            ax.vlines(times, 0.0, 1.0, transform=ax.get_xaxis_transform(), colors=colour,
-                      linewidths=0.9, linestyles="dotted", zorder=3)
-        handles.append((colour, f"{kind} ({rows.kinds.get(kind, 0)})"))
-    if handles:
-        from matplotlib.lines import Line2D
+        if kind in marks:
+            for ax in panels:
+                ax.vlines(marks[kind] * period_s, 0.0, 1.0, transform=ax.get_xaxis_transform(),
+                          colors=colour, linewidths=0.9, linestyles="dotted", zorder=3)
 
-        panels[0].legend([Line2D([], [], color=c, ls="dotted") for c, _ in handles],
-                         [text for _, text in handles], loc="upper left", fontsize="small",
-                         ncol=len(handles), framealpha=0.8)
+
+def _legend(fig: Any, rows: TableRows, top: float) -> None:
+    """One legend for every panel, under the title (``top``: its top, a fraction of the
+    figure's height): the signal, the limits, the events' kinds
+    (how many of each)."""
+    from matplotlib.lines import Line2D
+
+    assert rows.trace is not None
+    marks = rows.trace.marks()
+    handles = [Line2D([], [], color="tab:blue", lw=1.5),
+               Line2D([], [], color="tab:red", lw=1.5),
+               Line2D([], [], color="tab:red", ls="--", lw=0.8)]
+    texts = ["v or a (min to max)", "beyond its limit", "limits"]
+    for kind, colour in _EVENT_COLOURS.items():
+        if kind in marks:
+            handles.append(Line2D([], [], color=colour, ls="dotted", lw=1.2))
+            texts.append(f"{kind} ({rows.kinds.get(kind, 0)})")
+    fig.legend(handles, texts, loc="upper center", bbox_to_anchor=(0.5, top),
+               ncol=len(handles), fontsize="small", frameon=False)

@@ -25,7 +25,7 @@ from subtraj.cli.output import atomic_text_output
 from subtraj.cli.spool import Spool
 from subtraj.cli.workers import WindowWorkers, worker_count
 from subtraj.core.pipeline import Recorder, Summary, writes_blocks
-from subtraj.core.units import plain
+from subtraj.core.units import plain, plural
 from subtraj.gcode import program
 from subtraj.gcode.formats import format_for
 from subtraj.gcode.output_format import Format
@@ -184,17 +184,12 @@ def summary_line(outcome: Outcome) -> str:
     levels = (f"level {s.levels[0]}" if s.levels[0] == s.levels[1]
               else f"levels {s.levels[0]}-{s.levels[1]}") if s.pieces else "no curve"
     return (
-        f"subtraj: {outcome.name}: {_count(s.lines, 'line')}, {s.verbatim} verbatim, "
-        f"{_count(s.runs, 'run')} ({_count(s.pieces, 'piece')}), {_count(s.steps, 'step')}, "
+        f"subtraj: {outcome.name}: {plural(s.lines, 'line')}, {s.verbatim} verbatim, "
+        f"{plural(s.runs, 'run')} ({plural(s.pieces, 'piece')}), {plural(s.steps, 'step')}, "
         f"{levels}, within "
         f"{plain(s.max_bound_mm * 1000)} um {against}"
         f"{sizes.size_note(outcome.input_bytes, outcome.output_bytes)}"
     )
-
-
-def _count(count: int, noun: str) -> str:
-    """'1 run', '3 runs'."""
-    return f"{count} {noun}" if count == 1 else f"{count} {noun}s"
 
 
 def warnings_of(outcome: Outcome) -> list[str]:

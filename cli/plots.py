@@ -28,7 +28,7 @@ from subtraj.core.paper.metrics import RunMetrics
 from subtraj.core.paper.sweeps import feed_sweep, level_sweep
 from subtraj.core.stream import Stream
 from subtraj.core.trace import Trace
-from subtraj.core.units import plain
+from subtraj.core.units import plain, plural
 
 __all__ = ["plot_report", "plot_program", "SWEEP_BUBBLES", "SWEEP_FEED_SHARES"]
 
@@ -75,10 +75,8 @@ def plot_program(path: str, trace: Trace, job: Job, name: str) -> None:
     plt = require_matplotlib()
     from matplotlib.collections import LineCollection
 
-    if not trace.output:
-        raise UsageError("nothing to plot: no feed move of the program was smoothed")
     distances = trace.distances_mm()
-    worst_um = max(float(d.max()) for d in distances) * 1000.0
+    worst_um = max((float(d.max()) for d in distances), default=0.0) * 1000.0
     band_um = job.curve.tolerance_mm * 1000.0
     fig, (plan, along) = plt.subplots(1, 2, figsize=(17, 7.5),
                                       gridspec_kw={"width_ratios": [1.25, 1.0]})
@@ -91,24 +89,30 @@ def plot_program(path: str, trace: Trace, job: Job, name: str) -> None:
         moves = LineCollection([m[:, :2] for m in trace.verbatim_moves], colors="tab:orange",
                                linestyles="dashed", linewidths=0.8, zorder=2, label=label)
         plan.add_collection(moves)
+    what, whose = ("rows stay", "rows'") if trace.machine else ("output stays", "output's")
     segments = [np.stack([p[:-1, :2], p[1:, :2]], axis=1) for p in trace.output if len(p) > 1]
-    colour = [np.maximum(d[:-1], d[1:]) * 1000.0 for d, p in zip(distances, trace.output,
-                                                                    strict=True) if len(p) > 1]
-    output = LineCollection(list(np.concatenate(segments)), cmap="viridis", linewidths=1.6,
-                            zorder=3)
-    output.set_array(np.concatenate(colour))
-    output.set_clim(0.0, max(worst_um, 1e-3))
-    plan.add_collection(output)
+    if segments:
+        colour = [np.maximum(d[:-1], d[1:]) * 1000.0
+                  for d, p in zip(distances, trace.output, strict=True) if len(p) > 1]
+        output = LineCollection(list(np.concatenate(segments)), cmap="viridis", linewidths=1.6,
+                                zorder=3)
+        output.set_array(np.concatenate(colour))
+        output.set_clim(0.0, max(worst_um, 1e-3))
+        output.set_label(f"the {'rows' if trace.machine else 'output'} (colour: distance)")
+        plan.add_collection(output)
+        fig.colorbar(output, ax=plan, label=f"the {whose} distance to the programmed path [um]")
+        plan.set_title(f"(a) {plural(trace.runs, 'run')} smoothed; the {what} within "
+                       f"{worst_um:.2f} um of the programmed path")
+    else:
+        plan.set_title("(a) no feed move smoothed" if trace.verbatim_moves else
+                       "(a) the program makes no move between known positions")
     plan.autoscale()
     plan.set_aspect("equal")
     where = " (machine coordinates)" if trace.machine else ""
     plan.set_xlabel(f"x [mm]{where}")
     plan.set_ylabel(f"y [mm]{where}")
-    plan.legend(loc="upper right", fontsize="small")
-    what, whose = ("rows stay", "rows'") if trace.machine else ("output stays", "output's")
-    fig.colorbar(output, ax=plan, label=f"the {whose} distance to the programmed path [um]")
-    plan.set_title(f"(a) {trace.runs} runs smoothed; the {what} within {worst_um:.2f} um of "
-                   f"the programmed path")
+    fig.legend(*plan.get_legend_handles_labels(), loc="lower left", bbox_to_anchor=(0.01, 0.0),
+               ncol=3, fontsize="small", frameon=False)  # under the plan: a path may fill it
     start = 0.0
     for part, dist in zip(trace.output, distances, strict=True):
         s_mm = start + np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(part, axis=0),
@@ -122,7 +126,7 @@ def plot_program(path: str, trace: Trace, job: Job, name: str) -> None:
     along.legend(loc="upper right")
     along.set_title("(b) the distance along the output, against the band")
     fig.suptitle(f"subtraj metrics: {os.path.basename(name)}")
-    fig.tight_layout()
+    fig.tight_layout(rect=(0.0, 0.04, 1.0, 1.0))  # the legend below
     save_figure(fig, path, plt)
 
 

@@ -22,7 +22,7 @@ from subtraj.core.paper.metrics import RunMetrics, run_metrics, summary
 from subtraj.core.pipeline import Recorder
 from subtraj.core.stream import Stream
 from subtraj.core.trace import Trace
-from subtraj.core.units import plain
+from subtraj.core.units import plain, plural
 from subtraj.gcode.settings import Settings
 from subtraj.gcode.table_rows import TableRows
 
@@ -242,7 +242,7 @@ def _render_limits(entry: dict[str, Any], console: Console) -> None:
         console.print(f"{entry['format']} table: no row")
         return
     period = entry["period_s"]
-    table = Table(title=f"{entry['format']} table: {entry['rows']} rows "
+    table = Table(title=f"{entry['format']} table: {plural(entry['rows'], 'row')} "
                         f"({plain(entry['duration_s'], 6)} s at {plain(period * 1000)} ms), "
                         f"{entry['decimals']} decimals; the worst velocity v and "
                         f"acceleration a of each axis (limits in mm/s, mm/s^2; at: when)",
@@ -259,7 +259,7 @@ def _render_limits(entry: dict[str, Any], console: Console) -> None:
     verdict = ("within the limits" if entry["within_limits"]
                else "[red]beyond a limit[/]: a consumer would refuse or distort it")
     console.print(f"finite differences of the written rows (at rest before the first and "
-                  f"after the last): {verdict}; {entry['events']} events")
+                  f"after the last): {verdict}; {plural(entry['events'], 'event')}")
 
 
 def deliver(

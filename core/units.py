@@ -117,3 +117,9 @@ def plain(value: float, digits: int = 3) -> str:
     if "." in text:
         text = text.rstrip("0").rstrip(".")
     return "0" if text in ("-0", "") else text
+
+
+def plural(count: int, noun: str) -> str:
+    """``count`` and ``noun``, plural but for one: ``plural(1, "run") == "1 run"``,
+    ``plural(3, "run") == "3 runs"``."""
+    return f"{count} {noun}" if count == 1 else f"{count} {noun}s"

@@ -213,3 +213,20 @@ def test_the_axes_plot_is_checked_before_the_run(tmp_path: Path) -> None:
                                       "--plot", str(tmp_path / "p.png")])
     assert result.exit_code == 2 and "plot of the axes" in result.output
     assert source.read_text() == PROGRAM
+
+
+@pytest.mark.parametrize(("program", "to"), [
+    ("G21 G90\nG0 X10 Y5\nG0 Z2\nG0 X0 Y0\nM2\n", []),  # rapids alone: nothing smoothed
+    ("G21 G90\nG0 X10 Y5\nG0 Z2\nG0 X0 Y0\nM2\n", ["--to", "csv"]),
+    ("G21\nM3 S100\nM5\nM2\n", ["--to", "hal"]),  # no move at all: one row
+])
+def test_a_program_that_smooths_nothing_is_drawn_too(tmp_path: Path, program: str,
+                                                     to: list[str]) -> None:
+    pytest.importorskip("matplotlib")
+    source = tmp_path / "p.ngc"
+    source.write_text(program)
+    target = tmp_path / "p.png"
+    result = CliRunner().invoke(cli, ["metrics", str(source), *to, "--plot", str(target)])
+    assert result.exit_code == 0, result.output
+    assert _png_size(target) == (1870, 825)
+    assert (tmp_path / "p-axes.png").exists() == bool(to)
