@@ -225,7 +225,7 @@ def convert(items: Iterable[Item], job: Job, sink: Sink, *,
                     _servo_pieces(servo.verbatim(event), sink, summary, job)
                 except SubtrajError as err:
                     raise err.located(line=event.line) from None
-            summary.verbatim += 1
+            summary.verbatim += 0 if event.again else 1  # a line run again is not written
             summary.lines = max(summary.lines, event.line)
             if event.reason:
                 count, first = summary.left_alone.get(event.reason, (0, event.line))

@@ -176,27 +176,43 @@ class ServoRuns:
     def verbatim(self, block: Verbatim) -> Iterator[tuple[Piece, Stream | None, float]]:
         """A block's motion, from rest to rest: a rapid straight (through its point, for
         G28/G30) at the axes' speed, a move left alone at its feed (an arc within the band),
-        a dwell as rows at rest.  InputError where the block moves the tool somewhere the
-        program alone does not say."""
-        if block.dwell_s > 0.0 and self._at is not None:
-            rows = max(1, math.ceil(block.dwell_s / self.job.period_s - 1e-9))
-            yield from self._rows(np.repeat(self._at[None, :], rows + 1, axis=0), block.line)
+        a dwell as rows at rest; a block of several motions (:attr:`Verbatim.path`: a
+        canned cycle, a NURBS curve) each in turn.  InputError where the block moves the
+        tool somewhere the program alone does not say, or in a way the stream cannot follow
+        (:attr:`Move.why`)."""
+        if block.dwell_s > 0.0:
+            yield from self._dwell(block.dwell_s, block.line)
         if not block.moves:
             return
-        move = block.move
+        for move in block.path if block.path is not None else (block.move,):
+            yield from self._motion(block, move)
+
+    def _motion(self, block: Verbatim, move: Move | None
+                ) -> Iterator[tuple[Piece, Stream | None, float]]:
+        """The rows of one motion of ``block`` (a move, or a dwell of a canned cycle)."""
         if move is None or move.kind == "other":
+            what = move.why if move is not None and move.why else "this move"
             raise InputError(f"{quote(block.text.strip())}: a stream of every motion cannot "
-                             "follow this move (a canned cycle, a probe, a move run from "
-                             "inside an O-word block)", line=block.line)
+                             f"follow {what}", line=block.line)
         ends = [move.start_mm, *([move.via_mm] if move.via_mm is not None else []),
                 move.end_mm]
         if not all(math.isfinite(v) for point in ends for v in point):
             raise InputError(f"{quote(block.text.strip())}: the stream cannot place this "
                              "move: where it starts or ends is the controller's (a position "
                              "never programmed, a probe result)", line=block.line)
+        if move.kind == "dwell":
+            yield from self._dwell(move.dwell_s, block.line)
+            return
         path = self._move_path(move, block.line)
         if path is not None:
             yield from self._stream_move(*path, block.line)
+
+    def _dwell(self, seconds: float, line: int) -> Iterator[tuple[Piece, Stream | None, float]]:
+        """Rows at rest where the machine stands, for ``seconds`` (none before the stream
+        has placed the machine)."""
+        if seconds > 0.0 and self._at is not None:
+            rows = max(1, math.ceil(seconds / self.job.period_s - 1e-9))
+            yield from self._rows(np.repeat(self._at[None, :], rows + 1, axis=0), line)
 
     # ------------------------------------------------------------------ the steps
     def _plan(self, window: Window) -> list[_Planned]:

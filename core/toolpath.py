@@ -35,8 +35,9 @@ class Move:
     """The motion of a block written back verbatim, for an output that streams every motion
     (a servo table).
 
-    kind : 'rapid', 'line' or 'arc'; 'other' a move the stream cannot follow (a canned cycle,
-    a probe).  start_mm, end_mm : (x, y, z) machine coordinates, mm (program coordinates
+    kind : 'rapid', 'line', 'arc', 'dwell' (the tool stands ``dwell_s`` at ``end_mm``);
+    'other' a move the stream cannot follow (a probe, a tapping cycle: ``why`` says what it
+    is and why).  start_mm, end_mm : (x, y, z) machine coordinates, mm (program coordinates
     plus the offsets where the reader knows them, else the program's; NaN where unknown).
     via_mm : the point a rapid passes on its way (G28, G30).  feed_mm_min : the feed in force
     (None for a rapid or where none is).  centre_mm, clockwise, turns, plane : an arc's (see
@@ -52,6 +53,8 @@ class Move:
     turns: int = 1
     plane: tuple[int, int, int] = (0, 1, 2)
     via_mm: tuple[float, float, float] | None = None
+    dwell_s: float = 0.0
+    why: str = ""
 
 
 @dataclass(frozen=True)
@@ -65,7 +68,13 @@ class Verbatim:
     '' for every other block (rapids included).  position_mm : where the tool is after the
     block (program coordinates, mm; NaN for an axis the reader does not know; None where
     it did not read the block).  move : its motion, where it moves (:class:`Move`).
-    dwell_s : the time it dwells (G4).
+    dwell_s : the time it dwells (G4).  path : where the block makes several motions, all
+    of them in order (a canned cycle's rapids, feeds and dwells, the arcs of a NURBS curve;
+    () for a block whose motion another block makes); None: ``move`` is its motion.
+    acts : the block acts on the machine (False: an O-word line, a line that only assigns
+    parameters, a line that does not run), so a table gives it no event.  again : a line of
+    an O-word block run again (a loop's next turn, a sub's call), for an output that streams
+    every motion (its motion and its event); never written back.
     """
 
     text: str
@@ -76,6 +85,9 @@ class Verbatim:
     position_mm: tuple[float, float, float] | None = None
     move: Move | None = None
     dwell_s: float = 0.0
+    path: tuple[Move, ...] | None = None
+    acts: bool = True
+    again: bool = False
 
 
 @dataclass(frozen=True)

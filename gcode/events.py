@@ -85,6 +85,24 @@ UNKNOWN_START = "the start is not known (program start, tool change, G28, G92, .
 
 
 @dataclass(frozen=True)
+class Step:
+    """One motion of a line that makes several, for an output that streams every motion: a
+    canned cycle's rapids, feeds and dwells, the arcs LinuxCNC makes of a NURBS curve.
+
+    kind : 'rapid', 'line', 'arc' or 'dwell'.  end_mm : (x, y, z) where it ends, program
+    coordinates of the line's modal state, mm (a dwell's: where the tool stands).
+    centre_mm, clockwise : an arc's, in the XY plane (the centre's z is the end's).
+    dwell_s : a dwell's time (s).
+    """
+
+    kind: Literal["rapid", "line", "arc", "dwell"]
+    end_mm: tuple[float, float, float]
+    centre_mm: tuple[float, float, float] | None = None
+    clockwise: bool = False
+    dwell_s: float = 0.0
+
+
+@dataclass(frozen=True)
 class Passthrough:
     """A line passed through: written back exactly as it came (the reader makes it a
     :class:`~subtraj.core.toolpath.Verbatim` item, which ends a run).
@@ -97,7 +115,15 @@ class Passthrough:
     motion_code : for a line that moves, the motion mode that moved it (tenths: 0 a rapid,
     10 G1, 20/30 an arc, others a cycle, a probe, G28...); arc : an arc's (centre (3,),
     clockwise, turns); via_mm : (3,) the point a G28/G30 passes.  dwell_s : a G4's dwell
-    (s).  For an output that streams every motion (a servo table).
+    (s).  steps : the motions of a line that makes several, in order (a canned cycle; a
+    NURBS curve at its G5.3; () for a G5.2 control point: the tool moves at G5.3); None
+    where the line makes at most one (described by ``motion_code``).  why : what its motion
+    is where such a stream cannot follow it (a probe, a tapping cycle; '' otherwise).  For
+    an output that streams every motion (a servo table).
+    acts : the line acts on the machine (False for an O-word line, a line that only assigns
+    parameters, a line that does not run: a false branch, a sub where it is defined).
+    again : a line of an O-word block run again from the kept lines (a loop's next turn, a
+    sub's call), given only to an output that streams every motion: never written back.
     """
 
     line: int
@@ -111,6 +137,10 @@ class Passthrough:
     arc: tuple[Vec3, bool, int] | None = None
     dwell_s: float = 0.0
     via_mm: Vec3 | None = None
+    steps: tuple[Step, ...] | None = None
+    why: str = ""
+    acts: bool = True
+    again: bool = False
 
 
 @dataclass(frozen=True)

@@ -51,17 +51,21 @@ def interpret_batched(lines: Iterable[str], *, name: str) -> Iterator[BatchedEve
 
 def interpret_chunks(chunks: Iterable[Chunk], *, name: str,
                      refused: list[InputError] | None = None,
-                     machine: Machine | None = None) -> Iterator[BatchedEvent]:
+                     machine: Machine | None = None,
+                     every_motion: bool = False) -> Iterator[BatchedEvent]:
     """The events of the lexed lines of ``chunks`` (consecutive, from line 1).
 
     refused : None, the first error is raised; a list, every line's error is appended to it
     and the line skipped (as if it were not there), for a scan that counts them.
     machine : the state to run on (a new one if None), for a caller that reads it after.
+    every_motion : the events of an output that streams every motion (the moves run inside
+    O-word blocks too: :class:`~subtraj.gcode.language.stage.Stage`).
     The language (parameters, expressions, O-words) is read by
     :class:`~subtraj.gcode.language.stage.Stage`, which gives the runs of plain lines to the
     fast paths here."""
     machine = Machine(name) if machine is None else machine
-    stage = Stage(machine, name=name, plain=_FastPaths(), refused=refused)
+    stage = Stage(machine, name=name, plain=_FastPaths(), refused=refused,
+                  every_motion=every_motion)
     return stage.events(chunks)
 
 

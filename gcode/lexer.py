@@ -78,11 +78,14 @@ class Block:
     active : the line holds an active comment (MSG, DEBUG, PRINT, LOG..., PROBE...).
     block_delete : the line starts with '/'.  percent : the line is a '%' tape marker.
     number : the N word (None without).  program : a bare ``O1001`` program number line.
-    Columns: :meth:`where` (the line lexed again, on demand: errors only).
+    holes : the (x, y) of each repeat of an incremental canned cycle with polar words
+    (program units; they turn about the origin, :mod:`subtraj.gcode.language.polar`), None
+    for every other line.  Columns: :meth:`where` (the line lexed again, on demand: errors
+    only).
     """
 
     __slots__ = ("line", "text", "name", "g", "m", "words", "comments", "active",
-                 "block_delete", "percent", "number", "program", "_spans")
+                 "block_delete", "percent", "number", "program", "holes", "_spans")
 
     def __init__(self, line: int, text: str, name: str) -> None:
         self.line = line
@@ -97,6 +100,7 @@ class Block:
         self.percent = False
         self.number: int | None = None
         self.program: int | None = None
+        self.holes: list[tuple[float, float]] | None = None
         self._spans: dict[str, tuple[int, str]] | None = None
 
     @property

@@ -36,7 +36,7 @@ from subtraj.gcode.codes import (
 )
 from subtraj.gcode.cycles import canned_cycle
 from subtraj.gcode.dialect import RS274NGC, Dialect
-from subtraj.gcode.events import Event, Feed, Modal, Passthrough, Plane, Vec3, vec
+from subtraj.gcode.events import Event, Feed, Modal, Passthrough, Plane, Step, Vec3, vec
 from subtraj.gcode.extra_axes import ExtraAxes
 from subtraj.gcode.left_alone import left_alone, mode_words
 from subtraj.gcode.lexer import Block, tokenize
@@ -105,6 +105,10 @@ class Machine:
         self._moved = False
         self._arc: tuple[Vec3, bool, int] | None = None
         self._extra_moved = False
+        # the motions of a line that makes several (a cycle, a NURBS curve), or why a
+        # stream of every motion cannot follow its motion
+        self._steps: tuple[Step, ...] | None = None
+        self._why = ""
 
     def _handlers(self, registry: Mapping[int, str]) -> dict[int, Callable[[Block, int], None]]:
         """The dialect's registry (code -> method name) bound to this machine's methods."""
@@ -155,7 +159,9 @@ class Machine:
         arc = self._arc if code in (20, 30) else None
         return Passthrough(block.line, block.text, self.position(), self.modal, motion,
                            codes=codes, reason=reason, motion_code=code, arc=arc,
-                           dwell_s=self._dwell_s, via_mm=self._via if motion else None)
+                           dwell_s=self._dwell_s, via_mm=self._via if motion else None,
+                           steps=self._steps if motion else None,
+                           why=self._why if motion else "")
 
     def forget(self, *, motion: bool = False, retract: bool = False) -> None:
         """From here the controller decides where the tool is (and, with ``motion``, the
@@ -188,6 +194,8 @@ class Machine:
         """The event of one line's block (the general path: every code, every check)."""
         self._dwell_s = 0.0
         self._via = None
+        self._steps = None
+        self._why = ""
         if block.empty:
             if block.percent:
                 if not self.seen_text:
@@ -398,6 +406,8 @@ class Machine:
                 raise self._zero_feed(block, "a probe move")
             self._set(*_UNKNOWN)
             self._moved = True
+            self._why = f"a probe move ({code_name('G', code)}): where it stops is the " \
+                        "machine's (the probe trips)"
 
     def cmd_G80(self, block: Block, code: int) -> None:
         self.motion = None

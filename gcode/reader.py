@@ -19,7 +19,7 @@ import numpy as np
 
 from subtraj.core.errors import InputError, quote
 from subtraj.core.toolpath import Arcs, Item, Move, Run, Verbatim, frozen
-from subtraj.gcode.events import BatchedEvent, Feed, FeedLines, Modal, Passthrough, Vec3, vec
+from subtraj.gcode.events import BatchedEvent, Feed, FeedLines, Modal, Passthrough, Step, Vec3, vec
 from subtraj.gcode.interpreter import interpret_chunks
 from subtraj.gcode.source import ByteStream, lexed_chunks
 
@@ -251,13 +251,17 @@ def runs_of(events: Iterable[BatchedEvent], *, name: str = "<input>") -> Iterato
         elif isinstance(event, Passthrough):
             yield from reader.flush()
             x, y, z = event.position_mm.tolist()
-            move = None
+            move = path = None
             if event.motion and event.motion_code is not None:
-                move = _move(event.motion_code, at, event.position_mm, event.modal, event.arc,
-                             event.via_mm)
+                if event.steps is not None:
+                    path = _path(event.steps, at, event.modal)
+                else:
+                    move = _move(event.motion_code, at, event.position_mm, event.modal,
+                                 event.arc, event.via_mm, why=event.why)
             yield Verbatim(text=event.text, line=event.line, moves=event.motion,
                            codes=event.codes, reason=event.reason, position_mm=(x, y, z),
-                           move=move, dwell_s=event.dwell_s)
+                           move=move, dwell_s=event.dwell_s, path=path, acts=event.acts,
+                           again=event.again)
             at = _machine(event.position_mm, event.modal)
             continue
         else:
@@ -268,12 +272,13 @@ def runs_of(events: Iterable[BatchedEvent], *, name: str = "<input>") -> Iterato
 
 
 def _move(code: int, start: Vec3, end: Vec3, modal: Modal,
-          arc: tuple[Vec3, bool, int] | None, via: Vec3 | None = None) -> Move:
+          arc: tuple[Vec3, bool, int] | None, via: Vec3 | None = None, why: str = "") -> Move:
     """The :class:`~subtraj.core.toolpath.Move` of a line moved by motion mode ``code``
-    from ``start`` (machine coordinates) to ``end`` (program coordinates, in ``modal``)."""
+    from ``start`` (machine coordinates) to ``end`` (program coordinates, in ``modal``);
+    ``why``: what it is where a stream cannot follow it."""
     kind = {0: "rapid", 280: "rapid", 300: "rapid", 10: "line", 20: "arc", 30: "arc"}.get(
         code, "other")
-    if kind == "arc" and arc is None:
+    if (kind == "arc" and arc is None) or why:
         kind = "other"
     offset = modal.offset_mm
 
@@ -290,7 +295,27 @@ def _move(code: int, start: Vec3, end: Vec3, modal: Modal,
     return Move(kind, (x0, y0, z0), end_mm,
                 feed_mm_min=None if kind == "rapid" else modal.feed_mm_min,
                 centre_mm=machine(centre), clockwise=clockwise, turns=turns,
-                plane=PLANE_AXES[modal.plane], via_mm=machine(via))
+                plane=PLANE_AXES[modal.plane], via_mm=machine(via), why=why)
+
+
+def _path(steps: tuple[Step, ...], start: Vec3, modal: Modal) -> tuple[Move, ...]:
+    """The moves of a line that makes several (:class:`~subtraj.gcode.events.Step`s in
+    program coordinates of ``modal``), the first from ``start`` (machine coordinates)."""
+    offset = modal.offset_mm
+    moves = []
+    here = tuple(start.tolist())
+    for step in steps:
+        end = (step.end_mm[0] + offset[0], step.end_mm[1] + offset[1],
+               step.end_mm[2] + offset[2])
+        centre = None if step.centre_mm is None else (
+            step.centre_mm[0] + offset[0], step.centre_mm[1] + offset[1],
+            step.centre_mm[2] + offset[2])
+        moves.append(Move(step.kind, (here[0], here[1], here[2]), end,
+                          feed_mm_min=modal.feed_mm_min if step.kind in ("line", "arc")
+                          else None, centre_mm=centre, clockwise=step.clockwise,
+                          plane=PLANE_AXES["G17"], dwell_s=step.dwell_s))
+        here = end
+    return tuple(moves)
 
 
 def _machine(point: Vec3, modal: Modal) -> Vec3:

@@ -99,7 +99,8 @@ def scan_gcode(stream: ByteStream, *, name: str, size: int = 0,
     writing = None if profile is None else profile.writing
     check = profile is not None and writing is not None and (
         writing.codes is not None or bool(writing.refuse) or writing.max_line_length is not None)
-    events = interpret_chunks(chunks, name=name, refused=found, machine=machine)
+    events = interpret_chunks(chunks, name=name, refused=found, machine=machine,
+                              every_motion=start_mm is not None)
     scan = Scan()
     try:
         for item in runs_of(_until_refused(events, found), name=name):

@@ -25,10 +25,11 @@ ROW_COLUMNS = 9
 
 def event_text(block: Verbatim) -> str | None:
     """The event a verbatim block is on a table (its text, stripped; None: none): every line
-    but the blank ones and the moves (whose rows are the table's), a move's own M words
-    excepted (they take effect before it moves)."""
+    but the blank ones, the moves (whose rows are the table's; a move's own M words excepted:
+    they take effect before it moves) and the lines that do not act on the machine (O-word
+    lines, parameter assignments, lines that do not run)."""
     text = block.text.strip()
-    if not text:
+    if not text or not block.acts:
         return None
     if block.moves and not any(code.startswith("M") for code in block.codes or ()):
         return None

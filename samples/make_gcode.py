@@ -20,6 +20,10 @@
 * ocode_parts.ngc — LinuxCNC's own language: named parameters, an O-word sub called from a
   repeat loop, a while loop, if/else, a polar bolt circle (``G91 G81 ^60 L6``), a G5.2 NURBS
   curve, ``G17 G2`` arcs with their plane on every line.
+* drill_cycles.ngc — a CAM post's drilling operations (Fusion 360 / HSM style, mm): spot
+  drilling with G81 and G82 dwells, peck drilling with G83, chip breaking with G73, boring with
+  G85 and G89, G98 and G99 retracts, a G91 row of holes with L repeats, cycles that follow
+  cycles with only X and Y.
 """
 
 from __future__ import annotations
@@ -350,6 +354,27 @@ def ocode_parts() -> str:
     return "\n".join(out) + "\n"
 
 
+def drill_cycles() -> str:
+    """A CAM post's drilling program (mm): four tools' canned cycles over a plate of holes,
+    as HSM-style posts write them (one cycle line with every word, then X Y only)."""
+    out = ["%", "(DRILL CYCLES - PLATE 60 X 40)", "(T1 D=6. - SPOT DRILL)",
+           "(T2 D=5. - PECK DRILL, ZMIN=-12.)", "(T3 D=8. - BORE)",
+           "G90 G94 G17 G91.1", "G21", "G53 G0 Z0.", "",
+           "(SPOT DRILL)", "T1 M6", "S3000 M3", "G54", "G0 X10. Y10.", "G43 Z15. H1",
+           "G0 Z5.", "G98 G81 X10. Y10. Z-1. R2. F200.", "X30.", "X50.",
+           "G99 G82 X50. Y30. Z-1.5 R2. P0.3 F150.", "X30.", "X10.", "G80", "G0 Z15.", "",
+           "(PECK DRILL)", "M5", "T2 M6", "S2500 M3", "G0 X10. Y10.", "G43 Z15. H2",
+           "G0 Z5.", "G98 G83 X10. Y10. Z-12. R2. Q3. F120.", "X30.",
+           "G99 G73 X50. Y10. Z-8. R1. Q2.5 F150.", "Y30.", "G98 X30.",
+           "G83 X10. Y30. Z-10. R2. Q4. F120.", "G80", "G0 Z15.", "",
+           "(BORE, A ROW OF HOLES: G91 WITH L REPEATS)", "M5", "T3 M6", "S1200 M3",
+           "G0 X5. Y20.", "G43 Z15. H3", "G0 Z10.",
+           "G91 G98 G85 X12.5 Z-6. R-8. L4 F90.", "G90 G80",
+           "G0 X50. Y20.", "G99 G89 X55. Y20. Z-5. R1. P0.5 F60.", "G80", "G0 Z15.", "",
+           "M5", "G53 G0 Z0.", "M30", "%"]
+    return "\n".join(out) + "\n"
+
+
 def main() -> None:
     files = {
         "fusion_flower.nc": fusion_flower(),
@@ -359,6 +384,7 @@ def main() -> None:
         "sheetcam_laser.ngc": sheetcam_laser(),
         "pycam_params.ngc": pycam_params(),
         "ocode_parts.ngc": ocode_parts(),
+        "drill_cycles.ngc": drill_cycles(),
     }
     for name, text in files.items():
         (HERE / name).write_bytes(text.encode("latin-1"))

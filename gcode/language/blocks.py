@@ -175,7 +175,8 @@ def _polar(block: Block, items: Items, state: PolarState, spans: _Spans,
     repeats = block.words.get("L", 1.0)
     try:
         if incremental and motion in CYCLES and repeats == repeats and repeats >= 1:
-            px, py = polar_cycle_xy(radius, theta, x=x, y=y, repeats=round(repeats))
+            px, py, block.holes = polar_cycle_xy(radius, theta, x=x, y=y,
+                                                 repeats=round(repeats))
         else:
             px, py = polar_xy(radius, theta, x=x, y=y, incremental=incremental)
     except PolarProblem as problem:

@@ -7,7 +7,8 @@ distance.  Incremental (G91): ``@`` adds to the current distance, ``^`` to the c
 :func:`polar_xy` gives the X and Y words the line moves to, in the distance mode the move
 runs in (so the interpreter reads them as it reads X and Y); :func:`polar_cycle_xy` those of
 an incremental canned cycle, whose L repeats each turn (and stretch) the last position about
-the origin, as a bolt circle does (``G91 G81 ^60 ... L6``).
+the origin, as a bolt circle does (``G91 G81 ^60 ... L6``), and :func:`polar_cycle_holes`
+where each repeat drills.
 """
 
 from __future__ import annotations
@@ -16,7 +17,7 @@ import math
 
 from subtraj.gcode.language.expressions import Value
 
-__all__ = ["polar_xy", "polar_cycle_xy", "PolarProblem"]
+__all__ = ["polar_xy", "polar_cycle_xy", "polar_cycle_holes", "PolarProblem"]
 
 
 def _radians(degrees: float) -> float:
@@ -77,14 +78,28 @@ def polar_xy(radius: Value | bool, theta: Value | bool, *, x: float, y: float,
 
 
 def polar_cycle_xy(radius: Value | bool, theta: Value | bool, *, x: float, y: float,
-                   repeats: int) -> tuple[float, float]:
+                   repeats: int) -> tuple[float, float, list[tuple[float, float]] | None]:
     """(X, Y) words of an incremental (G91) canned cycle with polar words and ``repeats``
-    L repeats: the interpreter moves a cycle by ``repeats`` times its X and Y words, so these
-    are the mean step that ends where LinuxCNC's last hole is (each repeat adds ``@`` to
-    the distance from the origin, then ``^`` to the angle)."""
+    L repeats, and its holes (:func:`polar_cycle_holes`): the interpreter moves a cycle by
+    ``repeats`` times its X and Y words, so these are the mean step that ends where
+    LinuxCNC's last hole is."""
+    holes = polar_cycle_holes(radius, theta, x=x, y=y, repeats=repeats)
+    if holes is None:
+        return math.nan, math.nan, None
+    px, py = holes[-1]
+    return (px - x) / repeats, (py - y) / repeats, holes
+
+
+def polar_cycle_holes(radius: Value | bool, theta: Value | bool, *, x: float, y: float,
+                      repeats: int) -> list[tuple[float, float]] | None:
+    """Where each of the ``repeats`` L repeats of an incremental (G91) canned cycle with
+    polar words drills (program units, from the tool's x, y): each repeat adds ``@`` to the
+    distance from the origin, then ``^`` to the angle, as LinuxCNC does (a bolt circle:
+    ``G91 G81 ^60 ... L6``).  None where only the machine knows a value or the position."""
     if radius is None or theta is None or x != x or y != y:
-        return math.nan, math.nan
+        return None
     px, py = x, y
+    holes = []
     for _ in range(repeats):
         if radius is not False and radius != 0.0:
             if px == 0.0 and py == 0.0:
@@ -100,4 +115,5 @@ def polar_cycle_xy(radius: Value | bool, theta: Value | bool, *, x: float, y: fl
             assert isinstance(theta, float)
             angle, length = math.atan2(py, px) + _radians(theta), math.hypot(py, px)
             px, py = length * math.cos(angle), length * math.sin(angle)
-    return (px - x) / repeats, (py - y) / repeats
+        holes.append((px, py))
+    return holes

@@ -17,6 +17,14 @@ line still gives exactly one event, in order:
 * a value only the machine knows (a probe result, a HAL pin, an offset kept by the
   controller) makes the axes it reaches unknown, and the line is written back as it is.
 
+For an output that streams every motion (``every_motion``: a servo table) the events say
+what each line did rather than what is written back: a move inside a block is a move like
+any other (a feed move a :class:`~subtraj.gcode.events.Feed`, which may be smoothed); each
+line run again from the kept lines (a loop's next turn, a sub's call) gives its own event
+after the O-word line that ran it, ``again`` (a Feed, or a Passthrough with its motion);
+O-word lines, lines that only assign parameters and lines that do not run are
+``acts=False`` (no event on a table), and move nothing.
+
 The lines of subs and loops are kept in a :class:`~subtraj.gcode.language.store.LineStore`
 as they stream by, and read from there when the program runs them again.  A program that
 goes on running kept lines (an endless loop: LinuxCNC would never end it either) is stopped
@@ -28,7 +36,7 @@ from __future__ import annotations
 import bisect
 import math
 from collections.abc import Callable, Iterable, Iterator
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -93,11 +101,13 @@ class Stage:
 
     machine : the interpreter; plain : its plain path for runs of plain lines; refused :
     None, the first error is raised; a list, errors are appended and the line is dropped
-    (the control flow starts again from the main program)."""
+    (the control flow starts again from the main program); every_motion : the events of an
+    output that streams every motion (see the module doc)."""
 
     def __init__(self, machine: Machine, *, name: str, plain: PlainPath,
-                 refused: list[InputError] | None = None) -> None:
+                 refused: list[InputError] | None = None, every_motion: bool = False) -> None:
         self.machine = machine
+        self.every_motion = every_motion
         self.name = name
         self.plain = plain
         self.refused = refused
@@ -156,6 +166,8 @@ class Stage:
             event = self._live(chunk, index, texts[index])
             if event is not None:
                 yield event
+            if self.control.jump is not None:
+                yield from self._jumps()
             index += 1
 
     # ------------------------------------------------------------ one line
@@ -182,17 +194,28 @@ class Stage:
                 self.store.passed()
                 here, after = Position(None, number), Position(None, number + 1)
             in_block = opened or bool(self.blocks) or skipping
-            event = self._run(chunk, index, text, line, here, after, in_block)
-            if self.control.jump is not None:
-                self.budget = MAX_REPEATED_LINES
-                self._follow()
-            return event
+            return self._run(chunk, index, text, line, here, after, in_block)
         except InputError as err:
-            if self.refused is None:
-                raise
-            self.refused.append(err)
-            self.control.reset()
+            self._refuse(err)
             return None
+
+    def _refuse(self, err: InputError) -> None:
+        """A line refused: raised, or counted (the control flow starts again from the main
+        program)."""
+        if self.refused is None:
+            raise err
+        self.refused.append(err)
+        self.control.reset()
+
+    def _jumps(self) -> Iterator[Event]:
+        """Where the line just run jumped (a loop's end, a call): the kept lines the program
+        runs from there until it comes back to the input (their events, for an output that
+        streams every motion)."""
+        self.budget = MAX_REPEATED_LINES
+        try:
+            yield from self._follow()
+        except InputError as err:
+            self._refuse(err)
 
     def _keeping(self) -> bool:
         """Lines are kept while a sub or a loop is open in the text."""
@@ -253,12 +276,20 @@ class Stage:
         machine = self.machine
         if line.word is not None:  # may run moves: the writer's path mode goes back first
             self._oword(line, here, after)
+            if self.every_motion:
+                return self._quiet(here.line, text)
             return self._verbatim(here.line, text, (), "")
         if line.skipped:
             self._unsure_of(chunk, index, line, here.line)
+            if self.every_motion:
+                return self._quiet(here.line, text)
             codes, feed = _codes_of(chunk, index)
             return self._verbatim(here.line, text, codes, IN_BLOCK if feed else "")
         event, block, assigns, unknown = self._execute(chunk, index, line)
+        if self.every_motion:  # what it did, inside a block or not
+            if isinstance(event, Feed) or _acts(block, assigns):
+                return event
+            return replace(event, acts=False)
         if isinstance(event, Feed):
             reason = IN_BLOCK if in_block else ASSIGNS if assigns else \
                 MACHINE_VALUE if unknown else None
@@ -302,6 +333,13 @@ class Stage:
             else:
                 unsure.language(line.compiled, number)
 
+    def _quiet(self, number: int, text: str) -> Passthrough:
+        """An O-word line or a line that does not run, for an output that streams every
+        motion: no motion of its own, no event."""
+        machine = self.machine
+        return Passthrough(number, text, machine.position(), machine.modal, False, codes=(),
+                           acts=False)
+
     def _verbatim(self, number: int, text: str, codes: tuple[str, ...],
                   reason: str) -> Passthrough:
         """A line of a block or an O-word line: written back as it is; it may run moves
@@ -340,16 +378,16 @@ class Stage:
         return machine.step(block), block, bool(settings), unknown
 
     # ------------------------------------------------------------ kept lines
-    def _follow(self) -> None:
+    def _follow(self) -> Iterator[Event]:
         """Run kept lines from where the control flow jumped, until it comes back to the
-        input line after the current one."""
+        input line after the current one (their events: :meth:`_run_kept`)."""
         control = self.control
         while control.jump is not None:
             jump, control.jump = control.jump, None
             if jump.offset is None or jump.offset >= self.store.size:
                 self._back_to_input(jump)
                 return
-            self._run_kept(jump)
+            yield from self._run_kept(jump)
 
     def _back_to_input(self, jump: Position) -> None:
         following = self.number + 1
@@ -358,9 +396,10 @@ class Stage:
                              "keep (an O-word label used out of its block?)", file=self.name,
                              line=self.number, col=1)
 
-    def _run_kept(self, start: Position) -> None:
+    def _run_kept(self, start: Position) -> Iterator[Event]:
         """Run kept lines from ``start`` until a jump leaves the store (or the program
-        ends)."""
+        ends); for an output that streams every motion, the event of each line that acts
+        (``again``)."""
         assert start.offset is not None
         offset, number = start.offset, start.line
         control, machine, store = self.control, self.machine, self.store
@@ -386,7 +425,10 @@ class Stage:
                 elif line.skipped:
                     self._unsure_of(chunk, index, line, number)
                 else:
-                    self._execute(chunk, index, line)
+                    event, block, assigns, _ = self._execute(chunk, index, line)
+                    if self.every_motion and (isinstance(event, Feed) or (
+                            _acts(block, assigns) and (event.motion or event.text.strip()))):
+                        yield event if isinstance(event, Feed) else replace(event, again=True)
                 if machine.ended:
                     return
                 jump = control.jump
@@ -503,6 +545,12 @@ def _computed(chunk: Chunk, index: int) -> bool:
         text = text[1:].lstrip(" \t")
         return text[:1] in ("+", "-", "[", "#") or text[:1].isalpha()
     return text[:1].isalpha()
+
+
+def _acts(block: Block, assigns: bool) -> bool:
+    """Whether an executed line acts on the machine: all but a line that only assigns
+    parameters (no word, code or comment besides)."""
+    return not (assigns and block.empty and not block.comments)
 
 
 def _codes(block: Block) -> tuple[str, ...]:
