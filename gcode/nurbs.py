@@ -24,7 +24,6 @@ import math
 from typing import TYPE_CHECKING
 
 import numpy as np
-from scipy.interpolate import BSpline
 
 from subtraj.gcode.events import Step
 from subtraj.gcode.lexer import Block
@@ -114,6 +113,8 @@ def nurbs_steps(points: list[tuple[float, float, float]], order: int, z_mm: floa
     rules), at the height ``z_mm``; found in program units (``scale`` mm each), as LinuxCNC
     finds them.  (None, why) where its biarcs are not defined (parallel tangents at both
     ends of a step)."""
+    from scipy.interpolate import BSpline  # here: half a second to import, NURBS are rare
+
     cloud = np.array(points, dtype=np.float64)
     weights = cloud[:, 2]
     xy = cloud[:, :2] / scale
