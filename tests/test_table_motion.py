@@ -262,7 +262,7 @@ def _steps_polyline(steps: tuple, start: tuple[float, float]) -> np.ndarray:
             a0 = math.atan2(*(here - centre)[::-1])
             a1 = math.atan2(*(end - centre)[::-1])
             sweep = -((a0 - a1) % (2 * math.pi)) if step.clockwise else (a1 - a0) % (2 * math.pi)
-            t = np.linspace(0.0, 1.0, 200)[:, None]
+            t = np.linspace(0.0, 1.0, 50)[:, None]
             radius = float(np.linalg.norm(here - centre))
             out.append(centre + radius * np.hstack([np.cos(a0 + sweep * t),
                                                     np.sin(a0 + sweep * t)]))
@@ -281,7 +281,7 @@ def test_the_arcs_of_a_nurbs_curve_are_tangent_biarcs_on_the_curve() -> None:
     assert len(steps) == 2 * 4 * len(NURBS_POINTS)
     assert steps[-1].end_mm == pytest.approx((120.0, 0.0, -0.2))
     assert all(step.end_mm[2] == -0.2 for step in steps)
-    curve = _nurbs(NURBS_POINTS, 3, 4001)
+    curve = _nurbs(NURBS_POINTS, 3, 1001)
     arcs = _steps_polyline(steps, (100.0, 0.0))
     ends = np.array([step.end_mm[:2] for step in steps[1::2]])
     assert cKDTree(curve).query(ends)[0].max() < 1e-3  # each biarc ends on the curve
@@ -323,11 +323,12 @@ def _numbers(text: str) -> list[float]:
 
 
 def canon_motions(text: str, nurbs: np.ndarray | None = None) -> list[Motion]:
-    """The motions rs274 printed, offsets (G5x, G92, tool length) added; a NURBS_FEED (rs274
-    prints no more of it) is ``nurbs``, (K, 2) the curve in program coordinates."""
+    """The motions rs274 printed, in mm, offsets (G5x, G92, tool length) added; a NURBS_FEED
+    (rs274 prints no more of it) is ``nurbs``, (K, 2) the curve in program coordinates."""
     g5x, g92, tool = np.zeros(3), np.zeros(3), np.zeros(3)
-    here = np.zeros(3)  # machine coordinates
+    here = np.zeros(3)  # machine coordinates, mm
     axes = _AXES["CANON_PLANE_XY"]
+    scale = 1.0  # mm per program unit
     out: list[Motion] = []
     for raw in text.splitlines():
         match = _CANON_LINE.match(raw)
@@ -335,22 +336,25 @@ def canon_motions(text: str, nurbs: np.ndarray | None = None) -> list[Motion]:
             continue
         name, args = match.groups()
         offset = g5x + g92 + tool
-        if name == "SET_G5X_OFFSET":
-            g5x = np.array(_numbers(args)[1:4])
+        if name == "USE_LENGTH_UNITS":
+            scale = 25.4 if "INCHES" in args else 1.0
+        elif name == "SET_G5X_OFFSET":
+            g5x = np.array(_numbers(args)[1:4]) * scale
         elif name == "SET_G92_OFFSET":
-            g92 = np.array(_numbers(args)[:3])
+            g92 = np.array(_numbers(args)[:3]) * scale
         elif name == "USE_TOOL_LENGTH_OFFSET":
-            tool = np.array(_numbers(args)[:3])
+            tool = np.array(_numbers(args)[:3]) * scale
         elif name == "SELECT_PLANE":
             axes = _AXES[args.strip()]
         elif name == "DWELL":
             out.append(Motion(name, here[None, :].copy(), _numbers(args)[0]))
         elif name in ("STRAIGHT_TRAVERSE", "STRAIGHT_FEED"):
-            end = np.array(_numbers(args)[:3]) + offset
+            end = np.array(_numbers(args)[:3]) * scale + offset
             out.append(Motion(name, np.vstack([here, end])))
             here = end
         elif name == "ARC_FEED":
-            path = _arc_points(here - offset, _numbers(args), axes, 0.01) + offset
+            path = _arc_points((here - offset) / scale, _numbers(args), axes,
+                               0.01 / scale) * scale + offset
             out.append(Motion(name, path))
             here = path[-1]
         elif name == "NURBS_FEED":
@@ -443,7 +447,7 @@ def follow(rows: np.ndarray, motions: list[Motion], allowed: float,
 
 
 def _sample_table(sample: Path) -> np.ndarray:
-    """The rows (x, y, z) of the sample's table: 10 um band, 1 ms, the samples' tools."""
+    """The rows (x, y, z) of the program's table: 10 um band, 1 ms, within the limits."""
     rows, _ = _table(sample.read_text(encoding="latin-1"), tolerance_mm=BAND_MM,
                      period_s=PERIOD_S, max_velocity_mm_s=_LIMITS[0],
                      max_accel_mm_s2=_LIMITS[1])
@@ -457,7 +461,7 @@ def _sample_table(sample: Path) -> np.ndarray:
 @pytest.mark.parametrize("sample", ["drill_cycles.ngc", "ocode_parts.ngc"])
 def test_a_table_follows_every_motion_rs274_makes(sample: str, tmp_path: Path) -> None:
     path = SAMPLES / sample
-    nurbs = _nurbs(NURBS_POINTS, 3, 4001) if sample == "ocode_parts.ngc" else None
+    nurbs = _nurbs(NURBS_POINTS, 3, 1001) if sample == "ocode_parts.ngc" else None
     motions = canon_motions(run_rs274(path, tmp_path / "home"), nurbs)
     rows = _sample_table(path)
     printed = math.sqrt(3) * 0.5e-4  # rs274 prints 4 decimals
@@ -470,3 +474,61 @@ def test_a_table_follows_every_motion_rs274_makes(sample: str, tmp_path: Path) -
     print(f"{sample}: {agreement.motions} motions, {agreement.dwells} dwells, worst "
           f"{agreement.worst_mm * 1000:.2f} um, {agreement.nurbs_mm * 1000:.2f} um from the "
           "NURBS curve")
+
+
+#: O-word flow rs274ngc runs (a sub that returns from inside an if, do-while, while with
+#: continue and break, a dwell in a sub) around canned cycles in inches (pecks counted in
+#: inches, G82's P kept from block to block, G91 repeats, G98 and G99).
+INCH_FLOW = """(inch program: O-word flow and cycles in inches)
+G20 G90 G17 G94
+G0 Z0.5
+o<peck> sub
+  G98 G83 X#1 Y#2 Z-0.3 R0.1 Q0.08 F8
+  G80
+  o<peck> if [#1 GT 1.5]
+    o<peck> return
+  o<peck> endif
+  G0 X[#1 + 0.1]
+  G4 P0.05
+o<peck> endsub
+#<n> = 0
+o10 do
+  o<peck> call [#<n>] [0.5]
+  #<n> = [#<n> + 1]
+o10 while [#<n> LT 3]
+#<k> = 0
+o20 while [#<k> LT 4]
+  #<k> = [#<k> + 1]
+  #<n> = [#<n> - 1]
+  o21 if [#<n> EQ 1]
+    o20 continue
+  o21 elseif [#<n> LT 0]
+    o20 break
+  o21 endif
+  G99 G73 X[#<n> * 0.4] Y1.2 Z-0.2 R0.05 Q0.07 F10
+  G82 X[#<n> * 0.4 + 0.2] Z-0.1 R0.05 P0.1
+  X[#<n> * 0.4 + 0.3]
+  G80
+o20 endwhile
+G0 Z0.5
+G0 X0 Y0
+G91 G99 G81 X0.3 Y0.1 Z-0.15 R-0.4 L3 F12
+G90 G80
+G0 Z0.5
+G98 G89 X0.2 Y0.2 Z-0.1 R0.05 P0.2 F6
+G80
+M2
+"""
+
+
+@needs_rs274
+def test_a_table_follows_o_word_flow_and_inch_cycles_as_rs274_runs_them(
+        tmp_path: Path) -> None:
+    program = tmp_path / "flow.ngc"
+    program.write_text(INCH_FLOW)
+    motions = canon_motions(run_rs274(program, tmp_path / "home"))
+    agreement = follow(_sample_table(program), motions, BAND_MM + 0.5e-4 * 25.4 * 2 + 1e-6)
+    assert agreement.motions == sum(m.name != "DWELL" for m in motions) > 90
+    assert agreement.dwells == sum(m.name == "DWELL" for m in motions) == 7
+    print(f"flow.ngc: {agreement.motions} motions, {agreement.dwells} dwells, worst "
+          f"{agreement.worst_mm * 1000:.2f} um")
