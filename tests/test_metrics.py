@@ -9,11 +9,12 @@ import numpy as np
 import pytest
 from click.testing import CliRunner
 
+import subtraj.core.paper.metrics as paper_metrics
 from subtraj.cli.main import cli
 from subtraj.core.curves import build_curve
 from subtraj.core.geometry import unit_ball
 from subtraj.core.paper.machine import simulate
-from subtraj.core.paper.metrics import rms, run_metrics, summary
+from subtraj.core.paper.metrics import reference_curve, rms, run_metrics, summary
 from subtraj.core.toolpath import Run
 from subtraj.gcode.points import read_point_run
 
@@ -220,3 +221,22 @@ def test_gcode_input_gets_the_report_too(tmp_path) -> None:  # type: ignore[no-u
                                     str(target), "-o", str(tmp_path / "d") + "/"])
     assert both.exit_code == 2 and "one INPUT" in both.output
 
+
+
+def test_the_reference_curve_stays_within_its_size(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The reference is finer than the walked curve where it fits, coarser where it would not
+    (bounded memory whatever the period)."""
+    angles = np.linspace(0.0, 2.0 * np.pi, 41)[:-1]
+    points = np.c_[np.cos(angles), np.sin(angles)] * 10.0
+    assert reference_curve(points, True, 6).level == 9  # three levels finer
+    monkeypatch.setattr(paper_metrics, "REFERENCE_MAX_VERTICES", 40 * 2**5 + 1)
+    small = reference_curve(points, True, 6)
+    assert small.level == 5 and len(small.vertices_mm) <= 40 * 2**5 + 1
+
+
+def test_chord_errors_in_groups_are_the_errors_at_once(monkeypatch: pytest.MonkeyPatch) -> None:
+    stream, job = stream_and_job(circle_run(2.0), period_s=0.0001, feed_mm_min=600.0)
+    whole = run_metrics(stream, job).errors.chord_error_mm
+    monkeypatch.setattr(paper_metrics, "CHORD_VERTICES", 7)
+    grouped = run_metrics(stream, job).errors.chord_error_mm
+    assert np.array_equal(whole, grouped)

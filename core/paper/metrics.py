@@ -49,6 +49,9 @@ __all__ = [
     "rms",
 ]
 
+#: The chord errors are measured this many reference vertices at a time (bounded memory).
+CHORD_VERTICES = 1 << 16
+
 #: The reference curve is this many levels finer than the walked one (fewer if too large).
 REFERENCE_EXTRA_LEVELS = 3
 #: Largest reference polyline (vertices).
@@ -129,19 +132,20 @@ def reference_curve(
     points_mm: FloatArray,
     closed: bool,
     level: int,
-    vertices: int,
     *,
     scheme: Scheme = "nonuniform",
     extra_levels: int = REFERENCE_EXTRA_LEVELS,
 ) -> SubdividedCurve:
-    """The run's limit curve, ``extra_levels`` finer than a walked polyline of ``vertices``
-    vertices at ``level`` (fewer levels if it would exceed REFERENCE_MAX_VERTICES).
-    scheme : the walked curve's scheme; the reference is always one level for all spans."""
-    extra = 0
-    while extra < extra_levels and vertices * 2 ** (extra + 1) <= REFERENCE_MAX_VERTICES:
-        extra += 1
+    """The run's limit curve (points_mm : (N, D) its data points), one level for all spans:
+    ``extra_levels`` finer than the walked curve's ``level``, fewer (below ``level`` if need
+    be) where its polyline would exceed :data:`REFERENCE_MAX_VERTICES` (bounded memory).
+    scheme : the walked curve's scheme."""
+    spans = max(len(points_mm) - (0 if closed else 1), 1)
+    fine = min(MAX_LEVEL, level + extra_levels)
+    while fine > 0 and spans * 2 ** fine + 1 > REFERENCE_MAX_VERTICES:
+        fine -= 1
     options = CurveOptions(tolerance_mm=1.0, corner_angle_deg=180.0, scheme=scheme,
-                           adaptive=False, level=min(MAX_LEVEL, level + extra))
+                           adaptive=False, level=fine)
     return build_curve(points_mm, closed, options, min_chord_mm=1.0, tolerance_mm=1.0)
 
 
@@ -173,15 +177,22 @@ def chord_errors(
     steps = len(points_mm) - 1
     err = np.maximum(distance[:-1], distance[1:]).astype(np.float64)
     counts = np.maximum(segment[1:] - segment[:-1], 0)
-    total = int(counts.sum())
-    if total == 0:
-        return err
-    step_of = np.repeat(np.arange(steps), counts)
-    first = np.repeat(segment[:-1] + 1, counts)
-    within = np.arange(total) - np.repeat(np.cumsum(counts) - counts, counts)
-    vertex = first + within
-    gap, _ = point_segment_distance(x[vertex], points_mm[step_of], points_mm[step_of + 1])
-    np.maximum.at(err, step_of, gap)
+    ends = np.cumsum(counts)
+    done = 0
+    while done < steps:  # steps in groups of at most CHORD_VERTICES vertices (bounded memory)
+        base = int(ends[done - 1]) if done else 0
+        stop = max(done + 1, int(np.searchsorted(ends, base + CHORD_VERTICES, side="right")))
+        stop = min(stop, steps)
+        part = counts[done:stop]
+        total = int(part.sum())
+        if total:
+            step_of = np.repeat(np.arange(done, stop), part)
+            first = np.repeat(segment[done:stop] + 1, part)
+            within = np.arange(total) - np.repeat(np.cumsum(part) - part, part)
+            gap, _ = point_segment_distance(x[first + within], points_mm[step_of],
+                                            points_mm[step_of + 1])
+            np.maximum.at(err, step_of, gap)
+        done = stop
     return err
 
 
@@ -284,7 +295,7 @@ def run_metrics(
         feed = stream.feed_mm_min
     if reference is None:
         reference = reference_curve(stream.data_mm, stream.closed, curve.level,
-                                    len(curve.vertices_mm), scheme=job.curve.scheme)
+                                    scheme=job.curve.scheme)
     guess, window = _index_guess(curve, reference, arc)
     ref_arc, ref_seg, ref_dist = project(reference, targets, guess, window)
     chord = np.linalg.norm(np.diff(targets, axis=0), axis=1)

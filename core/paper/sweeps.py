@@ -113,7 +113,7 @@ def level_sweep(stream: Stream, job: Job, levels: Sequence[int]) -> LevelSweep:
         raise UsageError("no level to sweep")
     finest = max(streams, key=lambda st: len(st.curve.vertices_mm))
     reference = reference_curve(stream.data_mm, stream.closed, finest.curve.level,
-                                len(finest.curve.vertices_mm), scheme=job.curve.scheme)
+                                scheme=job.curve.scheme)
     eps4 = np.zeros(len(streams))
     pct = np.zeros(len(streams))
     chord = np.zeros(len(streams))
