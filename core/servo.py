@@ -40,6 +40,11 @@ from subtraj.core.toolpath import FloatArray, IntArray, Move, Run, Verbatim, fro
 
 __all__ = ["ServoRuns", "RowCheck", "streams_servo", "STRETCH_ROWS"]
 
+#: How each kind of :class:`~subtraj.core.toolpath.Move` is streamed: 'traverse' a straight
+#: line at the axes' speed, 'feed' one at the move's feed, 'arc' its arc at the feed, 'rest'
+#: rows at rest; a kind not here ('other') is refused with its reason.
+_PATHS = {"rapid": "traverse", "line": "feed", "arc": "arc", "dwell": "rest"}
+
 #: A window is streamed in stretches of at most this many periods at its speed cap (a long
 #: move at a low feed would otherwise be walked, planned and held whole).
 STRETCH_ROWS = 1 << 16
@@ -196,7 +201,8 @@ class ServoRuns:
     def _motion(self, block: Verbatim, move: Move | None
                 ) -> Iterator[tuple[Piece, Stream | None, float]]:
         """The rows of one motion of ``block`` (a move, or a dwell of a canned cycle)."""
-        if move is None or move.kind == "other":
+        shape = _PATHS.get(move.kind) if move is not None else None
+        if move is None or shape is None:
             what = move.why if move is not None and move.why else "this move"
             raise InputError(f"{quote(block.text.strip())}: a stream of every motion cannot "
                              f"follow {what}", line=block.line)
@@ -206,10 +212,10 @@ class ServoRuns:
             raise InputError(f"{quote(block.text.strip())}: the stream cannot place this "
                              "move: where it starts or ends is the controller's (a position "
                              "never programmed, a probe result)", line=block.line)
-        if move.kind == "dwell":
+        if shape == "rest":
             yield from self._dwell(move.dwell_s, block.line)
             return
-        path = self._move_path(move, block.line)
+        path = self._move_path(move, shape)
         if path is not None:
             yield from self._stream_move(*path, block.line)
 
@@ -334,14 +340,14 @@ class ServoRuns:
                 replace(head, vertices_mm=head_x, arc_mm=head_s, cap_mm_s=head_cap,
                         data_arc_mm=head.data_arc_mm - cut, bound_mm=bound))
 
-    def _move_path(self, move: Move, line: int
+    def _move_path(self, move: Move, shape: str
                    ) -> tuple[FloatArray, FloatArray, list[int]] | None:
         """A verbatim move as a polyline (machine coordinates), its speed cap per vertex and
-        its stops (a G28's point); None: it does not move."""
+        its stops (a G28's point); None: it does not move.  shape : its :data:`_PATHS`."""
         job = self.job
         limits = run_limits(job, 3)
         start, end = np.array(move.start_mm), np.array(move.end_mm)
-        if move.kind == "arc":
+        if shape == "arc":
             assert move.centre_mm is not None
             tolerance = max(polyline_tolerance_mm(limits, job.period_s), 1e-9)
             arc = ArcMove(start, end, np.array(move.centre_mm), move.plane, move.clockwise,
@@ -357,7 +363,7 @@ class ServoRuns:
         vertices = vertices[np.concatenate([[True], step > 0.0])]
         if len(vertices) < 2:
             return None
-        if move.kind == "rapid":
+        if shape == "traverse":
             speed = float(limits.velocity_mm_s.max()) * 2.0  # the axes' limits decide
         else:
             speed = job.run_feed_mm_min(move.feed_mm_min) / 60.0
