@@ -108,11 +108,8 @@ class FreshMachine(Machine):
 
     # ------------------------------------------------------- non-modal handlers
     def cmd_G10(self, block: Block, code: int) -> None:
+        self._g10_checked(block)
         words = block.words
-        if words.get("L") not in (1.0, 2.0, 10.0, 11.0, 20.0):
-            raise block.error("G100", "G10 needs L1, L2, L10, L11 or L20")
-        if "P" not in words:
-            raise block.error("G100", "G10 needs a P word")
         if words["L"] not in (2.0, 20.0):
             return  # the tool table: no offset in force here comes from it (G43 H refused)
         if "R" in words:
@@ -187,13 +184,7 @@ class FreshMachine(Machine):
 
     def _g53_motion(self, block: Block, effective: int) -> None:
         """``G53 G0/G1``: the named axes move to machine coordinates."""
-        if effective not in (0, 10):
-            raise block.error("G530", "G53 needs G0 or G1 on the line or active")
-        if self.distance == "G91":
-            raise block.error("G530", "cannot use G53 incremental (G91)")
-        if effective == 10 and not self.feed_mm_min:
-            raise self._zero_feed(block, "G1")
-        self.motion = effective
+        self._g53_start(block, effective)
         end = [self.x, self.y, self.z]
         for axis in self._named(block):
             end[axis] = block.words[AXES[axis]] * self.scale - self.offset_mm[axis]

@@ -412,8 +412,8 @@ class Machine:
     def cmd_G80(self, block: Block, code: int) -> None:
         self.motion = None
 
-    def _g53_motion(self, block: Block, effective: int) -> None:
-        """``G53 G0/G1``: machine coordinates; the named axes end unknown in program ones."""
+    def _g53_start(self, block: Block, effective: int) -> None:
+        """The checks of ``G53 G0/G1`` (rs274ngc's), then its motion mode in force."""
         if effective not in (0, 10):
             raise block.error("G530", "G53 needs G0 or G1 on the line or active")
         if self.distance == "G91":
@@ -421,6 +421,10 @@ class Machine:
         if effective == 10 and not self.feed_mm_min:
             raise self._zero_feed(block, "G1")
         self.motion = effective
+
+    def _g53_motion(self, block: Block, effective: int) -> None:
+        """``G53 G0/G1``: machine coordinates; the named axes end unknown in program ones."""
+        self._g53_start(block, effective)
         words = block.words
         self._set(*(NAN if letter in words else value
                     for letter, value in zip(AXES, (self.x, self.y, self.z), strict=True)))
@@ -521,12 +525,16 @@ class Machine:
 
     def cmd_G10(self, block: Block, code: int) -> None:
         """Tool table / coordinate system data: the active offsets may change."""
-        words = block.words
-        if words.get("L") not in (1.0, 2.0, 10.0, 11.0, 20.0):
-            raise block.error("G100", "G10 needs L1, L2, L10, L11 or L20")
-        if "P" not in words:
-            raise block.error("G100", "G10 needs a P word")
+        self._g10_checked(block)
         self._set(*_UNKNOWN)
+
+    @staticmethod
+    def _g10_checked(block: Block) -> None:
+        """rs274ngc's checks of a G10 line: an L it knows, and a P."""
+        if block.words.get("L") not in (1.0, 2.0, 10.0, 11.0, 20.0):
+            raise block.error("G100", "G10 needs L1, L2, L10, L11 or L20")
+        if "P" not in block.words:
+            raise block.error("G100", "G10 needs a P word")
 
     def cmd_G28(self, block: Block, code: int) -> None:
         """G28/G30: through the named point (rapid) to the stored home, which we don't know."""
