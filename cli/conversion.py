@@ -25,7 +25,7 @@ from subtraj.cli.output import atomic_text_output
 from subtraj.cli.spool import Spool
 from subtraj.cli.workers import WindowWorkers, worker_count
 from subtraj.core.pipeline import Recorder, Summary, writes_blocks
-from subtraj.core.units import plain
+from subtraj.core.units import plain, plural
 from subtraj.gcode import program
 from subtraj.gcode.formats import format_for
 from subtraj.gcode.output_format import Format
@@ -60,16 +60,21 @@ def convert_input(
     output: str | None,
     line: CommandLine,
     *,
-    fmt: Format,
+    fmt: Format | None,
     version: str,
     recorder: Recorder | None = None,
     show: bool = True,
+    tap: Callable[[Settings], None] | None = None,
 ) -> Outcome:
     """Convert ``path`` ('-' = stdin) to ``output`` ('-' = stdout; None = nothing written,
-    for the metrics alone) in format ``fmt``."""
+    for the metrics alone) in format ``fmt`` (None: the metrics alone, with the default
+    format's numbers).  tap : told the settings before the conversion runs (the metrics add
+    their sinks to ``recorder`` there)."""
     with open_input(path, line.input_kind) as opened:
-        settings = line.settings(opened.kind, fmt if output is not None else None,
-                                 version=version, metrics=recorder is not None)
+        settings = line.settings(opened.kind, fmt, version=version,
+                                 metrics=recorder is not None)
+        if tap is not None:
+            tap(settings)
         with contextlib.ExitStack() as stack:
             advance = stack.enter_context(_progress(opened, show))
             source = _source(opened, advance)
@@ -179,17 +184,12 @@ def summary_line(outcome: Outcome) -> str:
     levels = (f"level {s.levels[0]}" if s.levels[0] == s.levels[1]
               else f"levels {s.levels[0]}-{s.levels[1]}") if s.pieces else "no curve"
     return (
-        f"subtraj: {outcome.name}: {_count(s.lines, 'line')}, {s.verbatim} verbatim, "
-        f"{_count(s.runs, 'run')} ({_count(s.pieces, 'piece')}), {_count(s.steps, 'step')}, "
+        f"subtraj: {outcome.name}: {plural(s.lines, 'line')}, {s.verbatim} verbatim, "
+        f"{plural(s.runs, 'run')} ({plural(s.pieces, 'piece')}), {plural(s.steps, 'step')}, "
         f"{levels}, within "
         f"{plain(s.max_bound_mm * 1000)} um {against}"
         f"{sizes.size_note(outcome.input_bytes, outcome.output_bytes)}"
     )
-
-
-def _count(count: int, noun: str) -> str:
-    """'1 run', '3 runs'."""
-    return f"{count} {noun}" if count == 1 else f"{count} {noun}s"
 
 
 def warnings_of(outcome: Outcome) -> list[str]:

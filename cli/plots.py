@@ -2,7 +2,9 @@
 
 A G-code program (:func:`plot_program`): the whole program in plan, the programmed path and
 the output coloured by its distance from it, the moves written back verbatim marked, and
-that distance along the output against the band.
+that distance along the output against the band.  For a servo table of a program the plan is
+in machine coordinates, the output its rows and the verbatim moves the rows streamed for them
+(rapids, arcs and moves left alone); the axes over time are :mod:`subtraj.cli.axes_plot`'s.
 
 A point list, the paper's figures (:func:`plot_report`): six panels for the first run:
 (a) the path coloured by the commanded feed; (b) arc - chord per step (the paper's Fig. 11);
@@ -19,15 +21,14 @@ from typing import Any
 
 import numpy as np
 
-from subtraj.cli.figures import plot_format, require_matplotlib
-from subtraj.cli.output import atomic_bytes_output
+from subtraj.cli.figures import require_matplotlib, save_figure
 from subtraj.core.errors import UsageError
 from subtraj.core.job import Job
 from subtraj.core.paper.metrics import RunMetrics
 from subtraj.core.paper.sweeps import feed_sweep, level_sweep
 from subtraj.core.stream import Stream
 from subtraj.core.trace import Trace
-from subtraj.core.units import plain
+from subtraj.core.units import plain, plural
 
 __all__ = ["plot_report", "plot_program", "SWEEP_BUBBLES", "SWEEP_FEED_SHARES"]
 
@@ -74,10 +75,8 @@ def plot_program(path: str, trace: Trace, job: Job, name: str) -> None:
     plt = require_matplotlib()
     from matplotlib.collections import LineCollection
 
-    if not trace.output:
-        raise UsageError("nothing to plot: no feed move of the program was smoothed")
     distances = trace.distances_mm()
-    worst_um = max(float(d.max()) for d in distances) * 1000.0
+    worst_um = max((float(d.max()) for d in distances), default=0.0) * 1000.0
     band_um = job.curve.tolerance_mm * 1000.0
     fig, (plan, along) = plt.subplots(1, 2, figsize=(17, 7.5),
                                       gridspec_kw={"width_ratios": [1.25, 1.0]})
@@ -85,26 +84,35 @@ def plot_program(path: str, trace: Trace, job: Job, name: str) -> None:
         plan.plot(part[:, 0], part[:, 1], color="0.6", lw=0.6, zorder=1)
     plan.plot([], [], color="0.6", lw=0.6, label="programmed feed moves")
     if trace.verbatim_moves:
+        label = ("streamed verbatim (rapids, arcs and moves left alone): their rows"
+                 if trace.machine else "written back verbatim (rapids, moves left alone)")
         moves = LineCollection([m[:, :2] for m in trace.verbatim_moves], colors="tab:orange",
-                               linestyles="dashed", linewidths=0.8, zorder=2,
-                               label="written back verbatim (rapids, moves left alone)")
+                               linestyles="dashed", linewidths=0.8, zorder=2, label=label)
         plan.add_collection(moves)
+    what, whose = ("rows stay", "rows'") if trace.machine else ("output stays", "output's")
     segments = [np.stack([p[:-1, :2], p[1:, :2]], axis=1) for p in trace.output if len(p) > 1]
-    colour = [np.maximum(d[:-1], d[1:]) * 1000.0 for d, p in zip(distances, trace.output,
-                                                                    strict=True) if len(p) > 1]
-    output = LineCollection(list(np.concatenate(segments)), cmap="viridis", linewidths=1.6,
-                            zorder=3)
-    output.set_array(np.concatenate(colour))
-    output.set_clim(0.0, max(worst_um, 1e-3))
-    plan.add_collection(output)
+    if segments:
+        colour = [np.maximum(d[:-1], d[1:]) * 1000.0
+                  for d, p in zip(distances, trace.output, strict=True) if len(p) > 1]
+        output = LineCollection(list(np.concatenate(segments)), cmap="viridis", linewidths=1.6,
+                                zorder=3)
+        output.set_array(np.concatenate(colour))
+        output.set_clim(0.0, max(worst_um, 1e-3))
+        output.set_label(f"the {'rows' if trace.machine else 'output'} (colour: distance)")
+        plan.add_collection(output)
+        fig.colorbar(output, ax=plan, label=f"the {whose} distance to the programmed path [um]")
+        plan.set_title(f"(a) {plural(trace.runs, 'run')} smoothed; the {what} within "
+                       f"{worst_um:.2f} um of the programmed path")
+    else:
+        plan.set_title("(a) no feed move smoothed" if trace.verbatim_moves else
+                       "(a) the program makes no move between known positions")
     plan.autoscale()
     plan.set_aspect("equal")
-    plan.set_xlabel("x [mm]")
-    plan.set_ylabel("y [mm]")
-    plan.legend(loc="upper right", fontsize="small")
-    fig.colorbar(output, ax=plan, label="output's distance to the programmed path [um]")
-    plan.set_title(f"(a) {trace.runs} runs smoothed; the output stays within {worst_um:.2f} um "
-                   f"of the programmed path")
+    where = " (machine coordinates)" if trace.machine else ""
+    plan.set_xlabel(f"x [mm]{where}")
+    plan.set_ylabel(f"y [mm]{where}")
+    fig.legend(*plan.get_legend_handles_labels(), loc="lower left", bbox_to_anchor=(0.01, 0.0),
+               ncol=3, fontsize="small", frameon=False)  # under the plan: a path may fill it
     start = 0.0
     for part, dist in zip(trace.output, distances, strict=True):
         s_mm = start + np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(part, axis=0),
@@ -118,17 +126,8 @@ def plot_program(path: str, trace: Trace, job: Job, name: str) -> None:
     along.legend(loc="upper right")
     along.set_title("(b) the distance along the output, against the band")
     fig.suptitle(f"subtraj metrics: {os.path.basename(name)}")
-    fig.tight_layout()
-    _save(fig, path, plt)
-
-
-def _save(fig: Any, path: str, plt: Any) -> None:
-    """``fig`` written atomically to ``path`` in its suffix's format, then closed."""
-    try:
-        with atomic_bytes_output(path) as out:
-            fig.savefig(out, format=plot_format(path), dpi=110)
-    finally:
-        plt.close(fig)
+    fig.tight_layout(rect=(0.0, 0.04, 1.0, 1.0))  # the legend below
+    save_figure(fig, path, plt)
 
 
 def plot_report(
@@ -201,4 +200,4 @@ def plot_report(
     ax.legend()
     fig.suptitle(f"subtraj metrics: {stream.run.label or 'run 1'}")
     fig.tight_layout()
-    _save(fig, path, plt)
+    save_figure(fig, path, plt)

@@ -40,6 +40,11 @@ from subtraj.core.toolpath import FloatArray, IntArray, Move, Run, Verbatim, fro
 
 __all__ = ["ServoRuns", "RowCheck", "streams_servo", "STRETCH_ROWS"]
 
+#: How each kind of :class:`~subtraj.core.toolpath.Move` is streamed: 'traverse' a straight
+#: line at the axes' speed, 'feed' one at the move's feed, 'arc' its arc at the feed, 'rest'
+#: rows at rest; a kind not here ('other') is refused with its reason.
+_PATHS = {"rapid": "traverse", "line": "feed", "arc": "arc", "dwell": "rest"}
+
 #: A window is streamed in stretches of at most this many periods at its speed cap (a long
 #: move at a low feed would otherwise be walked, planned and held whole).
 STRETCH_ROWS = 1 << 16
@@ -182,27 +187,44 @@ class ServoRuns:
     def verbatim(self, block: Verbatim) -> Iterator[tuple[Piece, Stream | None, float]]:
         """A block's motion, from rest to rest: a rapid straight (through its point, for
         G28/G30) at the axes' speed, a move left alone at its feed (an arc within the band),
-        a dwell as rows at rest.  InputError where the block moves the tool somewhere the
-        program alone does not say."""
-        if block.dwell_s > 0.0 and self._at is not None:
-            rows = max(1, math.ceil(block.dwell_s / self.job.period_s - 1e-9))
-            yield from self._rows(np.repeat(self._at[None, :], rows + 1, axis=0), block.line)
+        a dwell as rows at rest; a block of several motions (:attr:`Verbatim.path`: a
+        canned cycle, a NURBS curve) each in turn.  InputError where the block moves the
+        tool somewhere the program alone does not say, or in a way the stream cannot follow
+        (:attr:`Move.why`)."""
+        if block.dwell_s > 0.0:
+            yield from self._dwell(block.dwell_s, block.line)
         if not block.moves:
             return
-        move = block.move
-        if move is None or move.kind == "other":
+        for move in block.path if block.path is not None else (block.move,):
+            yield from self._motion(block, move)
+
+    def _motion(self, block: Verbatim, move: Move | None
+                ) -> Iterator[tuple[Piece, Stream | None, float]]:
+        """The rows of one motion of ``block`` (a move, or a dwell of a canned cycle)."""
+        shape = _PATHS.get(move.kind) if move is not None else None
+        if move is None or shape is None:
+            what = move.why if move is not None and move.why else "this move"
             raise InputError(f"{quote(block.text.strip())}: a stream of every motion cannot "
-                             "follow this move (a canned cycle, a probe, a move run from "
-                             "inside an O-word block)", line=block.line)
+                             f"follow {what}", line=block.line)
         ends = [move.start_mm, *([move.via_mm] if move.via_mm is not None else []),
                 move.end_mm]
         if not all(math.isfinite(v) for point in ends for v in point):
             raise InputError(f"{quote(block.text.strip())}: the stream cannot place this "
                              "move: where it starts or ends is the controller's (a position "
                              "never programmed, a probe result)", line=block.line)
-        path = self._move_path(move, block.line)
+        if shape == "rest":
+            yield from self._dwell(move.dwell_s, block.line)
+            return
+        path = self._move_path(move, shape)
         if path is not None:
             yield from self._stream_move(*path, block.line)
+
+    def _dwell(self, seconds: float, line: int) -> Iterator[tuple[Piece, Stream | None, float]]:
+        """Rows at rest where the machine stands, for ``seconds`` (none before the stream
+        has placed the machine)."""
+        if seconds > 0.0 and self._at is not None:
+            rows = max(1, math.ceil(seconds / self.job.period_s - 1e-9))
+            yield from self._rows(np.repeat(self._at[None, :], rows + 1, axis=0), line)
 
     # ------------------------------------------------------------------ the steps
     def _plan(self, window: Window) -> list[_Planned]:
@@ -318,14 +340,14 @@ class ServoRuns:
                 replace(head, vertices_mm=head_x, arc_mm=head_s, cap_mm_s=head_cap,
                         data_arc_mm=head.data_arc_mm - cut, bound_mm=bound))
 
-    def _move_path(self, move: Move, line: int
+    def _move_path(self, move: Move, shape: str
                    ) -> tuple[FloatArray, FloatArray, list[int]] | None:
         """A verbatim move as a polyline (machine coordinates), its speed cap per vertex and
-        its stops (a G28's point); None: it does not move."""
+        its stops (a G28's point); None: it does not move.  shape : its :data:`_PATHS`."""
         job = self.job
         limits = run_limits(job, 3)
         start, end = np.array(move.start_mm), np.array(move.end_mm)
-        if move.kind == "arc":
+        if shape == "arc":
             assert move.centre_mm is not None
             tolerance = max(polyline_tolerance_mm(limits, job.period_s), 1e-9)
             arc = ArcMove(start, end, np.array(move.centre_mm), move.plane, move.clockwise,
@@ -341,7 +363,7 @@ class ServoRuns:
         vertices = vertices[np.concatenate([[True], step > 0.0])]
         if len(vertices) < 2:
             return None
-        if move.kind == "rapid":
+        if shape == "traverse":
             speed = float(limits.velocity_mm_s.max()) * 2.0  # the axes' limits decide
         else:
             speed = job.run_feed_mm_min(move.feed_mm_min) / 60.0

@@ -36,7 +36,7 @@ from subtraj.gcode.codes import (
 )
 from subtraj.gcode.cycles import canned_cycle
 from subtraj.gcode.dialect import RS274NGC, Dialect
-from subtraj.gcode.events import Event, Feed, Modal, Passthrough, Plane, Vec3, vec
+from subtraj.gcode.events import Event, Feed, Modal, Passthrough, Plane, Step, Vec3, vec
 from subtraj.gcode.extra_axes import ExtraAxes
 from subtraj.gcode.left_alone import left_alone, mode_words
 from subtraj.gcode.lexer import Block, tokenize
@@ -105,6 +105,10 @@ class Machine:
         self._moved = False
         self._arc: tuple[Vec3, bool, int] | None = None
         self._extra_moved = False
+        # the motions of a line that makes several (a cycle, a NURBS curve), or why a
+        # stream of every motion cannot follow its motion
+        self._steps: tuple[Step, ...] | None = None
+        self._why = ""
 
     def _handlers(self, registry: Mapping[int, str]) -> dict[int, Callable[[Block, int], None]]:
         """The dialect's registry (code -> method name) bound to this machine's methods."""
@@ -155,7 +159,9 @@ class Machine:
         arc = self._arc if code in (20, 30) else None
         return Passthrough(block.line, block.text, self.position(), self.modal, motion,
                            codes=codes, reason=reason, motion_code=code, arc=arc,
-                           dwell_s=self._dwell_s, via_mm=self._via if motion else None)
+                           dwell_s=self._dwell_s, via_mm=self._via if motion else None,
+                           steps=self._steps if motion else None,
+                           why=self._why if motion else "")
 
     def forget(self, *, motion: bool = False, retract: bool = False) -> None:
         """From here the controller decides where the tool is (and, with ``motion``, the
@@ -188,6 +194,8 @@ class Machine:
         """The event of one line's block (the general path: every code, every check)."""
         self._dwell_s = 0.0
         self._via = None
+        self._steps = None
+        self._why = ""
         if block.empty:
             if block.percent:
                 if not self.seen_text:
@@ -398,12 +406,14 @@ class Machine:
                 raise self._zero_feed(block, "a probe move")
             self._set(*_UNKNOWN)
             self._moved = True
+            self._why = f"a probe move ({code_name('G', code)}): where it stops is the " \
+                        "machine's (the probe trips)"
 
     def cmd_G80(self, block: Block, code: int) -> None:
         self.motion = None
 
-    def _g53_motion(self, block: Block, effective: int) -> None:
-        """``G53 G0/G1``: machine coordinates; the named axes end unknown in program ones."""
+    def _g53_start(self, block: Block, effective: int) -> None:
+        """The checks of ``G53 G0/G1`` (rs274ngc's), then its motion mode in force."""
         if effective not in (0, 10):
             raise block.error("G530", "G53 needs G0 or G1 on the line or active")
         if self.distance == "G91":
@@ -411,6 +421,10 @@ class Machine:
         if effective == 10 and not self.feed_mm_min:
             raise self._zero_feed(block, "G1")
         self.motion = effective
+
+    def _g53_motion(self, block: Block, effective: int) -> None:
+        """``G53 G0/G1``: machine coordinates; the named axes end unknown in program ones."""
+        self._g53_start(block, effective)
         words = block.words
         self._set(*(NAN if letter in words else value
                     for letter, value in zip(AXES, (self.x, self.y, self.z), strict=True)))
@@ -511,12 +525,16 @@ class Machine:
 
     def cmd_G10(self, block: Block, code: int) -> None:
         """Tool table / coordinate system data: the active offsets may change."""
-        words = block.words
-        if words.get("L") not in (1.0, 2.0, 10.0, 11.0, 20.0):
-            raise block.error("G100", "G10 needs L1, L2, L10, L11 or L20")
-        if "P" not in words:
-            raise block.error("G100", "G10 needs a P word")
+        self._g10_checked(block)
         self._set(*_UNKNOWN)
+
+    @staticmethod
+    def _g10_checked(block: Block) -> None:
+        """rs274ngc's checks of a G10 line: an L it knows, and a P."""
+        if block.words.get("L") not in (1.0, 2.0, 10.0, 11.0, 20.0):
+            raise block.error("G100", "G10 needs L1, L2, L10, L11 or L20")
+        if "P" not in block.words:
+            raise block.error("G100", "G10 needs a P word")
 
     def cmd_G28(self, block: Block, code: int) -> None:
         """G28/G30: through the named point (rapid) to the stored home, which we don't know."""
