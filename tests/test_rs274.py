@@ -11,30 +11,28 @@ For each sample, at ``--tolerance 0.01mm --period 1ms`` and at the defaults:
 * the two feed paths (STRAIGHT_FEED / ARC_FEED, lines and arcs sampled densely) are within
   the tolerance of each other both ways, allowing for rs274's 4-decimal print.
 
-rs274 keeps its tool table in ``$HOME/.tool.mmap``: every call gets a private HOME so that
-parallel runs cannot clobber each other's tool table.
+rs274 runs through ``rs274_client`` (a private HOME for each call: it keeps its tool table in
+``$HOME/.tool.mmap``).
 """
 
 from __future__ import annotations
 
 import math
 import os
-import re
-import shutil
-import subprocess
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 import pytest
 from click.testing import CliRunner
+from rs274_client import CANON, PLANES, RS274, arc_points, line_points, unavailable
+from rs274_client import run as run_rs274
 from scipy.spatial import cKDTree
 
 from subtraj.cli.main import cli
 
 ROOT = Path(__file__).resolve().parent.parent
 SAMPLES = ROOT / "samples"
-TOOLS = SAMPLES / "tools.tbl"
 _GCODE_SUFFIXES = (".nc", ".ngc", ".tap", ".gcode")
 #: The shipped samples, and every program in the folders that SUBTRAJ_EXTRA_GCODE names
 #: (os.pathsep-separated): check your own CAM output with
@@ -46,20 +44,14 @@ GCODE_SAMPLES = sorted(
     for p in folder.iterdir()
     if p.suffix.lower() in _GCODE_SUFFIXES
 )
-RS274 = shutil.which("rs274")
-needs_rs274 = pytest.mark.skipif(
-    RS274 is None,
-    reason="LinuxCNC's rs274 is not installed (apt-get install linuxcnc-uspace; .ci/run does)",
-)
+needs_rs274 = pytest.mark.skipif(RS274 is None, reason=str(unavailable()))
 
-_CANON = re.compile(r"^\s*\d+\s+N\S*\s+([A-Z_0-9]+)\((.*)\)\s*$")
 #: Commands whose sequence is not compared: motion (compared as paths), comments (the header,
 #: and rs274's notes on G90/G91), feed rate words (the converted program repeats F per run),
 #: and the path control mode (a state: compared where the program's own commands run).
 _MOTION = {"STRAIGHT_FEED", "ARC_FEED", "STRAIGHT_TRAVERSE"}
 _IGNORED = {"COMMENT", "SET_FEED_RATE"}
 _MODES = {"SET_MOTION_CONTROL_MODE", "SET_NAIVECAM_TOLERANCE"}
-_PLANES = {"CANON_PLANE_XY": (0, 1, 2), "CANON_PLANE_XZ": (2, 0, 1), "CANON_PLANE_YZ": (1, 2, 0)}
 
 
 @dataclass
@@ -72,72 +64,19 @@ class Canon:
     inch: bool = False
 
 
-def run_rs274(program: Path, home: Path) -> str:
-    assert RS274 is not None
-    home.mkdir(exist_ok=True)
-    env = dict(os.environ, HOME=str(home))
-    done = subprocess.run(
-        [RS274, "-t", str(TOOLS), "-g", str(program.resolve())],
-        capture_output=True, text=True, encoding="latin-1", env=env, timeout=300,
-        cwd=str(home),
-    )
-    assert done.returncode == 0, f"rs274 rejected {program.name}:\n{done.stdout[-2000:]}"
-    return done.stdout
-
-
-def _arc_points(
-    start: np.ndarray, args: list[float], axes: tuple[int, int, int], step_mm: float
-) -> np.ndarray:
-    """ARC_FEED(e1, e2, c1, c2, rotation, axis_end, ...) sampled every ``step_mm`` or finer."""
-    u, v, w = axes
-    end = start.copy()
-    end[u], end[v], end[w] = args[0], args[1], args[5]
-    if np.isnan(start).any():  # after a NURBS curve: the arc's end only
-        return end[None, :]
-    cu, cv, rotation = args[2], args[3], int(args[4])
-    a0 = math.atan2(start[v] - cv, start[u] - cu)
-    a1 = math.atan2(end[v] - cv, end[u] - cu)
-    r0 = math.hypot(start[u] - cu, start[v] - cv)
-    r1 = math.hypot(end[u] - cu, end[v] - cv)
-    ccw = rotation > 0
-    sweep = (a1 - a0) % (2 * math.pi) if ccw else (a0 - a1) % (2 * math.pi)
-    if sweep < 1e-9:
-        sweep = 2 * math.pi
-    sweep += 2 * math.pi * (abs(rotation) - 1)
-    length = sweep * max(r0, r1) + abs(end[w] - start[w])
-    count = max(2, int(math.ceil(length / step_mm)))
-    t = np.linspace(0.0, 1.0, count + 1)
-    angle = a0 + (sweep if ccw else -sweep) * t
-    radius = r0 + (r1 - r0) * t
-    out = np.empty((count + 1, 3))
-    out[:, u] = cu + radius * np.cos(angle)
-    out[:, v] = cv + radius * np.sin(angle)
-    out[:, w] = start[w] + (end[w] - start[w]) * t
-    out[-1] = end
-    return out
-
-
-def _line_points(start: np.ndarray, end: np.ndarray, step_mm: float) -> np.ndarray:
-    if np.isnan(start).any():  # after a NURBS curve: its end only
-        return end[None, :].copy()
-    count = max(1, int(math.ceil(float(np.linalg.norm(end - start)) / step_mm)))
-    t = np.linspace(0.0, 1.0, count + 1)[:, None]
-    return start + t * (end - start)
-
-
 def parse_canon(text: str, step_mm: float) -> Canon:
     canon = Canon()
     position = np.zeros(3)
     scale = 1.0
-    axes = _PLANES["CANON_PLANE_XY"]
+    axes = PLANES["CANON_PLANE_XY"]
     # rs274ngc starts in G64 without a tolerance: what a plain G64 line sets
     mode = {"SET_MOTION_CONTROL_MODE": "CANON_CONTINUOUS, 0.000000",
             "SET_NAIVECAM_TOLERANCE": "0.0000"}
     for raw in text.splitlines():
-        match = _CANON.match(raw)
+        match = CANON.match(raw)
         if match is None:
             continue
-        name, args_text = match.groups()
+        _, name, args_text = match.groups()
         if name in _MODES:
             mode[name] = args_text
             continue
@@ -146,20 +85,20 @@ def parse_canon(text: str, step_mm: float) -> Canon:
             scale = 25.4 if "INCHES" in args_text else 1.0
             canon.inch = canon.inch or scale != 1.0
         if name == "SELECT_PLANE":
-            axes = _PLANES[args_text.strip()]
+            axes = PLANES[args_text.strip()]
         if name == "NURBS_FEED":  # rs274 prints no end point: the next move starts anew
             position = np.full(3, np.nan)
         if name in _MOTION:
             args = [float(a) for a in args_text.replace(",", " ").split()]
             if name == "ARC_FEED":
-                pts = _arc_points(position / scale, args, axes, step_mm / scale) * scale
+                pts = arc_points(position / scale, args, axes, step_mm / scale) * scale
             else:
                 end = np.array(args[:3]) * scale
                 if name == "STRAIGHT_TRAVERSE":
                     canon.rapids.append((*args[:3], in_force))
                     position = end
                     continue
-                pts = _line_points(position, end, step_mm)
+                pts = line_points(position, end, step_mm)
             canon.feeds.append(pts)
             position = pts[-1].copy()
         elif name not in _IGNORED:

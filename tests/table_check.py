@@ -1,0 +1,125 @@
+"""A servo table as its consumer reads it, and how far it is from a programmed path.
+
+* :func:`read_table` -- the CSV of ``subtraj convert --to csv`` (``t_s, x_mm, y_mm, z_mm,
+  dx_mm, dy_mm, dz_mm, feed_mm_min, line, event``): the rows as written, their lines and
+  their events.
+* :func:`event_lines` -- each event's program line (the events are the program's lines'
+  text, in order).
+* :func:`moving_span_s` -- first to last period in which the tool moves (what
+  ``lcnc_analysis.timing_metrics`` calls a LinuxCNC run's cycle time).
+* :func:`deviations` -- the largest distance of a row from the path, and of the path from
+  the rows (the polyline through them), exact to the chords (``lcnc_analysis``'s
+  nearest-segment search).
+
+Shared by ``test_table_rs274.py`` and ``benchmarks/bench_table.py``.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT / "benchmarks" / "machine"))
+
+import lcnc_analysis  # noqa: E402
+
+__all__ = ["Table", "read_table", "event_lines", "moving_span_s", "deviations",
+           "EVENT_JOIN", "MOVE_EPS_MM"]
+
+#: Several events on one row are joined by this.
+EVENT_JOIN = " | "
+#: A period in which a row moves by more than this (mm) is moving (as lcnc_analysis counts).
+MOVE_EPS_MM = lcnc_analysis.MOVE_EPS_MM
+
+
+@dataclass(frozen=True)
+class Table:
+    """A table's rows: ``t_s`` (N,), ``rows_mm`` (N, 3) as written, ``feed_mm_min`` (N,),
+    ``lines`` (N,) the program line of each row's move, ``events`` [(row, text)] in order,
+    ``decimals`` of the coordinates."""
+
+    t_s: np.ndarray
+    rows_mm: np.ndarray
+    feed_mm_min: np.ndarray
+    lines: np.ndarray
+    events: list[tuple[int, str]]
+    decimals: int
+
+    @property
+    def period_s(self) -> float:
+        return float(self.t_s[1] - self.t_s[0]) if len(self.t_s) > 1 else 0.0
+
+    @property
+    def rounding_mm(self) -> float:
+        """How far the written digits may put a row (mm, the three axes)."""
+        return float(np.sqrt(3.0) * 0.5 * 10.0 ** -self.decimals)
+
+    def steps_mm(self) -> np.ndarray:
+        """(N - 1,) the length of each period's step."""
+        return np.linalg.norm(np.diff(self.rows_mm, axis=0), axis=1)
+
+
+def read_table(text: str) -> Table:
+    """The table of a CSV servo table's text (its header first)."""
+    reader = csv.reader(io.StringIO(text))
+    header = next(reader)
+    assert header[:10] == ["t_s", "x_mm", "y_mm", "z_mm", "dx_mm", "dy_mm", "dz_mm",
+                           "feed_mm_min", "line", "event"], header
+    numbers, events = [], []
+    decimals = 0
+    for index, cells in enumerate(reader):
+        numbers.append([float(c) for c in cells[:9]])
+        if index == 0:
+            decimals = len(cells[1].split(".")[1]) if "." in cells[1] else 0
+        if len(cells) > 9 and cells[9]:
+            events.append((index, cells[9]))
+    data = np.array(numbers, dtype=np.float64).reshape(-1, 9)
+    return Table(t_s=data[:, 0], rows_mm=data[:, 1:4], feed_mm_min=data[:, 7],
+                 lines=data[:, 8].astype(np.int64), events=events, decimals=decimals)
+
+
+def event_lines(table: Table, program_text: str) -> list[tuple[int, int, str]]:
+    """(row, program line, text) of every event, the line found by reading the program
+    forward for the event's text (AssertionError where it is not there, in order)."""
+    lines = [line.strip() for line in program_text.splitlines()]
+    out = []
+    at = 0
+    for row, joined in table.events:
+        for text in joined.split(EVENT_JOIN):
+            while at < len(lines) and lines[at] != text:
+                at += 1
+            assert at < len(lines), f"event {text!r} (row {row}) is not a line of the program"
+            out.append((row, at + 1, text))
+            at += 1
+    return out
+
+
+def moving_span_s(rows_mm: np.ndarray, period_s: float) -> float:
+    """First to last period in which the tool moves (s; 0 for a table at rest)."""
+    moving = np.flatnonzero(np.abs(np.diff(rows_mm, axis=0)).max(axis=1) > MOVE_EPS_MM) \
+        if len(rows_mm) > 1 else np.zeros(0, dtype=np.int64)
+    if not len(moving):
+        return 0.0
+    return float((moving[-1] - moving[0] + 1) * period_s)
+
+
+def deviations(rows_mm: np.ndarray, path_a: np.ndarray, path_b: np.ndarray,
+               path_points: np.ndarray) -> tuple[float, np.ndarray, float, np.ndarray]:
+    """How far the rows are from the path (the chords a[i] -> b[i]) and the path (its points,
+    sampled densely) from the rows (the chords between consecutive rows): (largest, where
+    (3,)) each way, mm."""
+    to_path = lcnc_analysis.nearest_distances(rows_mm, path_a, path_b)
+    moved = np.concatenate([[True], np.abs(np.diff(rows_mm, axis=0)).max(axis=1) > 0.0])
+    kept = rows_mm[moved]
+    if len(kept) == 1:
+        kept = np.vstack([kept, kept])
+    to_rows = lcnc_analysis.nearest_distances(path_points, kept[:-1], kept[1:])
+    worst_row, worst_point = int(np.argmax(to_path)), int(np.argmax(to_rows))
+    return (float(to_path[worst_row]), rows_mm[worst_row], float(to_rows[worst_point]),
+            path_points[worst_point])
