@@ -64,7 +64,6 @@ VELOCITY = 100.0
 ACCEL = 1000.0
 BAND_MM = 0.01
 FINE_MM = 0.002
-PATH_STEP_MM = 0.002
 T = TypeVar("T")
 TABLE_OPTIONS = ["--to", "csv", "--max-velocity", f"{VELOCITY:g}mm/s", "--max-accel",
                  f"{ACCEL:g}mm/s^2", "--tool-table", str(rs274_client.TOOLS)]
@@ -127,7 +126,7 @@ def table_metrics(table: table_check.Table, path: rs274_client.MachinePath
     index = np.flatnonzero(moving)
     rest = int(np.count_nonzero(~moving[index[0]:index[-1] + 1])) if len(index) else 0
     a, b = path.segments()
-    to_path, _, to_rows, _ = table_check.deviations(rows, a, b, path.points())
+    to_path, _, to_rows, _ = table_check.deviations(rows, a, b)
     return {"rows": len(rows), "duration_s": len(rows) * PERIOD_S, "moving_s": span,
             "rest_s": rest * PERIOD_S, "velocity_ratio": float(ratios.velocity.max()),
             "accel_ratio": float(ratios.accel.max()), "within": bool(ratios.within),
@@ -153,7 +152,7 @@ def prepare(program: Path, work: Path, row: dict[str, object]) -> Path | None:
     read = measured(rs274_client.command(program), 3, env=rs274_client.environment(home),
                     cwd=home)
     assert read.returncode == 0, f"rs274 rejected {program.name}:\n{read.stdout[-2000:]}"
-    path = rs274_client.machine_path(read.stdout, PATH_STEP_MM)
+    path = rs274_client.machine_path(read.stdout)
     row["rs274_s"] = read.seconds
     for name, table in tables.items():
         assert isinstance(table, table_check.Table)

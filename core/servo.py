@@ -184,13 +184,9 @@ class ServoRuns:
         G28/G30) at the axes' speed, a move left alone at its feed (an arc within the band),
         a dwell as rows at rest.  InputError where the block moves the tool somewhere the
         program alone does not say."""
-        # a dwell rests where the tool is: the last row, or (before the first) where the
-        # reader places it
-        at = self._at if self._at is not None or block.dwell_at_mm is None else \
-            np.array(block.dwell_at_mm)
-        if block.dwell_s > 0.0 and at is not None:
+        if block.dwell_s > 0.0 and self._at is not None:
             rows = max(1, math.ceil(block.dwell_s / self.job.period_s - 1e-9))
-            yield from self._rows(np.repeat(at[None, :], rows + 1, axis=0), block.line)
+            yield from self._rows(np.repeat(self._at[None, :], rows + 1, axis=0), block.line)
         if not block.moves:
             return
         move = block.move

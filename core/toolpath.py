@@ -65,8 +65,7 @@ class Verbatim:
     '' for every other block (rapids included).  position_mm : where the tool is after the
     block (program coordinates, mm; NaN for an axis the reader does not know; None where
     it did not read the block).  move : its motion, where it moves (:class:`Move`).
-    dwell_s : the time it dwells (G4).  dwell_at_mm : where it dwells, machine coordinates
-    (None where the reader does not know, or it does not dwell).
+    dwell_s : the time it dwells (G4).
     """
 
     text: str
@@ -77,7 +76,6 @@ class Verbatim:
     position_mm: tuple[float, float, float] | None = None
     move: Move | None = None
     dwell_s: float = 0.0
-    dwell_at_mm: tuple[float, float, float] | None = None
 
 
 @dataclass(frozen=True)

@@ -255,14 +255,10 @@ def runs_of(events: Iterable[BatchedEvent], *, name: str = "<input>") -> Iterato
             if event.motion and event.motion_code is not None:
                 move = _move(event.motion_code, at, event.position_mm, event.modal, event.arc,
                              event.via_mm)
-            here = _machine(event.position_mm, event.modal)
-            dwell_at = None
-            if event.dwell_s > 0.0 and np.isfinite(here).all():
-                dwell_at = (float(here[0]), float(here[1]), float(here[2]))
             yield Verbatim(text=event.text, line=event.line, moves=event.motion,
                            codes=event.codes, reason=event.reason, position_mm=(x, y, z),
-                           move=move, dwell_s=event.dwell_s, dwell_at_mm=dwell_at)
-            at = here
+                           move=move, dwell_s=event.dwell_s)
+            at = _machine(event.position_mm, event.modal)
             continue
         else:
             continue

@@ -8,7 +8,7 @@ calls, and build the programmed path in machine coordinates.
   number changes nothing else (``test_table_rs274`` checks that the calls are the same).
 * :func:`calls` -- the canonical calls of rs274's output (name, arguments, line).
 * :func:`machine_path` -- the motions (rapids, lines, arcs) in MACHINE coordinates (mm),
-  densely sampled, each with its line and feed, and the calls that are events.
+  as chords (arcs within a sagitta), each with its line and feed, and the calls.
 
 What rs274's coordinates are (LinuxCNC's ``src/emc/sai/saicanon.cc`` prints them as the
 interpreter passes them; ``src/emc/task/emccanon.cc`` turns them into machine coordinates):
@@ -192,7 +192,7 @@ def line_points(start: np.ndarray, end: np.ndarray, step_mm: float) -> np.ndarra
 @dataclass(frozen=True)
 class Motion:
     """One motion call in machine coordinates: ``kind`` ('rapid', 'line' or 'arc'), its
-    program line, ``points_mm`` (K, 3) from its start to its end, sampled densely (mm), and
+    program line, ``points_mm`` (K, 3) from its start to its end, its chords' ends (mm), and
     its feed (mm/min; 0 for a rapid)."""
 
     kind: str
@@ -216,28 +216,23 @@ class MachinePath:
     inch: bool = False
 
     def segments(self) -> tuple[np.ndarray, np.ndarray]:
-        """The path as chords a[i] -> b[i] (M, 3) (arcs sampled as :func:`machine_path` was
-        asked)."""
+        """The path as chords a[i] -> b[i] (M, 3) (arcs as :func:`machine_path` cut them)."""
         chains = [m.points_mm for m in self.motions if len(m.points_mm) > 1]
         if not chains:
             return np.zeros((0, 3)), np.zeros((0, 3))
         return (np.vstack([c[:-1] for c in chains]), np.vstack([c[1:] for c in chains]))
-
-    def points(self) -> np.ndarray:
-        """(K, 3) every sample of the path."""
-        return np.vstack([m.points_mm for m in self.motions]) if self.motions else \
-            np.zeros((0, 3))
 
     def printed_mm(self) -> float:
         """How far rs274's 4-decimal print may put a point (mm, the three axes)."""
         return math.sqrt(3.0) * 0.5e-4 * (MM_PER_INCH if self.inch else 1.0)
 
 
-def machine_path(text: str, step_mm: float,
+def machine_path(text: str, sagitta_mm: float = 1e-5,
                  start_mm: tuple[float, float, float] = (0.0, 0.0, 0.0)) -> MachinePath:
-    """rs274's output ``text`` as motions in machine coordinates (see the module docstring),
-    sampled every ``step_mm`` or finer, from ``start_mm`` (where a fresh rs274 is: program
-    0, 0, 0 with every offset 0).  ValueError for an XY rotation (G10 L2 R)."""
+    """rs274's output ``text`` as motions in machine coordinates (see the module docstring)
+    from ``start_mm`` (where a fresh rs274 is: program 0, 0, 0 with every offset 0): a
+    straight move as its two ends, an arc as chords within ``sagitta_mm`` of it.
+    ValueError for an XY rotation (G10 L2 R)."""
     path = MachinePath(calls=calls(text))
     scale = 1.0
     g5x = np.zeros(3)
@@ -269,7 +264,7 @@ def machine_path(text: str, step_mm: float,
             feed = call.numbers()[0] * scale
         elif name in ("STRAIGHT_TRAVERSE", "STRAIGHT_FEED"):
             end = np.array(call.numbers()[:3]) * scale + offset()
-            points = line_points(here, end, step_mm)
+            points = line_points(here, end, math.inf)
             kind = "rapid" if name == "STRAIGHT_TRAVERSE" else "line"
             path.motions.append(Motion(kind, call.line, points,
                                        0.0 if kind == "rapid" else feed))
@@ -281,7 +276,10 @@ def machine_path(text: str, step_mm: float,
             machine = [args[0] * scale + shift[u], args[1] * scale + shift[v],
                        args[2] * scale + shift[u], args[3] * scale + shift[v], args[4],
                        args[5] * scale + shift[w]]
-            points = arc_points(here, machine, axes, step_mm)
+            radius = max(math.hypot(here[u] - machine[2], here[v] - machine[3]),
+                         math.hypot(machine[0] - machine[2], machine[1] - machine[3]))
+            step = math.sqrt(8.0 * max(radius, 1e-9) * sagitta_mm)  # a chord's sagitta
+            points = arc_points(here, machine, axes, step)
             path.motions.append(Motion("arc", call.line, points, feed))
             here = points[-1].copy()
     return path

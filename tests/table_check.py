@@ -8,8 +8,8 @@
 * :func:`moving_span_s` -- first to last period in which the tool moves (what
   ``lcnc_analysis.timing_metrics`` calls a LinuxCNC run's cycle time).
 * :func:`deviations` -- the largest distance of a row from the path, and of the path from
-  the rows (the polyline through them), exact to the chords (``lcnc_analysis``'s
-  nearest-segment search).
+  the rows (the polyline through them), on chords (``lcnc_analysis``'s nearest-segment
+  search).
 
 Shared by ``test_table_rs274.py`` and ``benchmarks/bench_table.py``.
 """
@@ -109,17 +109,59 @@ def moving_span_s(rows_mm: np.ndarray, period_s: float) -> float:
     return float((moving[-1] - moving[0] + 1) * period_s)
 
 
-def deviations(rows_mm: np.ndarray, path_a: np.ndarray, path_b: np.ndarray,
-               path_points: np.ndarray) -> tuple[float, np.ndarray, float, np.ndarray]:
-    """How far the rows are from the path (the chords a[i] -> b[i]) and the path (its points,
-    sampled densely) from the rows (the chords between consecutive rows): (largest, where
-    (3,)) each way, mm."""
-    to_path = lcnc_analysis.nearest_distances(rows_mm, path_a, path_b)
+#: The path is looked at in pieces this long first, then each piece that may hold a point
+#: more than SLACK_MM farther from the rows than the farthest found is cut in REFINE.
+COARSE_MM = 0.128
+REFINE = 4
+SLACK_MM = 0.001
+#: The nearest-chord search's grid (mm): a point within half of it of the nearest chord (all
+#: of them, in a table within a 10 um band) is found in the first look.
+CELL_MM = 0.025
+
+
+def deviations(rows_mm: np.ndarray, path_a: np.ndarray, path_b: np.ndarray
+               ) -> tuple[float, np.ndarray, float, np.ndarray]:
+    """How far the rows are from the path (the chords a[i] -> b[i], exact) and the path from
+    the rows (the chords between consecutive rows): (largest, where (3,)) each way, mm.
+
+    The second is found on the path's chords cut into pieces: a point's distance from the
+    rows changes no faster than the point moves, so a piece from p to q (distances d_p,
+    d_q) holds no point farther than (d_p + d_q + |q - p|) / 2, and only the pieces that
+    may beat the farthest point found by SLACK_MM are cut further: the farthest point of
+    the path is at most SLACK_MM farther than the one returned."""
+    to_path = lcnc_analysis.nearest_distances(rows_mm, path_a, path_b, CELL_MM)
+    worst_row = int(np.argmax(to_path))
     moved = np.concatenate([[True], np.abs(np.diff(rows_mm, axis=0)).max(axis=1) > 0.0])
     kept = rows_mm[moved]
     if len(kept) == 1:
         kept = np.vstack([kept, kept])
-    to_rows = lcnc_analysis.nearest_distances(path_points, kept[:-1], kept[1:])
-    worst_row, worst_point = int(np.argmax(to_path)), int(np.argmax(to_rows))
-    return (float(to_path[worst_row]), rows_mm[worst_row], float(to_rows[worst_point]),
-            path_points[worst_point])
+    row_a, row_b = kept[:-1], kept[1:]
+
+    def distance(points: np.ndarray) -> np.ndarray:
+        return lcnc_analysis.nearest_distances(points, row_a, row_b, CELL_MM)
+
+    count = np.maximum(1, np.ceil(np.linalg.norm(path_b - path_a, axis=1) / COARSE_MM))
+    owner = np.repeat(np.arange(len(path_a)), count.astype(np.int64))
+    k = np.arange(len(owner)) - np.repeat(np.cumsum(count) - count, count.astype(np.int64))
+    step = (path_b - path_a)[owner] / count[owner, None]
+    p, q = path_a[owner] + step * k[:, None], path_a[owner] + step * (k[:, None] + 1.0)
+    dp, dq = distance(p), distance(q)
+    both = np.concatenate([dp, dq])
+    worst, where = float(both.max()), np.vstack([p, q])[int(np.argmax(both))]
+    cuts = np.arange(1, REFINE)[None, :, None] / REFINE  # (1, REFINE - 1, 1)
+    while True:
+        span = np.linalg.norm(q - p, axis=1)
+        open_ = (dp + dq + span) / 2.0 > worst + SLACK_MM
+        if not open_.any():
+            break
+        p, q, dp, dq = p[open_], q[open_], dp[open_], dq[open_]
+        inner = p[:, None, :] + (q - p)[:, None, :] * cuts  # (K, REFINE - 1, 3)
+        d_inner = distance(inner.reshape(-1, 3)).reshape(len(p), REFINE - 1)
+        if d_inner.max() > worst:
+            at = np.unravel_index(int(np.argmax(d_inner)), d_inner.shape)
+            worst, where = float(d_inner[at]), inner[at]
+        ends = np.concatenate([p[:, None, :], inner, q[:, None, :]], axis=1)
+        d_ends = np.concatenate([dp[:, None], d_inner, dq[:, None]], axis=1)
+        p, q = ends[:, :-1].reshape(-1, 3), ends[:, 1:].reshape(-1, 3)
+        dp, dq = d_ends[:, :-1].ravel(), d_ends[:, 1:].ravel()
+    return float(to_path[worst_row]), rows_mm[worst_row], worst, where

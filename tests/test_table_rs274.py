@@ -26,9 +26,9 @@ What is asserted, for every program:
   from rest before the first row to rest after the last; the table starts at machine 0, 0,
   0 and ends where the program does;
 * the path: every row within the band (10 um, plus the written rounding and rs274's
-  4-decimal print) of the programmed path (feeds, rapids, arcs as arcs: lines and arcs
-  sampled every 2 um), and every sample of the path within the band of the rows (the
-  chords between them);
+  4-decimal print) of the programmed path (feeds, rapids, arcs as arcs: chords within
+  0.01 um), and every point of the path within the band of the rows (the chords between
+  them; ``table_check.deviations`` finds the farthest to within 1 um);
 * the feeds: no row on a feed move is faster than its line's programmed feed (plus what
   rounding adds to a step);
 * the events: the lines of rs274's event calls (spindle, coolant, tool change, dwell,
@@ -67,7 +67,6 @@ PERIOD = 1e-3
 VELOCITY = 100.0
 ACCEL = 1000.0
 BAND = 0.01
-STEP = 0.002  # the programmed path's sampling (mm)
 OPTIONS = ["--to", "csv", "--tolerance", f"{BAND}mm", "--max-velocity", f"{VELOCITY:g}mm/s",
            "--max-accel", f"{ACCEL:g}mm/s^2"]
 #: Samples a table does not take, and why (asserted in test_what_a_table_refuses).
@@ -116,7 +115,7 @@ def prepare(name: str, work: Path) -> Case:
     home = work / "home"
     plain = rs274_client.calls(rs274_client.run(program, home, theirs or rs274_client.TOOLS))
     output = rs274_client.run(numbered, home, theirs or rs274_client.TOOLS)
-    path = rs274_client.machine_path(output, STEP)
+    path = rs274_client.machine_path(output)
     # numbering the lines changed nothing rs274 does
     assert [(c.name, c.args) for c in path.calls] == [(c.name, c.args) for c in plain]
     return Case(program, text, table, path)
@@ -154,8 +153,7 @@ def check_path(case: Case) -> None:
     table, path = case.table, case.path
     allowed = BAND + table.rounding_mm + path.printed_mm()
     a, b = path.segments()
-    to_path, row_at, to_rows, path_at = table_check.deviations(table.rows_mm, a, b,
-                                                               path.points())
+    to_path, row_at, to_rows, path_at = table_check.deviations(table.rows_mm, a, b)
     assert to_path <= allowed, f"a row {to_path * 1e3:.2f} um from the path at {row_at}"
     assert to_rows <= allowed, f"the path {to_rows * 1e3:.2f} um from the rows at {path_at}"
 
