@@ -12,8 +12,9 @@ contour, the offsets-and-dwells program), at 100 mm/s and 1000 mm/s^2 per axis, 
 * each table's duration (its rows) and moving span (first to last period that moves, what
   a LinuxCNC run's cycle time counts), and its time at rest inside that span;
 * LinuxCNC 2.9's planner on the original under ``G64 P0.01`` (its own G61/G64 lines
-  commented out; ``benchmarks/machine/lcnc_runner.py``: one headless session for every
-  program, real time): cycle time and time at rest; the ratio table / planner;
+  commented out, a G61 among other words removed; ``benchmarks/machine/lcnc_runner.py``:
+  one headless session for every program, real time): cycle time and time at rest; the
+  ratio table / planner;
 * the worst axis velocity and acceleration of the written rows, as ratios to the limits;
 * the largest distance of a row from rs274's programmed path (machine coordinates; arcs as
   arcs) and of the path from the rows;
@@ -33,7 +34,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import os
+import re
 import subprocess
 import sys
 import tempfile
@@ -65,14 +66,29 @@ ACCEL = 1000.0
 BAND_MM = 0.01
 FINE_MM = 0.002
 T = TypeVar("T")
+#: G61 / G61.1 (exact stop, exact path), as a word of a line.
+EXACT_STOP = re.compile(r"G0*61(?:\.1)?(?![0-9.])", re.IGNORECASE)
 TABLE_OPTIONS = ["--to", "csv", "--max-velocity", f"{VELOCITY:g}mm/s", "--max-accel",
                  f"{ACCEL:g}mm/s^2", "--tool-table", str(rs274_client.TOOLS)]
+
+
+#: Runs the command given, and writes its peak resident memory (KiB) and wall time (s) to
+#: the file named first.  A child's ``ru_maxrss`` starts at its parent's (Linux counts the
+#: memory it forked from): a small launcher keeps that floor low (about 10 MiB).
+LAUNCHER = """import resource, subprocess, sys, time
+started = time.perf_counter()
+code = subprocess.call(sys.argv[2:])
+seconds = time.perf_counter() - started
+with open(sys.argv[1], "w") as out:
+    out.write(f"{resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss} {seconds:.6f}")
+sys.exit(code)
+"""
 
 
 @dataclass(frozen=True)
 class Measured:
     """A command run ``count`` times: its least wall time (s), its largest peak resident
-    memory (MiB, the child's ``ru_maxrss``), and the last run's exit code and output."""
+    memory (MiB, ``ru_maxrss``), and the last run's exit code and output."""
 
     seconds: float
     peak_mib: float
@@ -83,20 +99,17 @@ class Measured:
 
 def measured(command: list[str], count: int, env: dict[str, str] | None = None,
              cwd: Path | None = None) -> Measured:
-    """Run ``command`` ``count`` times (each waited for by ``os.wait4``, for its own rusage)."""
-    seconds, peak, code = math.inf, 0.0, 0
-    with tempfile.TemporaryFile("w+", encoding="latin-1") as out, \
-            tempfile.TemporaryFile("w+", encoding="latin-1") as err:
+    """Run ``command`` ``count`` times, each through :data:`LAUNCHER`."""
+    seconds, peak = math.inf, 0.0
+    with tempfile.TemporaryDirectory(prefix="bench-table-run-") as tmp:
+        usage = Path(tmp) / "usage"
         for _ in range(count):
-            out.seek(0), out.truncate(), err.seek(0), err.truncate()
-            started = time.perf_counter()
-            child = subprocess.Popen(command, stdout=out, stderr=err, env=env, cwd=cwd)
-            _, status, usage = os.wait4(child.pid, 0)
-            seconds = min(seconds, time.perf_counter() - started)
-            child.returncode = code = os.waitstatus_to_exitcode(status)
-            peak = max(peak, usage.ru_maxrss / 1024.0)  # KiB on Linux
-        out.seek(0), err.seek(0)
-        return Measured(seconds, peak, code, out.read(), err.read())
+            done = subprocess.run([sys.executable, "-c", LAUNCHER, str(usage), *command],
+                                  capture_output=True, text=True, encoding="latin-1", env=env,
+                                  cwd=cwd, timeout=900)
+            kib, took = usage.read_text().split()
+            seconds, peak = min(seconds, float(took)), max(peak, int(kib) / 1024.0)
+    return Measured(seconds, peak, done.returncode, done.stdout, done.stderr)
 
 
 def waiting(what: str, wait_s: float, run: Callable[[], T]) -> T:
@@ -133,6 +146,16 @@ def table_metrics(table: table_check.Table, path: rs274_client.MachinePath
             "dev_rows_to_path_mm": to_path, "dev_path_to_rows_mm": to_rows}
 
 
+def under_path_mode(text: str, mode: str) -> str:
+    """``text`` under the path mode ``mode`` throughout (``lcnc_client.with_path_mode``);
+    where that refuses a G61/G61.1 sharing its line with other words (pycam's ``G40 G49 G54
+    G61``), without those words."""
+    try:
+        return lcnc_client.with_path_mode(text, mode)
+    except ValueError:
+        return lcnc_client.with_path_mode(EXACT_STOP.sub("", text), mode)
+
+
 def prepare(program: Path, work: Path, row: dict[str, object]) -> Path | None:
     """Convert ``program`` at both tolerances, time it and rs274; the G64 P0.01 program
     for LinuxCNC (None: no row, ``row['skipped']`` says why)."""
@@ -161,7 +184,7 @@ def prepare(program: Path, work: Path, row: dict[str, object]) -> Path | None:
     inch = lcnc_client.program_units_inch(text)
     planned = work / f"{program.stem}.p.ngc"
     try:
-        planned.write_text(lcnc_client.with_path_mode(
+        planned.write_text(under_path_mode(
             text, f"G64 P{lcnc_client.band_word(BAND_MM, inch)}"), encoding="latin-1")
     except ValueError as exc:
         row["lcnc_skipped"] = f"path mode: {exc}"
@@ -235,7 +258,7 @@ def main() -> int:
         work.mkdir(parents=True, exist_ok=True)
         programs: list[Path] = [] if args.no_samples else sorted(
             p for p in (ROOT / "samples").iterdir() if p.suffix.lower() in SUFFIXES)
-        for name, make in GENERATED.items():
+        for name, make in () if args.no_samples else GENERATED.items():
             generated = work / f"{name}.ngc"
             generated.write_text(make().text)
             programs.append(generated)
@@ -269,7 +292,8 @@ def main() -> int:
                                                 play(sub / "fine.csv"))
     print(markdown(rows))
     machine = subprocess.run(["uname", "-srm"], capture_output=True, text=True).stdout.strip()
-    print(f"\n({machine}; one LinuxCNC session of {session_s:.0f} s for {len(queue)} programs; "
+    print(f"\n({machine}; one LinuxCNC session of {session_s:.0f} s for {len(queue)} "
+          f"program{'' if len(queue) == 1 else 's'}; "
           "table s = first to last period that moves, as LinuxCNC's cycle time; rest = "
           "periods at rest inside it)")
     if args.json:

@@ -5,7 +5,9 @@ Every G-code sample a table takes (samples/*.nc, *.ngc, *.tap, with samples/tool
 the programs of ``table_programs`` (a 720-segment circle, a square, small pads, a long smooth
 contour, and one with G54/G55, G92, a G43 tool length, dwells, spindle and coolant lines,
 arcs and a G28) are converted with ``subtraj convert PROG --to csv --tolerance 0.01mm
---max-velocity 100mm/s --max-accel 1000mm/s^2``, and rs274 reads each program.
+--max-velocity 100mm/s --max-accel 1000mm/s^2``, and rs274 reads each program.  A sample a
+table refuses (:data:`REFUSED`: ocode_parts.ngc, whose moves run inside O-word blocks) is
+skipped with its message, and checked once a table takes it.
 
 **rs274's coordinates.** STRAIGHT_TRAVERSE, STRAIGHT_FEED and ARC_FEED are printed in
 PROGRAM coordinates (the program's units), before every offset; the offsets are calls of
@@ -69,10 +71,12 @@ ACCEL = 1000.0
 BAND = 0.01
 OPTIONS = ["--to", "csv", "--tolerance", f"{BAND}mm", "--max-velocity", f"{VELOCITY:g}mm/s",
            "--max-accel", f"{ACCEL:g}mm/s^2"]
-#: Samples a table does not take, and why (asserted in test_what_a_table_refuses).
-REFUSED = {"ocode_parts.ngc": "a stream of every motion cannot follow this move"}
+#: Samples a table refuses (what its message says, and why): skipped while it does, checked
+#: as soon as it does not.
+REFUSED = {"ocode_parts.ngc": ("a stream of every motion cannot follow this move",
+                               "its moves run from inside O-word blocks")}
 SAMPLE_NAMES = sorted(p.name for p in SAMPLES.iterdir()
-                      if p.suffix.lower() in (".nc", ".ngc", ".tap") and p.name not in REFUSED)
+                      if p.suffix.lower() in (".nc", ".ngc", ".tap"))
 
 
 @dataclass
@@ -89,6 +93,10 @@ def convert(program: Path, out: Path, tool_table: Path | None) -> table_check.Ta
     extra = ["--tool-table", str(tool_table)] if tool_table is not None else []
     result = CliRunner().invoke(cli, ["convert", str(program), "-o", str(out), *OPTIONS,
                                       *extra])
+    if program.name in REFUSED and result.exit_code != 0:
+        message, why = REFUSED[program.name]
+        assert message in result.output, result.output
+        pytest.skip(f"a table refuses {program.name} ({why}): {message}")
     assert result.exit_code == 0, f"{result.output}\n{result.exception!r}"
     return table_check.read_table(out.read_text(encoding="latin-1"))
 
@@ -250,13 +258,6 @@ def test_the_checks_can_fail(tmp_path: Path) -> None:
     early = [(row - 50 if "M9" in text else row, text) for row, text in table.events]
     with pytest.raises(AssertionError, match="the machine moves at row"):
         check_events(replace(case, table=replace(table, events=early)))
-
-
-def test_what_a_table_refuses(tmp_path: Path) -> None:
-    for name, why in REFUSED.items():
-        result = CliRunner().invoke(cli, ["convert", str(SAMPLES / name), "-o",
-                                          str(tmp_path / "t.csv"), *OPTIONS])
-        assert result.exit_code != 0 and why in result.output, result.output
 
 
 @pytest.mark.skipif(hal_client.unavailable() is not None,
