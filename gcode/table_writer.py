@@ -16,19 +16,29 @@ import numpy as np
 
 from subtraj.core.stream import Piece
 from subtraj.core.toolpath import FloatArray, Run, Verbatim
+from subtraj.gcode.output_format import Format
 
-__all__ = ["TableWriter", "event_text", "ROW_COLUMNS"]
+__all__ = ["TableWriter", "TableFormat", "event_text", "ROW_COLUMNS"]
 
 #: The numbers of a row, in order: t, x, y, z, dx, dy, dz, feed, line.
 ROW_COLUMNS = 9
 
 
+class TableFormat(Format):
+    """A servo table's format: one row per servo period of every motion."""
+
+    streams_motion = True
+    cheaper = ("a longer --period writes fewer rows; G-code output (-o FILE.ngc) writes "
+               "blocks as long as the band allows, which the controller's planner samples")
+
+
 def event_text(block: Verbatim) -> str | None:
     """The event a verbatim block is on a table (its text, stripped; None: none): every line
-    but the blank ones and the moves (whose rows are the table's), a move's own M words
-    excepted (they take effect before it moves)."""
+    but the blank ones, the moves (whose rows are the table's; a move's own M words excepted:
+    they take effect before it moves) and the lines that do not act on the machine (O-word
+    lines, parameter assignments, lines that do not run)."""
     text = block.text.strip()
-    if not text:
+    if not text or not block.acts:
         return None
     if block.moves and not any(code.startswith("M") for code in block.codes or ()):
         return None
