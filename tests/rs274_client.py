@@ -191,9 +191,10 @@ def line_points(start: np.ndarray, end: np.ndarray, step_mm: float) -> np.ndarra
 
 @dataclass(frozen=True)
 class Motion:
-    """One motion call in machine coordinates: ``kind`` ('rapid', 'line' or 'arc'), its
-    program line, ``points_mm`` (K, 3) from its start to its end, its chords' ends (mm), and
-    its feed (mm/min; 0 for a rapid)."""
+    """One motion call in machine coordinates: ``kind`` ('rapid', 'line', 'arc' or 'nurbs'),
+    its program line, ``points_mm`` (K, 3) from its start to its end, its chords' ends (mm;
+    none for a NURBS curve, whose points rs274 does not print, and its end only for a move
+    that starts where such a curve ends), and its feed (mm/min; 0 for a rapid)."""
 
     kind: str
     line: int | None
@@ -202,8 +203,15 @@ class Motion:
 
     @property
     def moves(self) -> bool:
+        if not len(self.points_mm):  # a NURBS curve: rs274 prints none of its points
+            return True
         return bool(np.abs(self.points_mm[-1] - self.points_mm[0]).max() > 1e-9
                     or len(self.points_mm) > 2)
+
+    @property
+    def known(self) -> bool:
+        """rs274 says where it goes: not a NURBS curve, nor a move starting where one ends."""
+        return len(self.points_mm) > 1
 
 
 @dataclass
@@ -221,6 +229,10 @@ class MachinePath:
         if not chains:
             return np.zeros((0, 3)), np.zeros((0, 3))
         return (np.vstack([c[:-1] for c in chains]), np.vstack([c[1:] for c in chains]))
+
+    def unknown_lines(self) -> set[int | None]:
+        """The lines of the motions rs274 does not say where they go (:attr:`Motion.known`)."""
+        return {m.line for m in self.motions if not m.known}
 
     def printed_mm(self) -> float:
         """How far rs274's 4-decimal print may put a point (mm, the three axes)."""
@@ -269,6 +281,9 @@ def machine_path(text: str, sagitta_mm: float = 1e-5,
             path.motions.append(Motion(kind, call.line, points,
                                        0.0 if kind == "rapid" else feed))
             here = end
+        elif name == "NURBS_FEED":  # rs274 prints neither its points nor its end
+            path.motions.append(Motion("nurbs", call.line, np.zeros((0, 3)), feed))
+            here = np.full(3, np.nan)
         elif name == "ARC_FEED":
             args = call.numbers()
             u, v, w = axes
@@ -288,7 +303,8 @@ def machine_path(text: str, sagitta_mm: float = 1e-5,
 def events(path: MachinePath) -> list[Call]:
     """The calls of ``path`` that are a table's events (:data:`EVENT_CALLS`): on a line of
     the program (not rs274's own start), and not rs274's notes on a line's modes; a comment
-    on a line that moves is no event (it does nothing), a message (MSG) is."""
+    on a line that moves is no event (it does nothing), a message (MSG) is; a dwell on a
+    line that moves (a canned cycle's, :func:`cycle_dwells`) is part of its motion."""
     moving = {m.line for m in path.motions}
     out = []
     for call in path.calls:
@@ -298,5 +314,29 @@ def events(path: MachinePath) -> list[Call]:
         if call.name == "COMMENT" and (call.args.strip('"').startswith(INTERPRETER_NOTE)
                                        or call.line in moving):
             continue
+        if call.name == "DWELL" and call.line in moving:
+            continue
         out.append(call)
     return out
+
+
+def cycle_dwells(path: MachinePath) -> dict[int, list[float]]:
+    """line -> the dwells (s) of a line that moves (a canned cycle's G82/G89 P), in order."""
+    moving = {m.line for m in path.motions}
+    out: dict[int, list[float]] = {}
+    for call in path.calls:
+        if call.name == "DWELL" and call.line is not None and call.line in moving:
+            out.setdefault(call.line, []).append(call.numbers()[0])
+    return out
+
+
+def only_moving_lines(path: MachinePath) -> set[int]:
+    """The lines that move and whose every call is a motion (or its feed rate): they do
+    nothing else."""
+    out: dict[int, bool] = {}
+    for call in path.calls:
+        if call.line is not None:
+            out[call.line] = out.get(call.line, True) and (
+                call.name in MOTIONS or call.name in ("NURBS_FEED", "SET_FEED_RATE"))
+    moving = {m.line for m in path.motions}
+    return {line for line, only in out.items() if only and line in moving}

@@ -4,7 +4,7 @@
   dx_mm, dy_mm, dz_mm, feed_mm_min, line, event``): the rows as written, their lines and
   their events.
 * :func:`event_lines` -- each event's program line (the events are the program's lines'
-  text, in order).
+  text, or their first words, in order).
 * :func:`moving_span_s` -- first to last period in which the tool moves (what
   ``lcnc_analysis.timing_metrics`` calls a LinuxCNC run's cycle time).
 * :func:`deviations` -- the largest distance of a row from the path, and of the path from
@@ -86,17 +86,26 @@ def read_table(text: str) -> Table:
 
 def event_lines(table: Table, program_text: str) -> list[tuple[int, int, str]]:
     """(row, program line, text) of every event, the line found by reading the program
-    forward for the event's text (AssertionError where it is not there, in order)."""
+    forward for the event's text: the line, or its first words (what a line that also moves
+    does besides); from the top again where a line comes again (a subroutine's, a loop's).
+    AssertionError for an event that is no line of the program."""
     lines = [line.strip() for line in program_text.splitlines()]
     out = []
     at = 0
+
+    def find(text: str, start: int) -> int | None:
+        for index in range(start, len(lines)):
+            if lines[index] == text or lines[index].startswith(text + " "):
+                return index
+        return None
+
     for row, joined in table.events:
         for text in joined.split(EVENT_JOIN):
-            while at < len(lines) and lines[at] != text:
-                at += 1
-            assert at < len(lines), f"event {text!r} (row {row}) is not a line of the program"
-            out.append((row, at + 1, text))
-            at += 1
+            found = find(text, at)
+            found = find(text, 0) if found is None else found
+            assert found is not None, f"event {text!r} (row {row}) is not a line of the program"
+            out.append((row, found + 1, text))
+            at = found + 1
     return out
 
 
@@ -119,17 +128,21 @@ SLACK_MM = 0.001
 CELL_MM = 0.025
 
 
-def deviations(rows_mm: np.ndarray, path_a: np.ndarray, path_b: np.ndarray
+def deviations(rows_mm: np.ndarray, path_a: np.ndarray, path_b: np.ndarray,
+               measured: np.ndarray | None = None
                ) -> tuple[float, np.ndarray, float, np.ndarray]:
-    """How far the rows are from the path (the chords a[i] -> b[i], exact) and the path from
-    the rows (the chords between consecutive rows): (largest, where (3,)) each way, mm.
+    """How far the rows are from the path (the chords a[i] -> b[i], exact; only the rows
+    ``measured`` (N,) bool, where given) and the path from the rows (the chords between
+    consecutive rows): (largest, where (3,)) each way, mm.
 
     The second is found on the path's chords cut into pieces: a point's distance from the
     rows changes no faster than the point moves, so a piece from p to q (distances d_p,
     d_q) holds no point farther than (d_p + d_q + |q - p|) / 2, and only the pieces that
     may beat the farthest point found by SLACK_MM are cut further: the farthest point of
     the path is at most SLACK_MM farther than the one returned."""
-    to_path = lcnc_analysis.nearest_distances(rows_mm, path_a, path_b, CELL_MM)
+    on_path = rows_mm if measured is None else rows_mm[measured]
+    to_path = lcnc_analysis.nearest_distances(on_path, path_a, path_b, CELL_MM) \
+        if len(on_path) else np.zeros(1)
     worst_row = int(np.argmax(to_path))
     moved = np.concatenate([[True], np.abs(np.diff(rows_mm, axis=0)).max(axis=1) > 0.0])
     kept = rows_mm[moved]
@@ -164,4 +177,5 @@ def deviations(rows_mm: np.ndarray, path_a: np.ndarray, path_b: np.ndarray
         d_ends = np.concatenate([dp[:, None], d_inner, dq[:, None]], axis=1)
         p, q = ends[:, :-1].reshape(-1, 3), ends[:, 1:].reshape(-1, 3)
         dp, dq = d_ends[:, :-1].ravel(), d_ends[:, 1:].ravel()
-    return float(to_path[worst_row]), rows_mm[worst_row], worst, where
+    return (float(to_path[worst_row]), on_path[worst_row] if len(on_path) else rows_mm[0],
+            worst, where)

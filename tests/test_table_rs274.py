@@ -5,9 +5,11 @@ Every G-code sample a table takes (samples/*.nc, *.ngc, *.tap, with samples/tool
 the programs of ``table_programs`` (a 720-segment circle, a square, small pads, a long smooth
 contour, and one with G54/G55, G92, a G43 tool length, dwells, spindle and coolant lines,
 arcs and a G28) are converted with ``subtraj convert PROG --to csv --tolerance 0.01mm
---max-velocity 100mm/s --max-accel 1000mm/s^2``, and rs274 reads each program.  A sample a
-table refuses (:data:`REFUSED`: ocode_parts.ngc, whose moves run inside O-word blocks) is
-skipped with its message, and checked once a table takes it.
+--max-velocity 100mm/s --max-accel 1000mm/s^2``, and rs274 reads each program (O-word
+subroutines and loops, canned cycles, a NURBS curve included).  A sample a table refuses
+(:data:`REFUSED`) is skipped with its message, and checked once a table takes it.  rs274
+prints no point of a NURBS curve (G5.2): the rows of its line, and of the move after it
+(which starts where the curve ends), are not measured from the path.
 
 **rs274's coordinates.** STRAIGHT_TRAVERSE, STRAIGHT_FEED and ARC_FEED are printed in
 PROGRAM coordinates (the program's units), before every offset; the offsets are calls of
@@ -32,13 +34,14 @@ What is asserted, for every program:
   0.01 um), and every point of the path within the band of the rows (the chords between
   them; ``table_check.deviations`` finds the farthest to within 1 um);
 * the feeds: no row on a feed move is faster than its line's programmed feed (plus what
-  rounding adds to a step);
+  rounding adds to a step; a line that also moves at rapids, a canned cycle, is left out);
 * the events: the lines of rs274's event calls (spindle, coolant, tool change, dwell,
   program stop and end, the program's comments and messages; a comment on a line that moves
   does nothing, and is no event) are events of the table, in rs274's order and between the
   same motions (the last line that moved before each is the same); the machine is at rest on
   each (but a comment's, which LinuxCNC does not stop for); a dwell holds its row for its
-  time; no line that only moves is an event.
+  time (a canned cycle's, on a line that moves, is rows of that line at rest for its
+  time); no line that only moves (every rs274 call of it a motion) is an event.
 """
 
 from __future__ import annotations
@@ -71,10 +74,9 @@ ACCEL = 1000.0
 BAND = 0.01
 OPTIONS = ["--to", "csv", "--tolerance", f"{BAND}mm", "--max-velocity", f"{VELOCITY:g}mm/s",
            "--max-accel", f"{ACCEL:g}mm/s^2"]
-#: Samples a table refuses (what its message says, and why): skipped while it does, checked
-#: as soon as it does not.
-REFUSED = {"ocode_parts.ngc": ("a stream of every motion cannot follow this move",
-                               "its moves run from inside O-word blocks")}
+#: Samples a table refuses: name -> (what its message says, why); skipped while it does,
+#: checked as soon as it does not.  (None now: O-word blocks and canned cycles are taken.)
+REFUSED: dict[str, tuple[str, str]] = {}
 SAMPLE_NAMES = sorted(p.name for p in SAMPLES.iterdir()
                       if p.suffix.lower() in (".nc", ".ngc", ".tap"))
 
@@ -152,7 +154,7 @@ def check_limits(case: Case) -> None:
     assert ratios.within, (ratios.velocity, ratios.accel)
     assert ratios.accel.max() > 0.9  # and it uses what it may
     assert np.abs(rows[0]).max() <= table.rounding_mm
-    end = path.motions[-1].points_mm[-1]
+    end = [m for m in path.motions if len(m.points_mm)][-1].points_mm[-1]
     assert np.abs(rows[-1] - end).max() <= table.rounding_mm + path.printed_mm()
 
 
@@ -161,7 +163,9 @@ def check_path(case: Case) -> None:
     table, path = case.table, case.path
     allowed = BAND + table.rounding_mm + path.printed_mm()
     a, b = path.segments()
-    to_path, row_at, to_rows, path_at = table_check.deviations(table.rows_mm, a, b)
+    # the rows of a NURBS curve, and of the move after it, are on a path rs274 does not print
+    known = ~np.isin(table.lines, [line for line in path.unknown_lines() if line is not None])
+    to_path, row_at, to_rows, path_at = table_check.deviations(table.rows_mm, a, b, known)
     assert to_path <= allowed, f"a row {to_path * 1e3:.2f} um from the path at {row_at}"
     assert to_rows <= allowed, f"the path {to_rows * 1e3:.2f} um from the rows at {path_at}"
 
@@ -171,8 +175,11 @@ def check_feeds(case: Case) -> None:
     roundings to a step)."""
     table = case.table
     feeds: dict[int, float] = {}
+    rapid_lines = {m.line for m in case.path.motions if m.kind == "rapid"}
     for motion in case.path.motions:
-        if motion.kind != "rapid" and motion.line is not None:
+        # a line that moves at feeds and rapids (a canned cycle) is not told apart by row
+        if motion.kind != "rapid" and motion.line is not None and \
+                motion.line not in rapid_lines:
             feeds[motion.line] = max(feeds.get(motion.line, 0.0), motion.feed_mm_min)
     speed = table.steps_mm() / PERIOD
     row_feed = np.array([feeds.get(int(line), math.inf) for line in table.lines[1:]])
@@ -226,13 +233,34 @@ def check_events(case: Case) -> None:
             periods = (held[0] if len(held) else len(table.rows_mm) - row) - 1
             assert periods >= math.ceil(call.numbers()[0] / PERIOD - 1e-9), (
                 f"line {call.line}: DWELL({call.args}) holds {periods} periods")
+    # a canned cycle's dwells: rows of its line at rest, each for its time
+    for line, dwells in rs274_client.cycle_dwells(path).items():
+        rows = table.rows_mm[table.lines == line]
+        still_runs = _rest_runs(rows)
+        for seconds in dwells:
+            need = math.ceil(seconds / PERIOD - 1e-9)
+            long_enough = [k for k, periods in enumerate(still_runs) if periods >= need]
+            assert long_enough, f"line {line}: a {seconds} s dwell is not held ({still_runs})"
+            still_runs.pop(long_enough[0])
     # a line that only moves is no event
-    event_call_lines = {c.line for c in path.calls if c.name in rs274_client.EVENT_KIND
-                        and c.name != "COMMENT"}
-    motion_lines = {m.line for m in path.motions}
-    stray = sorted(line for line in row_of if line in motion_lines
-                   and line not in event_call_lines)
+    stray = sorted(set(row_of) & rs274_client.only_moving_lines(path))
     assert not stray, f"lines {stray} move and do nothing else, but are events of the table"
+
+
+def _rest_runs(rows_mm: np.ndarray) -> list[int]:
+    """The periods of each run of equal rows (rest) in ``rows_mm``, in order."""
+    if len(rows_mm) < 2:
+        return []
+    same = np.concatenate([[False], np.abs(np.diff(rows_mm, axis=0)).max(axis=1) == 0.0, [False]])
+    edges = np.flatnonzero(np.diff(same.astype(np.int8)))
+    return [int(stop - start) for start, stop in zip(edges[::2], edges[1::2], strict=True)]
+
+
+def test_rest_runs() -> None:
+    rows = np.array([[0.0, 0, 0], [0, 0, 0], [0, 0, 0], [1, 0, 0], [1, 0, 0], [2, 0, 0]])
+    assert _rest_runs(rows) == [2, 1]
+    assert _rest_runs(rows[3:]) == [1]
+    assert _rest_runs(rows[:1]) == []
 
 
 def test_the_checks_can_fail(tmp_path: Path) -> None:
