@@ -139,7 +139,9 @@ def table_metrics(table: table_check.Table, path: rs274_client.MachinePath
     index = np.flatnonzero(moving)
     rest = int(np.count_nonzero(~moving[index[0]:index[-1] + 1])) if len(index) else 0
     a, b = path.segments()
-    to_path, _, to_rows, _ = table_check.deviations(rows, a, b)
+    # rs274 prints no point of a NURBS curve: its rows, and the next move's, are not measured
+    known = path.on_known_path(table.lines)
+    to_path, _, to_rows, _ = table_check.deviations(rows, a, b, known)
     return {"rows": len(rows), "duration_s": len(rows) * PERIOD_S, "moving_s": span,
             "rest_s": rest * PERIOD_S, "velocity_ratio": float(ratios.velocity.max()),
             "accel_ratio": float(ratios.accel.max()), "within": bool(ratios.within),
@@ -175,7 +177,11 @@ def prepare(program: Path, work: Path, row: dict[str, object]) -> Path | None:
     read = measured(rs274_client.command(program), 3, env=rs274_client.environment(home),
                     cwd=home)
     assert read.returncode == 0, f"rs274 rejected {program.name}:\n{read.stdout[-2000:]}"
-    path = rs274_client.machine_path(read.stdout)
+    # the path from the program with its lines numbered (rs274 then names each call's line)
+    numbered = work / f"numbered{program.suffix}"
+    numbered.write_text(rs274_client.numbered(program.read_text(encoding="latin-1")),
+                        encoding="latin-1")
+    path = rs274_client.machine_path(rs274_client.run(numbered, home))
     row["rs274_s"] = read.seconds
     for name, table in tables.items():
         assert isinstance(table, table_check.Table)

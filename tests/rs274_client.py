@@ -230,9 +230,11 @@ class MachinePath:
             return np.zeros((0, 3)), np.zeros((0, 3))
         return (np.vstack([c[:-1] for c in chains]), np.vstack([c[1:] for c in chains]))
 
-    def unknown_lines(self) -> set[int | None]:
-        """The lines of the motions rs274 does not say where they go (:attr:`Motion.known`)."""
-        return {m.line for m in self.motions if not m.known}
+    def on_known_path(self, lines: np.ndarray) -> np.ndarray:
+        """(N,) bool: which of the rows of program ``lines`` (N,) are on motions rs274 says
+        where they go (:attr:`Motion.known`; not a NURBS curve's, nor the move's after it)."""
+        unknown = [m.line for m in self.motions if not m.known and m.line is not None]
+        return ~np.isin(lines, unknown)
 
     def printed_mm(self) -> float:
         """How far rs274's 4-decimal print may put a point (mm, the three axes)."""

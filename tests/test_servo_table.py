@@ -177,3 +177,15 @@ def test_corners_are_rounded_inside_the_band_not_stopped_at(name: str) -> None:
                            feed_cap_mm_s=feed / 60.0,
                            stops=np.arange(1, len(vertices) - 1, dtype=np.int64))
     assert len(cut) - 1 < stopped.steps
+
+
+def test_a_corner_whose_rounding_collapses_stays_a_stop(tmp_path: Path) -> None:
+    """At a 2 um band a corner of ocode_parts.ngc's spiral rounds to an arc indistinguishable
+    from its corner (start, arc and end one point): the corner stays a stop, the program is
+    converted (it was an internal error)."""
+    program = SAMPLES / "ocode_parts.ngc"
+    result = CliRunner().invoke(cli, ["convert", str(program), "-o", str(tmp_path / "t.csv"),
+                                      "--to", "csv", "--tolerance", "0.002mm",
+                                      "--max-velocity", "100mm/s", "--max-accel",
+                                      "1000mm/s^2"])
+    assert result.exit_code == 0, result.output

@@ -164,7 +164,7 @@ def check_path(case: Case) -> None:
     allowed = BAND + table.rounding_mm + path.printed_mm()
     a, b = path.segments()
     # the rows of a NURBS curve, and of the move after it, are on a path rs274 does not print
-    known = ~np.isin(table.lines, [line for line in path.unknown_lines() if line is not None])
+    known = path.on_known_path(table.lines)
     to_path, row_at, to_rows, path_at = table_check.deviations(table.rows_mm, a, b, known)
     assert to_path <= allowed, f"a row {to_path * 1e3:.2f} um from the path at {row_at}"
     assert to_rows <= allowed, f"the path {to_rows * 1e3:.2f} um from the rows at {path_at}"

@@ -166,6 +166,8 @@ def round_corner(tail_mm: FloatArray, head_mm: FloatArray, reference_mm: FloatAr
         rounded = np.vstack([start[None, :], arc, end[None, :]])
         rounded = rounded[np.concatenate([[True], np.linalg.norm(np.diff(rounded, axis=0),
                                                                  axis=1) > 1e-12])]
+        if len(rounded) < 2:  # a cut too short to be told from the corner: it stays a stop
+            return None
         kept_tail = tail[s_tail < s_tail[-1] - cut]
         kept_head = head[s_head > cut]
         bound = _both_ways(rounded, kept_tail, kept_head, reference, corner, cut, delta)
