@@ -23,8 +23,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from rs274_client import arc_points
 from scipy.spatial import cKDTree
-from test_rs274 import SAMPLES, _arc_points, needs_rs274, run_rs274
+from test_rs274 import SAMPLES, needs_rs274, run_rs274
 
 from subtraj.core.errors import InputError
 from subtraj.core.motion import axis_limits, limit_ratios
@@ -353,8 +354,8 @@ def canon_motions(text: str, nurbs: np.ndarray | None = None) -> list[Motion]:
             out.append(Motion(name, np.vstack([here, end])))
             here = end
         elif name == "ARC_FEED":
-            path = _arc_points((here - offset) / scale, _numbers(args), axes,
-                               0.01 / scale) * scale + offset
+            path = arc_points((here - offset) / scale, _numbers(args), axes,
+                              0.01 / scale) * scale + offset
             out.append(Motion(name, path))
             here = path[-1]
         elif name == "NURBS_FEED":
