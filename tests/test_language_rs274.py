@@ -127,13 +127,19 @@ def _cycles_once(moves: list[tuple[int, Move]], cycles: set[int]) -> list[Move]:
     return out
 
 
+#: Half of rs274's last printed digit (it prints 4 decimals), and a little for the float.
+PRINTED = 0.5e-4 * (1 + 1e-6)
+
+
 def _distinct(moves: list[Move]) -> list[Move]:
-    """Moves that go somewhere (rs274 also prints a G1 that names no axis), NaN = NaN."""
+    """Moves that go somewhere (rs274 also prints a G1 that names no axis), NaN = NaN; a
+    move shorter than rs274's printed last digit on every axis is no move (it prints 4
+    decimals: a polar move of 35 nm prints as none)."""
     out: list[Move] = []
     for move in moves:
         last = out[-1] if out else None
         if move is not None and last is not None and all(
-                a == b or abs(a - b) < 1e-9 or (a != a and b != b)
+                a == b or abs(a - b) <= PRINTED or (a != a and b != b)
                 for a, b in zip(move, last, strict=True)):
             continue
         out.append(move)

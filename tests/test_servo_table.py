@@ -86,6 +86,7 @@ def test_random_curves_stream_within_the_limits(curve: tuple[np.ndarray, bool],
     points, closed = curve
     ring = np.vstack([points, points[:1]]) if closed else points
     text = "".join(f"{x:.9f},{y:.9f}\n" for x, y in ring)
+    ring = np.loadtxt(io.StringIO(text), delimiter=",")  # the points as given (9 decimals)
     written = convert_text(text, kind="points", to="csv", feed_mm_min=feed, period_s=period,
                            max_velocity_mm_s=velocity, max_accel_mm_s2=accel)
     table = _rows(written)
