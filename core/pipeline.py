@@ -32,6 +32,7 @@ from subtraj.core.feed import limited_curve
 from subtraj.core.feed.gouge import Gouge, gouges
 from subtraj.core.job import MAX_DECIMALS, Job
 from subtraj.core.prepare import Preparer, RunEnd, Window
+from subtraj.core.servo import Output as ServoOutput
 from subtraj.core.servo import ServoRuns, streams_servo, with_servo_tolerance
 from subtraj.core.stream import Piece, Stream
 from subtraj.core.toolpath import FloatArray, IntArray, Item, Run, Verbatim, frozen
@@ -244,6 +245,8 @@ def convert(items: Iterable[Item], job: Job, sink: Sink, *,
         events, job)
     for event, done in mapped:
         if isinstance(event, Verbatim):
+            if servo is not None and job.output.whole_motion:
+                _servo_pieces(servo.before(event), sink, summary, job)  # rows before it
             sink.verbatim(event)
             if servo is not None and job.output.whole_motion:
                 try:
@@ -256,9 +259,10 @@ def convert(items: Iterable[Item], job: Job, sink: Sink, *,
                 count, first = summary.left_alone.get(event.reason, (0, event.line))
                 summary.left_alone[event.reason] = (count + 1, first)
         elif isinstance(event, RunEnd):
-            if servo is not None:
-                _servo_pieces(servo.run_end(), sink, summary, job)
-            sink.run_end(event.run)
+            if servo is not None:  # the run's end after its last rows
+                _servo_pieces(servo.run_end(event), sink, summary, job)
+            else:
+                sink.run_end(event.run)
             summary.runs += 1
         else:
             if event.starts_run:
@@ -301,11 +305,15 @@ def _servo_runs(job: Job) -> ServoRuns:
     return ServoRuns(job, curve, budget)
 
 
-def _servo_pieces(pieces: Iterable[tuple[Piece, Stream | None, float]], sink: Sink,
-                  summary: Summary, job: Job) -> None:
+def _servo_pieces(pieces: Iterable[ServoOutput], sink: Sink, summary: Summary,
+                  job: Job) -> None:
     """The servo stream's pieces into ``sink``, counted (and the tool's gouges warned of;
-    a verbatim move's piece has no curve)."""
-    for piece, stream, bound in pieces:
+    a verbatim move's piece has no curve), and the ends of runs in their place."""
+    for item in pieces:
+        if isinstance(item, RunEnd):
+            sink.run_end(item.run)
+            continue
+        piece, stream, bound = item
         if stream is not None:
             summary.add(stream, bound)
             _gouges(stream, job, summary)

@@ -33,12 +33,12 @@ from subtraj.core.motion.corners import round_corner
 from subtraj.core.motion.limits import AxisLimits, axis_limits, decimals_for
 from subtraj.core.motion.profile import polyline_tolerance_mm
 from subtraj.core.motion.servo import entry_speed_mm_s, servo_stream
-from subtraj.core.prepare import Window
+from subtraj.core.prepare import RunEnd, Window
 from subtraj.core.prepare.arcs import ArcMove, sample_arc
 from subtraj.core.stream import Piece, Stream
 from subtraj.core.toolpath import FloatArray, IntArray, Move, Run, Verbatim, frozen
 
-__all__ = ["ServoRuns", "RowCheck", "streams_servo", "STRETCH_ROWS"]
+__all__ = ["ServoRuns", "RowCheck", "Output", "streams_servo", "STRETCH_ROWS"]
 
 #: How each kind of :class:`~subtraj.core.toolpath.Move` is streamed: 'traverse' a straight
 #: line at the axes' speed, 'feed' one at the move's feed, 'arc' its arc at the feed, 'rest'
@@ -122,9 +122,11 @@ class _Planned:
     mm/s, in machine coordinates), whether it is a closed ring, whether it ends at rest (a
     corner, the run's end), the arc length of its data points from its start and their input
     lines (a row's line is the one of the move it is on), its stream (for the metrics),
-    bound and budget."""
+    bound and budget; the programmed polyline around its start and its end (machine
+    coordinates, for rounding a corner there; None for a point list's); and whether it is
+    a verbatim move (a rapid, a line left alone: it may join a neighbour of any run)."""
 
-    window: Window
+    run: Run
     vertices_mm: FloatArray
     arc_mm: FloatArray
     cap_mm_s: FloatArray
@@ -135,6 +137,15 @@ class _Planned:
     stream: Stream | None
     bound_mm: float
     budget: Budget | None
+    near_start_mm: FloatArray | None = None
+    near_end_mm: FloatArray | None = None
+    moves: bool = False
+    ends_run: RunEnd | None = None  # given out after its rows: its run's end
+
+
+#: What the stream gives out: a piece with its stream and bound, or a run's end (after that
+#: run's last rows, which may come after the next block is known).
+Output = tuple[Piece, Stream | None, float] | RunEnd
 
 
 class ServoRuns:
@@ -163,11 +174,42 @@ class ServoRuns:
                                        if job.output.whole_motion else None)
         self._moved = False  # a row has been given out
 
-    def window(self, window: Window) -> Iterator[tuple[Piece, Stream | None, float]]:
+    def window(self, window: Window) -> Iterator[Output]:
         """The rows of what came before ``window`` (pieces with their stream and bound):
         every stretch but the last, which waits for the one after it."""
+        yield from self._queue(self._plan(window))
+
+    def run_end(self, end: RunEnd) -> Iterator[Output]:
+        """The rows of the run's last window, to rest, then ``end``; in a whole program's
+        stream its last stretch waits for what follows (a rapid may go on from it moving),
+        and ``end`` comes after its rows."""
+        if not self.job.output.whole_motion or not self._pending:
+            yield from self.flush()
+            yield end
+            return
+        while len(self._pending) > 1:
+            yield from self._stream(self._pending.popleft(), following=self._pending[0])
+        self._pending[0] = replace(self._pending[0], ends_run=end)
+
+    def before(self, block: Verbatim) -> Iterator[Output]:
+        """The rows still waiting, to rest, where ``block`` does not go on from them moving
+        (an event, a dwell, a move the stream cannot join): before it is written."""
+        if not self._joins(block):
+            yield from self.flush()
+
+    def flush(self) -> Iterator[Output]:
+        """The rows of every stretch waiting, the last to rest."""
+        while self._pending:
+            planned = self._pending.popleft()
+            yield from self._stream(planned, self._pending[0] if self._pending else None)
+        self._speed = self._phase = 0.0
+        self._last = None
+
+    def _queue(self, planned: list[_Planned]) -> Iterator[Output]:
+        """Add stretches; the corners where one stops and the next starts rounded where they
+        can be; the rows of all but the last (it waits for the one after it)."""
         first = max(len(self._pending) - 1, 0)
-        self._pending.extend(self._plan(window))
+        self._pending.extend(planned)
         for k in range(first, len(self._pending) - 1):
             if self._pending[k].stops_at_end:
                 joined = self._round(self._pending[k], self._pending[k + 1])
@@ -176,21 +218,18 @@ class ServoRuns:
         while len(self._pending) > 1:
             yield from self._stream(self._pending.popleft(), following=self._pending[0])
 
-    def run_end(self) -> Iterator[tuple[Piece, Stream | None, float]]:
-        """The rows of the run's last window, to rest."""
-        while self._pending:
-            planned = self._pending.popleft()
-            yield from self._stream(planned, self._pending[0] if self._pending else None)
-        self._speed = self._phase = 0.0
-        self._last = None
-
-    def verbatim(self, block: Verbatim) -> Iterator[tuple[Piece, Stream | None, float]]:
+    def verbatim(self, block: Verbatim) -> Iterator[Output]:
         """A block's motion, from rest to rest: a rapid straight (through its point, for
         G28/G30) at the axes' speed, a move left alone at its feed (an arc within the band),
         a dwell as rows at rest; a block of several motions (:attr:`Verbatim.path`: a
         canned cycle, a NURBS curve) each in turn.  InputError where the block moves the
         tool somewhere the program alone does not say, or in a way the stream cannot follow
         (:attr:`Move.why`)."""
+        if self._joins(block):
+            assert block.move is not None
+            yield from self._queue(self._planned_move(block.move, block.line))
+            return
+        yield from self.flush()
         if block.dwell_s > 0.0:
             yield from self._dwell(block.dwell_s, block.line)
         if not block.moves:
@@ -198,8 +237,35 @@ class ServoRuns:
         for move in block.path if block.path is not None else (block.move,):
             yield from self._motion(block, move)
 
+    def _joins(self, block: Verbatim) -> bool:
+        """Whether ``block`` is one straight move (a rapid, a line left alone) and nothing
+        else, so that the stream may go on into it and out of it moving."""
+        move = block.move
+        return (self.job.output.whole_motion and block.moves and block.path is None
+                and move is not None and _PATHS.get(move.kind) in ("traverse", "feed")
+                and move.via_mm is None and block.dwell_s == 0.0
+                and all(code in ("G0", "G1") for code in block.codes or ())
+                and all(math.isfinite(v) for v in (*move.start_mm, *move.end_mm)))
+
+    def _planned_move(self, move: Move, line: int) -> list[_Planned]:
+        """A straight verbatim move as stretches to stream (none where it does not move)."""
+        path = self._move_path(move, _PATHS[move.kind])
+        if path is None:
+            return []
+        vertices, cap, _ = path
+        arc = cumulative_length(vertices)
+        run = _light_run(vertices.shape[1])
+        top = float(run_limits(self.job, run.dims).velocity_mm_s.max())
+        cuts = _stretch_cuts(arc, np.minimum(cap, top), STRETCH_ROWS * self.job.period_s)
+        x_cut, s_cut, c_cut = _split(vertices, arc, cap, cuts)
+        ends = np.array([0.0, float(arc[-1])])
+        lines = np.array([line, line], dtype=np.int64)
+        return [_Planned(run, xs, ss - ss[0], cs, False, n == len(x_cut) - 1, ends - ss[0],
+                         lines, None, 0.0, None, vertices, vertices, moves=True)
+                for n, (xs, ss, cs) in enumerate(zip(x_cut, s_cut, c_cut, strict=True))]
+
     def _motion(self, block: Verbatim, move: Move | None
-                ) -> Iterator[tuple[Piece, Stream | None, float]]:
+                ) -> Iterator[Output]:
         """The rows of one motion of ``block`` (a move, or a dwell of a canned cycle)."""
         shape = _PATHS.get(move.kind) if move is not None else None
         if move is None or shape is None:
@@ -219,7 +285,7 @@ class ServoRuns:
         if path is not None:
             yield from self._stream_move(*path, block.line)
 
-    def _dwell(self, seconds: float, line: int) -> Iterator[tuple[Piece, Stream | None, float]]:
+    def _dwell(self, seconds: float, line: int) -> Iterator[Output]:
         """Rows at rest where the machine stands, for ``seconds`` (none before the stream
         has placed the machine)."""
         if seconds > 0.0 and self._at is not None:
@@ -295,27 +361,31 @@ class ServoRuns:
             return []
         cuts = _stretch_cuts(arc, np.minimum(cap, float(limits.velocity_mm_s.max())),
                              STRETCH_ROWS * job.period_s)
+        near_start, near_end = _programmed_ends(window) if (
+            job.source.programmed and not window.closed) else (None, None)
         if not cuts:
-            return [_Planned(window, vertices, arc, cap, window.closed, stops, data_arc,
-                             data_lines, stream, bound, budget)]
+            return [_Planned(window.run, vertices, arc, cap, window.closed, stops, data_arc,
+                             data_lines, stream, bound, budget, near_start, near_end)]
         x_cut, s_cut, c_cut = _split(vertices, arc, cap, cuts)
-        return [_Planned(window, xs, ss - ss[0], cs, False, stops and n == len(x_cut) - 1,
-                         data_arc - ss[0], data_lines, stream, bound, budget)
+        return [_Planned(window.run, xs, ss - ss[0], cs, False, stops and n == len(x_cut) - 1,
+                         data_arc - ss[0], data_lines, stream, bound, budget, near_start,
+                         near_end)
                 for n, (xs, ss, cs) in enumerate(zip(x_cut, s_cut, c_cut, strict=True))]
 
     def _round(self, tail: _Planned, head: _Planned) -> tuple[_Planned, _Planned] | None:
-        """A stop between two stretches of one run that meet (a corner, a split) rounded
+        """A stop between two stretches that meet (a corner, a split, a rapid's end) rounded
         inside the band instead (:func:`~subtraj.core.motion.corners.round_corner`): the
-        tail then ends on the head, moving; None where it cannot be."""
-        if (tail.closed or head.closed or tail.window.run is not head.window.run
-                or tail.budget is None or head.budget is None
+        tail then ends on the head, moving; None where it cannot be.  Stretches of one run
+        join, and a verbatim move with any neighbour."""
+        if (tail.closed or head.closed or tail.run.dims != head.run.dims
+                or (tail.run is not head.run and not (tail.moves or head.moves))
                 or not np.array_equal(tail.vertices_mm[-1], head.vertices_mm[0])):
             return None
-        limits = run_limits(self.job, tail.window.run.dims)
+        limits = run_limits(self.job, tail.run.dims)
         sagitta = max(polyline_tolerance_mm(limits, self.job.period_s), 1e-9)
-        band = min(tail.budget.band_mm, head.budget.band_mm)
-        if self.job.source.programmed:
-            reference = _programmed_near(tail.window, head.window)
+        band = min(self._band(tail), self._band(head))
+        if tail.near_end_mm is not None and head.near_start_mm is not None:
+            reference = np.vstack([tail.near_end_mm, head.near_start_mm[1:]])
         else:  # a point list's band is measured from its curve
             reference = np.vstack([tail.vertices_mm, head.vertices_mm[1:]])
         # they meet a few rows past the arc, so that no row near the join sees its turns
@@ -339,6 +409,12 @@ class ServoRuns:
                         stops_at_end=False, bound_mm=bound),
                 replace(head, vertices_mm=head_x, arc_mm=head_s, cap_mm_s=head_cap,
                         data_arc_mm=head.data_arc_mm - cut, bound_mm=bound))
+
+    def _band(self, planned: _Planned) -> float:
+        """The band a stretch's corner may be rounded within: its run's, or for a verbatim
+        move the job's tolerance (its rows lie on the move)."""
+        return planned.budget.band_mm if planned.budget is not None else \
+            self.job.curve.tolerance_mm
 
     def _move_path(self, move: Move, shape: str
                    ) -> tuple[FloatArray, FloatArray, list[int]] | None:
@@ -371,7 +447,7 @@ class ServoRuns:
         return vertices, np.full(len(vertices), speed), stops
 
     def _stream_move(self, vertices: FloatArray, cap: FloatArray, stops: list[int],
-                     line: int) -> Iterator[tuple[Piece, Stream | None, float]]:
+                     line: int) -> Iterator[Output]:
         """The rows of one verbatim move from rest to rest."""
         job = self.job
         limits = run_limits(job, 3)
@@ -384,7 +460,7 @@ class ServoRuns:
         yield from self._rows(stream.points_mm, line, stream.feed_mm_min)
 
     def _rows(self, points: FloatArray, line: int, feeds: FloatArray | None = None
-              ) -> Iterator[tuple[Piece, Stream | None, float]]:
+              ) -> Iterator[Output]:
         """Rows of a verbatim block (from rest, to rest), checked, as a piece."""
         job = self.job
         limits = run_limits(job, points.shape[1])
@@ -400,7 +476,8 @@ class ServoRuns:
         self._moved = True
         run = _light_run(points.shape[1])
         piece = Piece(points_mm=points, feed_mm_min=feeds, bound_mm=0.0, decimals=decimals,
-                      run=run, stream=None, lines=np.full(len(points), line, dtype=np.int64))
+                      run=run, stream=None, lines=np.full(len(points), line, dtype=np.int64),
+                      verbatim=True)
         yield piece, None, 0.5 * 10.0 ** (-decimals) * math.sqrt(points.shape[1])
 
     def _digits(self, limits: AxisLimits, budget: Budget | None) -> int:
@@ -419,9 +496,9 @@ class ServoRuns:
         return self._check
 
     def _stream(self, planned: _Planned, following: _Planned | None
-                ) -> Iterator[tuple[Piece, Stream | None, float]]:
+                ) -> Iterator[Output]:
         job = self.job
-        limits = run_limits(job, planned.window.run.dims)
+        limits = run_limits(job, planned.run.dims)
         decimals = self._digits(limits, planned.budget)
         check = self._row_check(limits)
         end = 0.0
@@ -457,27 +534,29 @@ class ServoRuns:
         lines = planned.data_lines[np.clip(index, 0, len(planned.data_lines) - 1)]
         rounding = 0.5 * 10.0 ** (-decimals) * math.sqrt(planned.vertices_mm.shape[1])
         piece = Piece(points_mm=points, feed_mm_min=feeds,
-                      bound_mm=planned.bound_mm, decimals=decimals, run=planned.window.run,
-                      stream=planned.stream, lines=lines)
+                      bound_mm=planned.bound_mm, decimals=decimals, run=planned.run,
+                      stream=planned.stream, lines=lines, verbatim=planned.moves)
         yield piece, planned.stream, planned.bound_mm + rounding
+        if planned.ends_run is not None:
+            yield planned.ends_run
 
-    def finish(self) -> Iterator[tuple[Piece, Stream | None, float]]:
+    def finish(self) -> Iterator[Output]:
         """After the last run and block: the machine stays where the stream ends.  A whole
         program that never moved is one row at its start (the row its events sit on)."""
+        yield from self.flush()
         if not self._moved and self._at is not None:
             yield from self._rows(self._at[None, :], 0)
         if self._check is not None:
             self._check.rest()
 
 
-def _programmed_near(tail: Window, head: Window, most: int = 64) -> FloatArray:
-    """The programmed polyline around the corner where ``tail``'s owned points end and
-    ``head``'s begin (machine coordinates): at most ``most`` points each side."""
-    end, start = tail.own[1], head.own[0]
-    before = tail.points_mm[max(end - most, 0):end + 1]
-    after = head.points_mm[start + 1:start + 1 + most]
-    offset = np.asarray(tail.run.offset_mm[: tail.points_mm.shape[1]])
-    return np.ascontiguousarray(np.vstack([before, after]) + offset)
+def _programmed_ends(window: Window, most: int = 64) -> tuple[FloatArray, FloatArray]:
+    """The programmed polyline at the start and at the end of ``window``'s owned points
+    (machine coordinates): at most ``most`` segments each, from its start and to its end."""
+    start, end = window.own
+    offset = np.asarray(window.run.offset_mm[: window.points_mm.shape[1]])
+    return (np.ascontiguousarray(window.points_mm[start:start + 1 + most] + offset),
+            np.ascontiguousarray(window.points_mm[max(end - most, 0):end + 1] + offset))
 
 
 def _light_run(dims: int) -> Run:

@@ -105,7 +105,8 @@ class Piece:
     column; None: not kept).  end_blend_mm : (first, last) how far the planner may round
     the joins at the piece's two ends, where its first and its last block meet the
     neighbouring pieces' (each block's own distance from the input is known), or None:
-    ``blend_mm`` there too.
+    ``blend_mm`` there too.  verbatim : the rows of a block's own motion (a rapid, a move
+    left alone, a dwell) in a stream of every motion, not of a run.
     """
 
     points_mm: FloatArray
@@ -117,6 +118,7 @@ class Piece:
     blend_mm: float | None = None
     lines: IntArray | None = None
     end_blend_mm: tuple[float, float] | None = None
+    verbatim: bool = False
 
     @property
     def steps(self) -> int:

@@ -27,6 +27,8 @@ from subtraj.core.toolpath import FloatArray, Run, Verbatim
 
 __all__ = ["Trace", "TRACE_POINTS", "ARC_DRAW_MM"]
 
+#: The verbatim moves that are straight lines (their programmed path, in machine coordinates).
+_STRAIGHT = frozenset({"rapid", "line"})
 #: Points of each kind a trace keeps, about (a figure shows no more).
 TRACE_POINTS = 400_000
 #: Arcs of the programmed path are drawn as chords within this distance (mm).
@@ -80,6 +82,7 @@ class Trace(Passing):
         self._output = _Thinned(max_points)
         self._segments: list[FloatArray] = []  # verbatim moves between known positions
         self._moved = _Thinned(max_points)  # verbatim moves' rows (machine)
+        self._straight = _Thinned(max_points)  # verbatim straight moves, programmed (machine)
         self.runs = 0
         self._at: FloatArray | None = None  # where the tool is, if known
         self._piece: list[FloatArray] = []
@@ -100,8 +103,14 @@ class Trace(Passing):
     # ------------------------------------------------------------------ the sink
     def verbatim(self, block: Verbatim) -> None:
         position = block.position_mm
-        if self.machine:
-            pass  # its rows come as pieces
+        if self.machine:  # its rows come as pieces; a straight move is programmed path too
+            for move in block.path if block.path is not None else (block.move,):
+                if move is not None and move.kind in _STRAIGHT:
+                    ends = [move.start_mm, *([move.via_mm] if move.via_mm else []),
+                            move.end_mm]
+                    line = np.array(ends, dtype=np.float64)
+                    if np.isfinite(line).all():
+                        self._straight.add(line)
         elif position is not None and all(math.isfinite(v) for v in position):
             here = np.array(position, dtype=np.float64)
             if block.moves and self._at is not None and not np.array_equal(here, self._at):
@@ -124,7 +133,7 @@ class Trace(Passing):
     def piece(self, piece: Piece) -> None:
         points = np.zeros((len(piece.points_mm), 3))
         points[:, : piece.points_mm.shape[1]] = piece.points_mm
-        if self._in_run:
+        if self._in_run and not piece.verbatim:
             self._piece.append(points if not self._piece else points[1:])
         elif len(points) > 1 and np.ptp(points, axis=0).any():  # a verbatim move (not a dwell)
             self._moved.add(points)
@@ -142,8 +151,10 @@ class Trace(Passing):
     # ---------------------------------------------------------------- the measure
     def distances_mm(self) -> list[FloatArray]:
         """For each run's kept output points, (K,) their distance (mm) to the programmed path
-        of the whole program (the nearest segment of any run, exactly)."""
-        segments = [(part[:-1], part[1:]) for part in self.programmed if len(part) > 1]
+        of the whole program (the nearest segment of any run, exactly; in machine coordinates
+        of the straight verbatim moves too, which a run's rows may round a corner onto)."""
+        parts = [*self.programmed, *self._straight.parts]
+        segments = [(part[:-1], part[1:]) for part in parts if len(part) > 1]
         if not segments:
             return [np.zeros(len(part)) for part in self.output]
         a = np.vstack([start for start, _ in segments])

@@ -159,12 +159,13 @@ def test_corners_are_rounded_inside_the_band_not_stopped_at(name: str) -> None:
                                max_accel_mm_s2=1000.0, corner_angle_deg=20.0))
     rows = table[:, 1:3]
     assert limit_ratios(rows, 0.001, axis_limits(100.0, 1000.0, axes=2)).within
-    start = int(np.flatnonzero(np.all(np.abs(rows - points[0]) < 1e-9, axis=1))[0])
-    cut = rows[start:]  # from the rapid's end
-    assert _distance_to_polyline(cut, points).max() <= band
+    path = np.vstack([np.zeros((1, 2)), points])  # the rapid from the machine's start
+    assert _distance_to_polyline(rows, path).max() <= band
     dense = np.vstack([a + np.linspace(0, 1, 2001)[:, None] * (b - a)
-                       for a, b in zip(points[:-1], points[1:], strict=True)])
-    assert _distance_to_polyline(dense, cut).max() <= band
+                       for a, b in zip(path[:-1], path[1:], strict=True)])
+    assert _distance_to_polyline(dense, rows).max() <= band
+    start = int(np.flatnonzero(np.linalg.norm(rows - points[0], axis=1) <= band)[0])
+    cut = rows[start:]  # from the rapid's end (the rapid goes on into the first move)
     speed = np.linalg.norm(np.diff(cut, axis=0), axis=1) / 0.001
     near = [np.linalg.norm(cut - corner, axis=1).argmin() for corner in points[1:-1]]
     at_corner = np.array([speed[max(k - 1, 0):k + 1].max() for k in near])

@@ -169,14 +169,15 @@ def test_a_trace_in_machine_coordinates_places_the_program_and_its_verbatim_rows
     assert trace.runs == 2
     assert trace.programmed[0][0].tolist() == [5.0, 7.0, 1.0]  # G54 is X5 Y7 on the machine
     assert trace.programmed[1][-1].tolist() == [55.0, 17.0, 0.0]
+    # a run's rows start and end near its programmed ends (a rapid goes on into it moving,
+    # round the corner between them), within the band of the program, rapids included
     for part, programmed in zip(trace.output, trace.programmed, strict=True):
-        assert np.allclose(part[[0, -1]], programmed[[0, -1]], atol=1e-6)
+        assert np.abs(part[[0, -1]] - programmed[[0, -1]]).max() < 0.2
     assert all(float(d.max()) <= 0.01 for d in trace.distances_mm())
     moves = trace.verbatim_moves  # the rapids' rows (the dwell's rows stand still)
-    assert [m[[0, -1]].round(6).tolist() for m in moves] == [
-        [[0.0, 0.0, 0.0], [5.0, 7.0, 1.0]], [[35.0, 7.0, 0.0], [35.0, 7.0, 5.0]],
-        [[35.0, 7.0, 5.0], [45.0, 17.0, 5.0]]]
-    assert all(len(m) > 10 for m in moves)
+    assert moves[0][0].tolist() == [0.0, 0.0, 0.0]  # the machine's start
+    assert np.abs(moves[-1][-1] - [45.0, 17.0, 5.0]).max() < 0.2  # the last rapid's end
+    assert len(moves) == 3 and all(len(m) > 10 for m in moves)
 
 
 def test_plots_of_a_program_table(tmp_path: Path) -> None:
