@@ -51,6 +51,9 @@ STRETCH_ROWS = 1 << 16
 #: Two stretches joined moving round a corner meet this many rows (at the speed cap) past
 #: the corner's arc: the rows either side of a join are checked only where they meet.
 JOIN_ROWS = 4
+#: A corner is rounded where its arc is at least this many rows long at the speed it allows
+#: (sqrt(A R) Ts <= R / ARC_ROWS: R >= ARC_ROWS^2 A Ts^2); a tighter one stays a stop.
+ARC_ROWS = 2.0
 
 
 def streams_servo(job: Job) -> bool:
@@ -393,8 +396,9 @@ class ServoRuns:
                     float(limits.velocity_mm_s.max()))
         rounded = round_corner(tail.vertices_mm, head.vertices_mm, reference, band,
                                sagitta_mm=sagitta, clear_mm=JOIN_ROWS * speed * self.job.period_s)
-        if rounded is None:
-            return None
+        if rounded is None or rounded.radius_mm < ARC_ROWS ** 2 * float(
+                limits.accel_mm_s2.min()) * self.job.period_s ** 2:
+            return None  # so tight an arc is no faster than a stop, and rows would cut it
         tail_x, head_x = rounded.tail_mm, rounded.head_mm
         tail_s, head_s = cumulative_length(tail_x), cumulative_length(head_x)
         cut, end = rounded.head_cut_mm, float(tail.arc_mm[-1]) - rounded.cut_mm

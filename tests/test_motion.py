@@ -344,6 +344,16 @@ def test_a_rounded_corner_onto_an_arc_joins_inside_a_segment() -> None:
     assert rounded.bound_mm <= 0.01
 
 
+def test_a_rounded_right_angle_has_the_band_s_radius() -> None:
+    tail = np.column_stack([np.linspace(-5.0, 0.0, 11), np.zeros(11)])
+    head = np.column_stack([np.zeros(11), np.linspace(0.0, 5.0, 11)])
+    rounded = round_corner(tail, head, np.vstack([tail, head[1:]]), 0.01, sagitta_mm=1e-7)
+    assert rounded is not None
+    # the first band tried: 95 % of it, R = delta cos 45 / (1 - cos 45)
+    assert rounded.radius_mm == pytest.approx(fillet_radius_mm(math.pi / 2, 0.0095), rel=1e-6)
+    assert rounded.cut_mm == pytest.approx(rounded.radius_mm, rel=1e-6)  # t = R tan 45
+
+
 # -- properties -----------------------------------------------------------------------------
 
 LIMIT = st.floats(min_value=5.0, max_value=300.0)

@@ -109,13 +109,14 @@ class RoundedCorner:
     second polyline (it ends inside a segment of it); head_mm : (Q', D) the second polyline
     from there; cut_mm : how far the arc's tangent points are from the corner, along each
     polyline; head_cut_mm : the arc length cut from the second polyline's start; bound_mm :
-    the arc's proven distance from the reference, both ways."""
+    the arc's proven distance from the reference, both ways; radius_mm : the arc's."""
 
     tail_mm: FloatArray
     head_mm: FloatArray
     cut_mm: float
     head_cut_mm: float
     bound_mm: float
+    radius_mm: float
 
 
 #: The share of a polyline's length an arc's tangent point may reach into.
@@ -182,8 +183,17 @@ def round_corner(tail_mm: FloatArray, head_mm: FloatArray, reference_mm: FloatAr
                                                                       & (s_head < meet)],
                                                                  join])),
                                  np.ascontiguousarray(np.vstack([join[None, :], after])),
-                                 cut, meet, bound)
+                                 cut, meet, bound, _radius(arc))
     return None
+
+
+def _radius(arc: FloatArray) -> float:
+    """The radius of a sampled circular arc (Q, D), from its ends and its middle vertex."""
+    a, b, c = arc[0], arc[len(arc) // 2], arc[-1]
+    ab, bc, ca = (float(np.linalg.norm(v)) for v in (b - a, c - b, a - c))
+    u, w = b - a, c - a
+    area2 = math.sqrt(max(float(u @ u) * float(w @ w) - float(u @ w) ** 2, 0.0))
+    return ab * bc * ca / (2.0 * area2) if area2 > 0.0 else math.inf
 
 
 def _meeting(s_head: FloatArray, cut: float, clear: float) -> float:
