@@ -94,7 +94,7 @@ def test_random_curves_stream_within_the_limits(curve: tuple[np.ndarray, bool],
     decimals = len(written.splitlines()[1].split(",")[1].split(".")[1])
     rounding = 2.0 * np.sqrt(2.0) * 0.5 * 10.0**-decimals
     assert limit_ratios(rows, period, axis_limits(velocity, accel, axes=2)).within
-    last_digit = 0.5 * 10.0**-decimals * (1 + 1e-9)  # the ends, as written
+    last_digit = 0.5 * 10.0**-decimals + 1e-12  # the ends, as written (a tie, in floats)
     assert np.abs(rows[0] - ring[0]).max() <= last_digit
     assert np.abs(rows[-1] - ring[-1]).max() <= last_digit
     steps = np.linalg.norm(np.diff(rows, axis=0), axis=1)

@@ -178,10 +178,16 @@ def round_corner(tail_mm: FloatArray, head_mm: FloatArray, reference_mm: FloatAr
             meet = _meeting(s_head, cut, clear_mm)
             join = _at(head, s_head, meet)
             after = head[s_head > meet]
-            return RoundedCorner(np.ascontiguousarray(np.vstack([kept_tail, rounded,
-                                                                 head[(s_head > cut)
-                                                                      & (s_head < meet)],
-                                                                 join])),
+            between = head[(s_head > cut) & (s_head < meet)]
+            # a vertex on each straight way into and out of the arc, a cut from it: a
+            # stream takes a vertex's curvature from its neighbours, and a long segment's
+            # from its ends, so the arc's must not reach along a long segment
+            lead = s_tail[-1] - 2.0 * cut
+            approach = ([_at(tail, s_tail, lead)[None, :]]
+                        if len(kept_tail) and lead > s_tail[len(kept_tail) - 1] else [])
+            leave = [] if len(between) else [_at(head, s_head, 0.5 * (cut + meet))[None, :]]
+            return RoundedCorner(np.ascontiguousarray(np.vstack([kept_tail, *approach, rounded,
+                                                                 between, *leave, join])),
                                  np.ascontiguousarray(np.vstack([join[None, :], after])),
                                  cut, meet, bound, _radius(arc))
     return None
