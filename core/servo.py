@@ -409,8 +409,19 @@ class ServoRuns:
         tail_cap = np.where(tail_s > end, np.minimum(tail_cap, corner_cap), tail_cap)
         head_cap = np.interp(head_s + cut, head.arc_mm, head.cap_mm_s)
         bound = max(tail.bound_mm, head.bound_mm, rounded.bound_mm)
+        # the rows past the arc's middle are on the head's first move: its line
+        after = np.flatnonzero(tail_s > end)
+        middle = float(tail_s[after[np.linalg.norm(tail_x[after] - tail.vertices_mm[-1],
+                                                   axis=1).argmin()]])
+        keep = tail.data_arc_mm < middle
+        corner_line = tail.data_lines[min(int(keep.sum()), len(tail.data_lines) - 1)]
+        head_line = head.data_lines[min(int(np.searchsorted(head.data_arc_mm, 1e-12)),
+                                        len(head.data_lines) - 1)]
+        data_arc = np.concatenate([tail.data_arc_mm[keep], [middle, np.inf]])
+        data_lines = np.concatenate([tail.data_lines[keep], [corner_line, head_line]])
         return (replace(tail, vertices_mm=tail_x, arc_mm=tail_s, cap_mm_s=tail_cap,
-                        stops_at_end=False, bound_mm=bound),
+                        stops_at_end=False, bound_mm=bound, data_arc_mm=data_arc,
+                        data_lines=data_lines.astype(np.int64)),
                 replace(head, vertices_mm=head_x, arc_mm=head_s, cap_mm_s=head_cap,
                         data_arc_mm=head.data_arc_mm - cut, bound_mm=bound))
 

@@ -148,6 +148,23 @@ def test_a_corner_into_a_small_arc_streams_within_the_limits() -> None:
     assert np.linalg.norm(table[near + 1, 1:3] - table[near, 1:3]) > 0.002  # moving there
 
 
+def test_rows_round_a_corner_on_the_lines_of_their_moves() -> None:
+    """A rapid into a feed move, rounded moving: the rows before the corner are the rapid's
+    line, those past it the move's (the line column follows the tool, not the join)."""
+    program = "G21 G90 G17 G94\nG0 X10\nG1 X10 Y10 F1200\nM2\n"
+    written = convert_text(program, kind="gcode", to="csv", tolerance_mm=0.01,
+                           max_velocity_mm_s=100.0, max_accel_mm_s2=1000.0)
+    table = np.loadtxt(io.StringIO(written), delimiter=",", skiprows=1, usecols=range(9))
+    xy, lines = table[:, 1:3], table[:, 8].astype(int)
+    moving = np.linalg.norm(np.diff(xy, axis=0), axis=1) > 0
+    corner = int(np.linalg.norm(xy - [10.0, 0.0], axis=1).argmin())
+    assert moving[corner - 1] and moving[corner]  # the corner is taken moving
+    assert set(lines[1:corner - 1]) == {2}  # (row 0 is the start: its events' line)
+    assert set(lines[corner + 2:]) == {3}
+    before = xy[1:corner - 1]
+    assert np.all(before[:, 0] <= 10.0 + 1e-9) and np.all(before[:, 1] <= 0.01)
+
+
 @pytest.mark.parametrize("name", sorted(CORNER_PATHS))
 def test_corners_are_rounded_inside_the_band_not_stopped_at(name: str) -> None:
     """Each sharp corner is taken moving on an arc inside the band (a hairpin, nearly a
