@@ -52,8 +52,9 @@ STRETCH_ROWS = 1 << 16
 #: the corner's arc: the rows either side of a join are checked only where they meet.
 JOIN_ROWS = 4
 #: A corner is rounded where its arc is at least this many rows long at the speed it allows
-#: (sqrt(A R) Ts <= R / ARC_ROWS: R >= ARC_ROWS^2 A Ts^2); a tighter one stays a stop.
-ARC_ROWS = 2.0
+#: (sqrt(A R) Ts <= R / ARC_ROWS: R >= ARC_ROWS^2 A Ts^2); a tighter one stays a stop (it
+#: would be no faster, and the rows would jump it).
+ARC_ROWS = 1.0
 
 
 def streams_servo(job: Job) -> bool:

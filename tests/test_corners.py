@@ -70,11 +70,12 @@ def test_a_square_point_list_stays_square(tmp_path: Path) -> None:
                     usecols=(1, 2))
     on_edge = np.minimum.reduce([np.abs(xy[:, 1]), np.abs(xy[:, 1] - 1), np.abs(xy[:, 0]),
                                  np.abs(xy[:, 0] - 2)])
-    # no point leaves the square's edges by more than the band; the corners are rounded
-    # inside it (not stopped at), the path's ends reached exactly
+    # no point leaves the square's edges by more than the band; the corners are reached
+    # (stops: within a point list's band a right angle's arc is shorter than a row at the
+    # speed it allows, so it is no faster), the path's ends exactly
     assert on_edge.max() <= 0.005
     for corner in ([2, 1], [0, 1], [2, 0]):
-        assert 0.0 < np.linalg.norm(xy - corner, axis=1).min() <= 0.005 + 0.1
+        assert np.linalg.norm(xy - corner, axis=1).min() <= 0.005
     assert np.array_equal(xy[0], [0, 0]) and np.array_equal(xy[-1], [0, 0])
     steps = np.linalg.norm(np.diff(xy, axis=0), axis=1)
     assert steps.max() <= 0.1 + 1e-9
