@@ -100,7 +100,9 @@ def test_ignored_signals_stay_ignored(tmp_path: Path, monkeypatch: pytest.Monkey
         assert seen[signal.SIGHUP] == signal.SIG_IGN
         handler = seen[signal.SIGTERM]
         assert handler not in (term_before, signal.SIG_IGN, signal.SIG_DFL)
-        assert seen[signal.SIGINT] == handler
+        # SIGINT too, unless this run already ignores it (a background job): then it stays so
+        assert seen[signal.SIGINT] == (signal.SIG_IGN if int_before == signal.SIG_IGN
+                                       else handler)
         with pytest.raises(lcnc_runner.Stop, match="signal 15"):
             handler(15, None)  # type: ignore[operator]
         assert signal.getsignal(signal.SIGHUP) == signal.SIG_IGN
