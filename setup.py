@@ -13,6 +13,10 @@ on the terminal (pip shows a build's output only when the build fails).  The rea
 written into the package (``subtraj/cli/kernel_build.txt``), so that ``subtraj --version``
 says why the kernels run as ``jit``: numba compiles them at run time instead
 (``core/jit.py``).  The package installs either way.
+
+The build also writes the parsed copy of each shipped profile beside its YAML
+(``gcode/profile_cache.py``), so that a conversion needs no YAML parser for them; without
+PyYAML at build time the copies are left out and the YAML is read at run time.
 """
 
 from __future__ import annotations
@@ -29,6 +33,7 @@ from typing import Any
 
 from setuptools import Extension, setup
 from setuptools.command.build_ext import build_ext
+from setuptools.command.build_py import build_py
 
 ROOT = Path(__file__).resolve().parent
 FOLDERS = {"subtraj.core": "core", "subtraj.gcode": "gcode", "subtraj.cli": "cli"}
@@ -173,8 +178,27 @@ class BuildKernels(build_ext):
             os.remove(note)
 
 
+class BuildProfiles(build_py):
+    """build_py, then the parsed copy of each shipped profile beside its YAML."""
+
+    def run(self) -> None:
+        super().run()
+        try:
+            import yaml
+        except ImportError:
+            tell("subtraj: PyYAML is not installed for the build: the shipped profiles are "
+                 "parsed at run time")
+            return
+        cache = source_module("subtraj.gcode.profile_cache")
+        folder = Path(self.build_lib, "subtraj", "gcode", "builtin_profiles")
+        for profile in sorted(folder.glob("*.yaml")):
+            text = profile.read_text(encoding="utf-8")
+            target = profile.with_name(profile.name + cache.CACHE_SUFFIX)
+            target.write_text(cache.cache_text(text, yaml.safe_load(text)), encoding="utf-8")
+
+
 if __name__ == "__main__":  # as setuptools runs it (the tests import it to test its parts)
     # the extension is built by BuildKernels from the kernels' Python source, not from C
     setup(ext_modules=[Extension(source_module("subtraj.core.kernel_table").EXTENSION,
                                  sources=[])],
-          cmdclass={"build_ext": BuildKernels})
+          cmdclass={"build_ext": BuildKernels, "build_py": BuildProfiles})

@@ -19,6 +19,7 @@ No traceback reaches the user, from click's own output (``--help`` on a full std
 from __future__ import annotations
 
 import errno
+import gc
 import importlib
 import os
 import signal
@@ -89,6 +90,10 @@ class SubtrajGroup(click.Group):
             module, attribute = LAZY_COMMANDS[cmd_name]
             command = getattr(importlib.import_module(module), attribute)
             self.add_command(command, cmd_name)
+            # what the imports made lives as long as the process: out of the cyclic
+            # collector's generations, it is not traversed again by every full collection
+            # that a program's many small objects start (5-8 % of a CAM program's time)
+            gc.freeze()
         return super().get_command(ctx, cmd_name)
 
     def invoke(self, ctx: click.Context) -> Any:

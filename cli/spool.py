@@ -3,15 +3,17 @@
 The scan (:func:`subtraj.gcode.scan.scan_gcode`) reads the whole program first, so that a
 program that will be refused is refused before any curve is fitted; its items wait in an
 anonymous temporary file (pickled a batch at a time, about 32 bytes a point), never in
-memory beyond a batch.  The file has no name on disk: nothing is left behind, whatever stops
-the process.
+memory beyond a batch; a program whose items fit in one batch never goes to disk.  The file
+has no name on disk: nothing is left behind, whatever stops the process.
 """
 
 from __future__ import annotations
 
+import gc
 import pickle
 from collections.abc import Iterator
 from types import TracebackType
+from typing import BinaryIO
 
 from subtraj.cli.scratch import scratch_file
 from subtraj.core.toolpath import Item, Run, frozen
@@ -32,6 +34,7 @@ class Spool:
         self._file = scratch_file()  # its errors name the temporary folder
         self._batch: list[Item] = []
         self._points = 0
+        self._pickled = False
 
     def __enter__(self) -> Spool:
         return self
@@ -51,20 +54,40 @@ class Spool:
     def _flush(self) -> None:
         if self._batch:
             pickle.dump(self._batch, self._file, protocol=pickle.HIGHEST_PROTOCOL)
+            self._pickled = True
             self._batch = []
             self._points = 0
 
     def items(self) -> Iterator[Item]:
         """Every item kept, in order (read-only arrays, as the reader made them)."""
+        if not self._pickled:  # all in one batch: as kept
+            batch, self._batch = self._batch, []
+            yield from batch
+            return
         self._flush()
         self._file.seek(0)
         while True:
             try:
-                batch = pickle.load(self._file)
+                batch = _unpickled(self._file)
             except EOFError:
                 return
             for item in batch:
                 yield _refrozen(item) if isinstance(item, Run) else item
+
+
+def _unpickled(file: BinaryIO) -> list[Item]:
+    """The next batch of ``file``, unpickled with the cyclic garbage collector paused: the
+    thousands of objects of a batch (items that hold no cycle) would otherwise start
+    collections that go through every object of the process, many times a batch."""
+    paused = gc.isenabled()
+    if paused:
+        gc.disable()
+    try:
+        batch: list[Item] = pickle.load(file)
+    finally:
+        if paused:
+            gc.enable()
+    return batch
 
 
 def _refrozen(run: Run) -> Run:

@@ -72,14 +72,14 @@ def worker_count(points: int) -> int:
     none, certify here): one per usable CPU, one per :data:`MIN_POINTS_PER_WORKER` points.
     ``SUBTRAJ_WORKERS=N`` sets it (0 or 1: none), at most one per usable CPU; a value that is
     not a whole number of 0 or more is named on stderr, and the default holds."""
-    import multiprocessing
-
-    if multiprocessing.parent_process() is not None:  # a batch's worker: the batch shares
-        return 0
     cpus = usable_cpus()
     asked = asked_workers(os.environ.get("SUBTRAJ_WORKERS"))
     wanted = min(cpus, points // MIN_POINTS_PER_WORKER) if asked is None else min(asked, cpus)
     if wanted < 2 or not hasattr(os, "fork") or not ahead_of_time():
+        return 0
+    import multiprocessing  # only here: a small conversion does without its import
+
+    if multiprocessing.parent_process() is not None:  # a batch's worker: the batch shares
         return 0
     return wanted
 

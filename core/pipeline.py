@@ -33,7 +33,7 @@ from subtraj.core.feed.gouge import Gouge, gouges
 from subtraj.core.job import MAX_DECIMALS, Job
 from subtraj.core.prepare import Preparer, RunEnd, Window
 from subtraj.core.servo import Output as ServoOutput
-from subtraj.core.servo import ServoRuns, streams_servo, with_servo_tolerance
+from subtraj.core.servo import RunStart, ServoRuns, streams_servo, with_servo_tolerance
 from subtraj.core.stream import Piece, Stream
 from subtraj.core.toolpath import FloatArray, IntArray, Item, Run, Verbatim, frozen
 
@@ -246,13 +246,14 @@ def convert(items: Iterable[Item], job: Job, sink: Sink, *,
     for event, done in mapped:
         if isinstance(event, Verbatim):
             if servo is not None and job.output.whole_motion:
-                _servo_pieces(servo.before(event), sink, summary, job)  # rows before it
-            sink.verbatim(event)
-            if servo is not None and job.output.whole_motion:
+                # the rows before it, then it, then the rows of its own motion
+                _servo_pieces(servo.before(event), sink, summary, job)
                 try:
                     _servo_pieces(servo.verbatim(event), sink, summary, job)
                 except SubtrajError as err:
                     raise err.located(line=event.line) from None
+            else:
+                sink.verbatim(event)
             summary.verbatim += 0 if event.again else 1  # a line run again is not written
             summary.lines = max(summary.lines, event.line)
             if event.reason:
@@ -266,7 +267,10 @@ def convert(items: Iterable[Item], job: Job, sink: Sink, *,
             summary.runs += 1
         else:
             if event.starts_run:
-                sink.run_start(event.run)
+                if servo is not None:  # after the rows before it
+                    _servo_pieces(servo.run_start(event.run), sink, summary, job)
+                else:
+                    sink.run_start(event.run)
             if servo is not None:
                 try:
                     _servo_pieces(servo.window(event), sink, summary, job)
@@ -308,10 +312,17 @@ def _servo_runs(job: Job) -> ServoRuns:
 def _servo_pieces(pieces: Iterable[ServoOutput], sink: Sink, summary: Summary,
                   job: Job) -> None:
     """The servo stream's pieces into ``sink``, counted (and the tool's gouges warned of;
-    a verbatim move's piece has no curve), and the ends of runs in their place."""
+    a verbatim move's piece has no curve), and the runs' starts and ends and the blocks in
+    their place."""
     for item in pieces:
         if isinstance(item, RunEnd):
             sink.run_end(item.run)
+            continue
+        if isinstance(item, RunStart):
+            sink.run_start(item.run)
+            continue
+        if isinstance(item, Verbatim):
+            sink.verbatim(item)
             continue
         piece, stream, bound = item
         if stream is not None:

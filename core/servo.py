@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import collections
 import math
+import re
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, replace
 
@@ -38,7 +39,7 @@ from subtraj.core.prepare.arcs import ArcMove, sample_arc
 from subtraj.core.stream import Piece, Stream
 from subtraj.core.toolpath import FloatArray, IntArray, Move, Run, Verbatim, frozen
 
-__all__ = ["ServoRuns", "RowCheck", "Output", "streams_servo", "STRETCH_ROWS"]
+__all__ = ["ServoRuns", "RowCheck", "RunStart", "Output", "streams_servo", "STRETCH_ROWS"]
 
 #: How each kind of :class:`~subtraj.core.toolpath.Move` is streamed: 'traverse' a straight
 #: line at the axes' speed, 'feed' one at the move's feed, 'arc' its arc at the feed, 'rest'
@@ -55,6 +56,9 @@ JOIN_ROWS = 4
 #: (sqrt(A R) Ts <= R / ARC_ROWS: R >= ARC_ROWS^2 A Ts^2); a tighter one stays a stop (it
 #: would be no faster, and the rows would jump it).
 ARC_ROWS = 1.0
+#: A block that only sets the feed (an F word, and a line number): the machine need not stop
+#: for it, so a stream of every motion goes on through it moving.
+_FEED_ONLY = re.compile(r"\s*(?:N\s*\d+\s*)?F\s*[-+]?(?:\d+\.?\d*|\.\d+)\s*", re.IGNORECASE)
 
 
 def streams_servo(job: Job) -> bool:
@@ -128,7 +132,10 @@ class _Planned:
     lines (a row's line is the one of the move it is on), its stream (for the metrics),
     bound and budget; the programmed polyline around its start and its end (machine
     coordinates, for rounding a corner there; None for a point list's); and whether it is
-    a verbatim move (a rapid, a line left alone: it may join a neighbour of any run)."""
+    a verbatim move (a rapid, a line left alone: it may join a neighbour of any run).
+    after : what is given out after its rows (its run's end, the blocks the stream went on
+    through, the next run's start), in order; middle_mm : where a rounded corner at its end
+    has its middle (its arc length): the blocks among them are given out on the row there."""
 
     run: Run
     vertices_mm: FloatArray
@@ -144,12 +151,22 @@ class _Planned:
     near_start_mm: FloatArray | None = None
     near_end_mm: FloatArray | None = None
     moves: bool = False
-    ends_run: RunEnd | None = None  # given out after its rows: its run's end
+    after: tuple[RunEnd | RunStart | Verbatim, ...] = ()
+    middle_mm: float | None = None
 
 
-#: What the stream gives out: a piece with its stream and bound, or a run's end (after that
-#: run's last rows, which may come after the next block is known).
-Output = tuple[Piece, Stream | None, float] | RunEnd
+@dataclass(frozen=True)
+class RunStart:
+    """A run's start, given out before its first rows (in a stream of every motion they may
+    come after the next run has begun: the stream goes on into it moving)."""
+
+    run: Run
+
+
+#: What the stream gives out: a piece with its stream and bound, or a run's end or start, or a
+#: verbatim block, each in its place among the rows (which may come after the next block is
+#: known).
+Output = tuple[Piece, Stream | None, float] | RunEnd | RunStart | Verbatim
 
 
 class ServoRuns:
@@ -157,8 +174,9 @@ class ServoRuns:
     of the moves between them where the job streams every motion.
 
     :meth:`window` takes a run's next window and gives the rows of what came before it;
-    :meth:`run_end` the rows of the run's end; :meth:`verbatim` the rows of a block's
-    motion (a rapid, a move left alone) or dwell.  ``curve_of`` and ``budget_of`` make a
+    :meth:`run_start` and :meth:`run_end` the rows before a run's start and its end, then
+    them; :meth:`before` the rows before a block, then the block, and :meth:`verbatim` the
+    rows of its motion (a rapid, a move left alone) or dwell.  ``curve_of`` and ``budget_of`` make a
     window's curve and budget as the pipeline does (``curve_of(window, feed, fit_mm)``,
     ``budget_of(window, feed)``)."""
 
@@ -193,13 +211,33 @@ class ServoRuns:
             return
         while len(self._pending) > 1:
             yield from self._stream(self._pending.popleft(), following=self._pending[0])
-        self._pending[0] = replace(self._pending[0], ends_run=end)
+        self._then(end)
+
+    def run_start(self, run: Run) -> Iterator[Output]:
+        """``run``'s start, after the rows still waiting (in a whole program's stream the
+        last stretch waits for what follows: it may go on into this run moving)."""
+        if self.job.output.whole_motion and self._pending:
+            self._then(RunStart(run))
+            return
+        yield RunStart(run)
 
     def before(self, block: Verbatim) -> Iterator[Output]:
         """The rows still waiting, to rest, where ``block`` does not go on from them moving
-        (an event, a dwell, a move the stream cannot join): before it is written."""
+        (an event, a dwell, a move the stream cannot join); then ``block`` itself.  A block
+        that only sets the feed (:data:`_FEED_ONLY`) waits with the rows: the stream goes
+        on through it, and it is given out on the row where the next move begins (the
+        middle of the corner's arc, where that is rounded)."""
+        if self.job.output.whole_motion and self._pending and _feed_only(block):
+            self._then(block)
+            return
         if not self._joins(block):
             yield from self.flush()
+        yield block
+
+    def _then(self, item: RunEnd | RunStart | Verbatim) -> None:
+        """``item`` given out after the rows of the last stretch waiting."""
+        last = self._pending[-1]
+        self._pending[-1] = replace(last, after=(*last.after, item))
 
     def flush(self) -> Iterator[Output]:
         """The rows of every stretch waiting, the last to rest."""
@@ -233,6 +271,8 @@ class ServoRuns:
             assert block.move is not None
             yield from self._queue(self._planned_move(block.move, block.line))
             return
+        if self.job.output.whole_motion and _feed_only(block):
+            return  # nothing to move, and nothing to stop for
         yield from self.flush()
         if block.dwell_s > 0.0:
             yield from self._dwell(block.dwell_s, block.line)
@@ -380,9 +420,11 @@ class ServoRuns:
         """A stop between two stretches that meet (a corner, a split, a rapid's end) rounded
         inside the band instead (:func:`~subtraj.core.motion.corners.round_corner`): the
         tail then ends on the head, moving; None where it cannot be.  Stretches of one run
-        join, and a verbatim move with any neighbour."""
+        join, and a verbatim move with any neighbour; in a stream of every motion, any two
+        (the blocks between them only set the feed)."""
         if (tail.closed or head.closed or tail.run.dims != head.run.dims
-                or (tail.run is not head.run and not (tail.moves or head.moves))
+                or (tail.run is not head.run and not (tail.moves or head.moves)
+                    and not self.job.output.whole_motion)
                 or not np.array_equal(tail.vertices_mm[-1], head.vertices_mm[0])):
             return None
         limits = run_limits(self.job, tail.run.dims)
@@ -392,28 +434,44 @@ class ServoRuns:
             reference = np.vstack([tail.near_end_mm, head.near_start_mm[1:]])
         else:  # a point list's band is measured from its curve
             reference = np.vstack([tail.vertices_mm, head.vertices_mm[1:]])
-        # they meet a few rows past the arc, so that no row near the join sees its turns
+        # they meet a few rows past the arc, so that no row near the join sees its turns;
+        # the arc no wider than the speed the corner is held to needs (R = v^2 / A)
         speed = min(float(tail.cap_mm_s[-1]), float(head.cap_mm_s[0]),
                     float(limits.velocity_mm_s.max()))
+        clear = JOIN_ROWS * speed * self.job.period_s
         rounded = round_corner(tail.vertices_mm, head.vertices_mm, reference, band,
-                               sagitta_mm=sagitta, clear_mm=JOIN_ROWS * speed * self.job.period_s)
+                               sagitta_mm=sagitta, clear_mm=clear,
+                               max_radius_mm=speed ** 2 / float(limits.accel_mm_s2.min()))
+        if rounded is None:  # so narrow an arc cannot be proven (a nearly straight join)
+            rounded = round_corner(tail.vertices_mm, head.vertices_mm, reference, band,
+                                   sagitta_mm=sagitta, clear_mm=clear)
         if rounded is None or rounded.radius_mm < ARC_ROWS ** 2 * float(
                 limits.accel_mm_s2.min()) * self.job.period_s ** 2:
             return None  # so tight an arc is no faster than a stop, and rows would cut it
         tail_x, head_x = rounded.tail_mm, rounded.head_mm
         tail_s, head_s = cumulative_length(tail_x), cumulative_length(head_x)
         cut, end = rounded.head_cut_mm, float(tail.arc_mm[-1]) - rounded.cut_mm
-        corner_cap = min(float(np.interp(end, tail.arc_mm, tail.cap_mm_s)),
-                         float(np.interp(rounded.cut_mm, head.arc_mm, head.cap_mm_s)),
-                         float(np.interp(cut, head.arc_mm, head.cap_mm_s)))
-        tail_cap = np.interp(np.minimum(tail_s, end), tail.arc_mm, tail.cap_mm_s)
-        tail_cap = np.where(tail_s > end, np.minimum(tail_cap, corner_cap), tail_cap)
-        head_cap = np.interp(head_s + cut, head.arc_mm, head.cap_mm_s)
         bound = max(tail.bound_mm, head.bound_mm, rounded.bound_mm)
         # the rows past the arc's middle are on the head's first move: its line
         after = np.flatnonzero(tail_s > end)
         middle = float(tail_s[after[np.linalg.norm(tail_x[after] - tail.vertices_mm[-1],
                                                    axis=1).argmin()]])
+        # the arc no faster than the tail's cap where the arc starts and the head's where it
+        # ends; from its middle on (the head's line) at a run's own cap, but into a verbatim
+        # move (a rapid) at that speed up to where they meet (rows of a rapid sped up there
+        # were no faster: pcb2gcode_iso at 2 um took 20 ms longer)
+        corner_cap = min(float(np.interp(end, tail.arc_mm, tail.cap_mm_s)),
+                         float(np.interp(rounded.cut_mm, head.arc_mm, head.cap_mm_s)))
+        tail_cap = np.interp(np.minimum(tail_s, end), tail.arc_mm, tail.cap_mm_s)
+        tail_cap = np.where(tail_s > end, np.minimum(tail_cap, corner_cap), tail_cap)
+        if head.moves:
+            tail_cap = np.where(tail_s > end, np.minimum(
+                tail_cap, float(np.interp(cut, head.arc_mm, head.cap_mm_s))), tail_cap)
+        else:
+            on_head = np.maximum(tail_s - (float(tail_s[-1]) - cut), rounded.cut_mm)
+            tail_cap = np.where(tail_s > middle,
+                                np.interp(on_head, head.arc_mm, head.cap_mm_s), tail_cap)
+        head_cap = np.interp(head_s + cut, head.arc_mm, head.cap_mm_s)
         keep = tail.data_arc_mm < middle
         corner_line = tail.data_lines[min(int(keep.sum()), len(tail.data_lines) - 1)]
         head_line = head.data_lines[min(int(np.searchsorted(head.data_arc_mm, 1e-12)),
@@ -422,7 +480,7 @@ class ServoRuns:
         data_lines = np.concatenate([tail.data_lines[keep], [corner_line, head_line]])
         return (replace(tail, vertices_mm=tail_x, arc_mm=tail_s, cap_mm_s=tail_cap,
                         stops_at_end=False, bound_mm=bound, data_arc_mm=data_arc,
-                        data_lines=data_lines.astype(np.int64)),
+                        data_lines=data_lines.astype(np.int64), middle_mm=middle),
                 replace(head, vertices_mm=head_x, arc_mm=head_s, cap_mm_s=head_cap,
                         data_arc_mm=head.data_arc_mm - cut, bound_mm=bound))
 
@@ -549,12 +607,21 @@ class ServoRuns:
         index = np.searchsorted(planned.data_arc_mm, arcs, side="left")
         lines = planned.data_lines[np.clip(index, 0, len(planned.data_lines) - 1)]
         rounding = 0.5 * 10.0 ** (-decimals) * math.sqrt(planned.vertices_mm.shape[1])
-        piece = Piece(points_mm=points, feed_mm_min=feeds,
-                      bound_mm=planned.bound_mm, decimals=decimals, run=planned.run,
-                      stream=planned.stream, lines=lines, verbatim=planned.moves)
-        yield piece, planned.stream, planned.bound_mm + rounding
-        if planned.ends_run is not None:
-            yield planned.ends_run
+        # the blocks it went on through, on the last row up to its corner's middle: the
+        # rows before it and the rows after it are two pieces (the second from that row)
+        split = len(points)
+        if planned.middle_mm is not None and any(isinstance(item, Verbatim)
+                                                 for item in planned.after):
+            split = int(np.searchsorted(arcs, planned.middle_mm, side="right"))
+            split = split if 1 < split < len(points) else len(points)
+        parts = [(0, split)] + ([(split - 1, len(points))] if split < len(points) else [])
+        for n, (lo, hi) in enumerate(parts):
+            piece = Piece(points_mm=points[lo:hi], feed_mm_min=feeds[lo:hi - 1],
+                          bound_mm=planned.bound_mm, decimals=decimals, run=planned.run,
+                          stream=planned.stream, lines=lines[lo:hi], verbatim=planned.moves)
+            yield piece, planned.stream if n == 0 else None, planned.bound_mm + rounding
+            if n == 0:
+                yield from planned.after
 
     def finish(self) -> Iterator[Output]:
         """After the last run and block: the machine stays where the stream ends.  A whole
@@ -564,6 +631,13 @@ class ServoRuns:
             yield from self._rows(self._at[None, :], 0)
         if self._check is not None:
             self._check.rest()
+
+
+def _feed_only(block: Verbatim) -> bool:
+    """``block`` does nothing but set the feed (:data:`_FEED_ONLY`; no comment, no code)."""
+    return (block.acts and not block.moves and block.dwell_s == 0.0 and block.path is None
+            and block.codes is not None and not block.codes
+            and _FEED_ONLY.fullmatch(block.text) is not None)
 
 
 def _programmed_ends(window: Window, most: int = 64) -> tuple[FloatArray, FloatArray]:

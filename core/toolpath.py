@@ -9,25 +9,50 @@ for the writer.  Arrays are float64 (int64 for line numbers) and read-only once 
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass, field
-from typing import TypeVar
+from dataclasses import MISSING, dataclass, field, fields
+from typing import Any, Generic, TypeVar
 
 import numpy as np
 from numpy.typing import NDArray
 
 from subtraj.core.errors import GeometryError
 
-__all__ = ["FloatArray", "IntArray", "Move", "Verbatim", "Arcs", "Run", "Item", "frozen"]
+__all__ = ["FloatArray", "IntArray", "Move", "Verbatim", "Arcs", "Run", "Item", "frozen",
+           "Maker"]
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
 _T = TypeVar("_T", bound=np.generic)
+_C = TypeVar("_C")
 
 
 def frozen(array: NDArray[_T]) -> NDArray[_T]:
     """``array``, made read-only (returned for chaining)."""
     array.setflags(write=False)
     return array
+
+
+class Maker(Generic[_C]):
+    """Instances of the frozen dataclass ``cls`` made without its ``__init__`` (which pays one
+    ``object.__setattr__`` per field): ``maker(**fields)``, the fields not given at their
+    defaults; the same object, at a third of the cost, for readers that make one per input
+    line.  ``cls`` may have no ``__post_init__`` and no ``default_factory`` field."""
+
+    def __init__(self, cls: type[_C]) -> None:
+        assert not hasattr(cls, "__post_init__"), f"{cls.__name__} has a __post_init__"
+        self.cls = cls
+        self.defaults: dict[str, Any] = {}
+        for item in fields(cls):  # type: ignore[arg-type]
+            assert item.default_factory is MISSING, f"{item.name} has a default factory"
+            if item.default is not MISSING:
+                self.defaults[item.name] = item.default
+
+    def __call__(self, **values: Any) -> _C:
+        made = object.__new__(self.cls)
+        state = made.__dict__
+        state.update(self.defaults)
+        state.update(values)
+        return made
 
 
 @dataclass(frozen=True)

@@ -102,7 +102,7 @@ def _chunk_events(machine: Machine, chunk: Chunk, table: fastpath.MoveTable, nam
                   refused: list[InputError] | None, start: int,
                   stop: int) -> Iterator[BatchedEvent]:
     texts = chunk.texts()
-    plain, fast, cells = table.plain, table.fast, table.cells
+    plain, fast, cells, extra = table.plain, table.fast, table.cells, table.extra
     first = chunk.first_line
     index, count = start, stop
     while index < count:
@@ -120,7 +120,7 @@ def _chunk_events(machine: Machine, chunk: Chunk, table: fastpath.MoveTable, nam
                     continue
             if fast[index]:
                 event = fastpath.fast_move(machine, cells[index].tolist(), number,
-                                           texts[index])
+                                           texts[index], extra[index])
                 if event is not None:
                     yield event
                     index += 1

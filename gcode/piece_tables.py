@@ -80,8 +80,7 @@ def write_piece_table(writer: GcodeWriter, table: PieceTable) -> None:
             at = at[1:]
         writer._header()
     kernel = compiled(write_table, check=False)
-    if kernel is None or not table.runs or not _in_range(table):  # (verbatim blocks alone:
-        # the writer's own calls are as fast)
+    if kernel is None or not _in_range(table):
         _entry_by_entry(writer, table, verbatims, at)
         return
     texts = _Texts(writer.newline)
@@ -109,13 +108,7 @@ def write_piece_table(writer: GcodeWriter, table: PieceTable) -> None:
     flags[:, F_BEGINS] = table.begins
     flags[:, F_ENDS] = table.ends
     mode = _modes(writer, table.runs, owner, blend, texts)
-    verbatim_text = np.empty(len(verbatims), dtype=np.int64)
-    verbatim_moves = np.empty(len(verbatims), dtype=np.uint8)
-    for v, block in enumerate(verbatims):
-        text = block.text[:-1] if block.text.endswith("\r") else block.text
-        check_line(writer.profile, text, file=writer.name, line=block.line, codes=block.codes)
-        verbatim_text[v] = texts.of(text)
-        verbatim_moves[v] = block.moves
+    verbatim_text, verbatim_moves = _verbatim_texts(writer, verbatims, texts)
     state = np.zeros(STATE, dtype=np.int64)
     state[S_MODE] = texts.of(writer._mode)
     state[S_FEED] = texts.of(None if writer._feed is None else " F" + writer._feed)
@@ -144,6 +137,21 @@ def write_piece_table(writer: GcodeWriter, table: PieceTable) -> None:
     writer._restore = last[state[S_RESTORE]] if state[S_RESTORE] >= 0 else None
     if len(owner):
         writer._at = points[-1] * (1.0 / runs[int(owner[-1])].unit_mm)
+
+
+def _verbatim_texts(writer: GcodeWriter, verbatims: list[Verbatim], texts: _Texts
+                    ) -> tuple[IntArray, np.ndarray]:
+    """The verbatim blocks' lines as texts (V,) int64, each checked against the profile, and
+    whether each moves the tool (V,) uint8."""
+    profile, name, of = writer.profile, writer.name, texts.of
+    verbatim_text = []
+    for block in verbatims:
+        text = block.text[:-1] if block.text.endswith("\r") else block.text
+        check_line(profile, text, file=name, line=block.line, codes=block.codes)
+        verbatim_text.append(of(text))
+    moves = np.fromiter((block.moves for block in verbatims), dtype=np.uint8,
+                        count=len(verbatims))
+    return np.array(verbatim_text, dtype=np.int64), moves
 
 
 def _in_range(table: PieceTable) -> bool:
@@ -201,7 +209,7 @@ def _modes(writer: GcodeWriter, runs: tuple[Run, ...], owner: IntArray, blend: F
         return mode
     has = ~np.isnan(blend)
     unit = np.array([run.unit_mm for run in runs])[owner]
-    for unit_mm in np.unique(unit[has]).tolist():
+    for unit_mm in sorted(set(unit[has].tolist())):  # np.unique would import numpy.ma
         chosen = has & (unit == unit_mm)
         step = blend_step(unit_mm)
         value = np.maximum(np.floor(blend[chosen] / unit_mm / step * (1.0 + 1e-12)),

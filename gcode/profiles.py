@@ -9,6 +9,10 @@ profiles by that declaration.  The shipped ones (``linuxcnc``, the default, ``gr
 ``generic``) live in ``builtin_profiles/`` beside this module; ``--profile FILE.yaml`` loads a
 user's own.  Every error names the file and the key (and its line): ``FILE:LINE: key 'k':
 what is wrong``.
+
+A shipped profile is read from the JSON copy of its parsed YAML that the build writes beside
+it (:mod:`subtraj.gcode.profile_cache`), which spares a conversion the import and parse of
+YAML; where that copy is missing or is not of the YAML beside it, the YAML is read.
 """
 
 from __future__ import annotations
@@ -18,15 +22,17 @@ import dataclasses
 import os
 from dataclasses import dataclass, field
 from functools import lru_cache
-from typing import Any
-
-import yaml
+from typing import TYPE_CHECKING, Any
 
 from subtraj.core.errors import InputError, UsageError
 from subtraj.core.job import Controller
 from subtraj.gcode.codes import code_name, normal_code
 from subtraj.gcode.lexer import tokenize
+from subtraj.gcode.profile_cache import CACHE_SUFFIX, cached_data
 from subtraj.gcode.profile_keys import KEYS, KEYS_BY_NAME, BadValue
+
+if TYPE_CHECKING:
+    import yaml
 
 __all__ = [
     "Profile",
@@ -162,8 +168,12 @@ def _builtin(name: str) -> Profile:
         raise UsageError(
             f"unknown profile {name!r}: use one of {', '.join(names)} or a FILE.yaml"
         )
-    return parse_profile(read_profile_text(os.path.join(PROFILE_DIR, f"{name}.yaml")),
-                         source=f"{name}.yaml")
+    path = os.path.join(PROFILE_DIR, f"{name}.yaml")
+    text = read_profile_text(path)
+    cached = cached_data(path + CACHE_SUFFIX, text)
+    if cached is not None:
+        return _profile(cached, {}, f"{name}.yaml")
+    return parse_profile(text, source=f"{name}.yaml")
 
 
 def read_profile_text(path: str) -> str:
@@ -196,11 +206,18 @@ def read_profile_text(path: str) -> str:
 def parse_profile(text: str, *, source: str) -> Profile:
     """Validate a profile's YAML text by the declaration of its keys; errors say
     ``FILE:LINE: key 'k': what is wrong``."""
+    import yaml
+
     lines = _key_lines(text, source)
     try:
         data = yaml.safe_load(text)
     except yaml.YAMLError as err:  # _key_lines composed it: not expected, but one line still
         raise UsageError(f"not valid YAML: {_problem(err)}", file=source) from None
+    return _profile(data, lines, source)
+
+
+def _profile(data: Any, lines: dict[str, int], source: str) -> Profile:
+    """The profile of parsed YAML ``data`` (lines: each top-level key's line, for errors)."""
     if not isinstance(data, dict):
         raise UsageError("a profile must be a mapping of keys to values (key: value lines)",
                          file=source)
@@ -238,6 +255,8 @@ def _problem(err: yaml.YAMLError) -> str:
 def _key_lines(text: str, source: str) -> dict[str, int]:
     """The line of each top-level key; refuses YAML that does not parse (one line with its
     place), nesting deeper than a profile has, and a key given twice."""
+    import yaml
+
     try:
         node = yaml.compose(text)
     except yaml.YAMLError as err:

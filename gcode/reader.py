@@ -18,7 +18,7 @@ from collections.abc import Iterable, Iterator
 import numpy as np
 
 from subtraj.core.errors import InputError, quote
-from subtraj.core.toolpath import Arcs, Item, Move, Run, Verbatim, frozen
+from subtraj.core.toolpath import Arcs, Item, Maker, Move, Run, Verbatim, frozen
 from subtraj.gcode.events import BatchedEvent, Feed, FeedLines, Modal, Passthrough, Step, Vec3, vec
 from subtraj.gcode.interpreter import interpret_chunks
 from subtraj.gcode.source import ByteStream, lexed_chunks
@@ -40,6 +40,12 @@ PLANE_AXES: dict[str, tuple[int, int, int]] = {
     "G19": (1, 2, 0),
 }
 _KNOWN = (False, False, False)
+_ZERO = (0.0, 0.0, 0.0)
+#: The kind of Move each motion mode (tenths) makes.
+_KINDS = {0: "rapid", 280: "rapid", 300: "rapid", 10: "line", 20: "arc", 30: "arc"}
+# a verbatim block and its move, one of each per line passed through (see Maker)
+_verbatim = Maker(Verbatim)
+_new_move = Maker(Move)
 
 
 class _Chain:
@@ -93,8 +99,7 @@ class _Reader:
             # axes unknown at both ends are not moved by the line: 0 here, never written
             start = [0.0 if gone else value for gone, value in zip(unknown, start, strict=True)]
             end = [0.0 if gone else value for gone, value in zip(unknown, end, strict=True)]
-        out, chain = self._chain_for(event.modal, start, unknown, event.line,
-                                     f": {quote(event.text.strip())}")
+        out, chain = self._chain_for(event.modal, start, unknown, event.line, event.text)
         if event.modes:
             out = self._modes(chain, event, out)
         if event.kind == "arc":
@@ -118,10 +123,12 @@ class _Reader:
         return out
 
     def _chain_for(
-        self, modal: Modal, start: list[float], unknown: tuple[bool, ...], line: int, quote: str
+        self, modal: Modal, start: list[float], unknown: tuple[bool, ...], line: int,
+        text: str | None
     ) -> tuple[list[Item] | None, _Chain]:
         """The chain a move from ``start`` joins: the open one if it continues it (same modal
-        state, same unknown axes, starts where it ended), else a new one after flushing."""
+        state, same unknown axes, starts where it ended), else a new one after flushing
+        (``text``: the move's line, quoted where it is refused; None: not quoted)."""
         out: list[Item] | None = None
         chain = self.chain
         if chain is not None and (
@@ -133,7 +140,8 @@ class _Reader:
         if chain is None:
             feed = modal.feed_mm_min
             if feed is None or not feed > 0:
-                raise InputError(f"feed move with no feed rate (F) in force{quote}",
+                said = "" if text is None else f": {quote(text.strip())}"
+                raise InputError(f"feed move with no feed rate (F) in force{said}",
                                  file=self.name, line=line, col=1)
             chain = self.chain = _Chain(modal, start, line, unknown)
         return out, chain
@@ -166,7 +174,8 @@ class _Reader:
         if any(unknown):
             first = np.where(np.isnan(first), 0.0, first)
             ends = np.where(np.isnan(ends), 0.0, ends)
-        out, chain = self._chain_for(batch.modal, first.tolist(), unknown, batch.first_line, "")
+        out, chain = self._chain_for(batch.modal, first.tolist(), unknown, batch.first_line,
+                                     None)
         before = np.vstack([first[None, :], ends[:-1]])
         moving = np.flatnonzero((ends != before).any(axis=1))  # zero-length moves add nothing
         done = 0
@@ -249,7 +258,8 @@ def runs_of(events: Iterable[BatchedEvent], *, name: str = "<input>") -> Iterato
             if done:
                 yield from done
         elif isinstance(event, Passthrough):
-            yield from reader.flush()
+            if reader.chain is not None:
+                yield from reader.flush()
             x, y, z = event.position_mm.tolist()
             move = path = None
             if event.motion and event.motion_code is not None:
@@ -258,10 +268,10 @@ def runs_of(events: Iterable[BatchedEvent], *, name: str = "<input>") -> Iterato
                 else:
                     move = _move(event.motion_code, at, event.position_mm, event.modal,
                                  event.arc, event.via_mm, why=event.why)
-            yield Verbatim(text=event.text, line=event.line, moves=event.motion,
-                           codes=event.codes, reason=event.reason, position_mm=(x, y, z),
-                           move=move, dwell_s=event.dwell_s, path=path, acts=event.acts,
-                           again=event.again)
+            yield _verbatim(text=event.text, line=event.line, moves=event.motion,
+                            codes=event.codes, reason=event.reason, position_mm=(x, y, z),
+                            move=move, dwell_s=event.dwell_s, path=path, acts=event.acts,
+                            again=event.again)
             at = _machine(event.position_mm, event.modal)
             continue
         else:
@@ -276,11 +286,16 @@ def _move(code: int, start: Vec3, end: Vec3, modal: Modal,
     """The :class:`~subtraj.core.toolpath.Move` of a line moved by motion mode ``code``
     from ``start`` (machine coordinates) to ``end`` (program coordinates, in ``modal``);
     ``why``: what it is where a stream cannot follow it."""
-    kind = {0: "rapid", 280: "rapid", 300: "rapid", 10: "line", 20: "arc", 30: "arc"}.get(
-        code, "other")
+    kind = _KINDS.get(code, "other")
     if (kind == "arc" and arc is None) or why:
         kind = "other"
     offset = modal.offset_mm
+    x0, y0, z0 = start.tolist()
+    x, y, z = end.tolist()
+    if offset == _ZERO and arc is None and via is None:  # the common line
+        return _new_move(kind=kind, start_mm=(x0, y0, z0), end_mm=(x + 0.0, y + 0.0, z + 0.0),
+                         feed_mm_min=None if kind == "rapid" else modal.feed_mm_min,
+                         plane=PLANE_AXES[modal.plane], why=why)
 
     def machine(point: Vec3 | None) -> tuple[float, float, float] | None:
         if point is None:
@@ -289,13 +304,12 @@ def _move(code: int, start: Vec3, end: Vec3, modal: Modal,
         return (x + offset[0], y + offset[1], z + offset[2])
 
     centre, clockwise, turns = (None, False, 1) if arc is None else (arc[0], arc[1], arc[2])
-    x0, y0, z0 = start.tolist()
     end_mm = machine(end)
     assert end_mm is not None
-    return Move(kind, (x0, y0, z0), end_mm,
-                feed_mm_min=None if kind == "rapid" else modal.feed_mm_min,
-                centre_mm=machine(centre), clockwise=clockwise, turns=turns,
-                plane=PLANE_AXES[modal.plane], via_mm=machine(via), why=why)
+    return _new_move(kind=kind, start_mm=(x0, y0, z0), end_mm=end_mm,
+                     feed_mm_min=None if kind == "rapid" else modal.feed_mm_min,
+                     centre_mm=machine(centre), clockwise=clockwise, turns=turns,
+                     plane=PLANE_AXES[modal.plane], via_mm=machine(via), why=why)
 
 
 def _path(steps: tuple[Step, ...], start: Vec3, modal: Modal) -> tuple[Move, ...]:

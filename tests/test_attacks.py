@@ -271,11 +271,12 @@ CASES: dict[str, Case] = {
     "a huge SUBTRAJ_WORKERS": Case("$S convert f.nc -o o.ngc", 0,
                                    check=program("o.ngc", ends=b"M30\n%\n"),
                                    env={"SUBTRAJ_WORKERS": "100000"}),
+    # more points than one batch of the spool holds (65,536), so that they go to its file
     "a full temporary folder": Case(
         "ulimit -f 100; $S convert big.nc -o /dev/null", 2,
         "cannot write a temporary file in", env={"TMPDIR": "."},
         files={"big.nc": b"G21 G90\nG1 F600\n" + b"".join(
-            b"X%d.%03d Y%d\n" % (i // 1000, i % 1000, i % 5) for i in range(60_000))}),
+            b"X%d.%03d Y%d\n" % (i // 1000, i % 1000, i % 5) for i in range(70_000))}),
     "a missing input": Case(f"$S convert missing.csv {FEED} -o o.ngc", 2, "no such file"),
     "a folder as the input": Case(f"mkdir d.csv; $S convert d.csv {FEED} -o o.ngc", 2,
                                   "is a directory"),

@@ -115,18 +115,21 @@ _NUMBER = st.one_of(
     st.sampled_from([".5", "-.25", "3.", "+1.5", "0", "-0", "1..2", "", "1e3", "9" * 25]),
 )
 _PLAIN = st.builds(
-    lambda n, g, axes, f, s: f"{n}{g}{' '.join(axes)}{f}{s}",
+    lambda n, g, axes, f, s, extra: f"{n}{g}{' '.join(axes)}{f}{s}{extra}",
     st.sampled_from(["", "N10 ", "n7"]),
     st.sampled_from(["", "G1 ", "G01 ", "g1", "G001 "]),
     st.lists(st.tuples(st.sampled_from("XYZxyz"), _NUMBER).map("".join), max_size=3),
     st.sampled_from(["", " F600", " F600.0", " F300", "F0", " F-5"]),
     st.sampled_from(["", "", "", " S255", "s0", " S-3", " S-0", " S1.5", " S12 S13"]),
+    st.sampled_from(["", "", "", "", " A0", " A0.0", " A1.5", " a1.5 C0", " B-0", " U1",
+                     " W0", " A0 A1", " C90"]),
 )
 _OTHER = st.sampled_from([
     "G0 X0 Y0 Z0", "G0 Z5", "G1 F600", "F450", "G91", "G90", "G20", "G21", "M3 S1000",
     "G2 X1 Y0 I.5 J0", "G28", "(comment)", "", "X1 (MSG, hi)", "G17", "G18", "G80", "M2",
     "%", "G1 X1 Y1 ; tail", "/G1 X2", "G1 X3 I1", "G4 P1", "T1 M6", "G43 H1",
     "G2 X1 Y0 I.5 J0 S100", "G0 X2 S3", "S200", "X1 Y2 S40 F100",
+    "G0 X1 A0", "G0 A1.5", "G1 A2", "G2 X1 Y0 I.5 J0 A3", "G0 Z1 B0 C0 U0 V0 W0",
 ])
 
 
@@ -192,15 +195,18 @@ def test_laser_sample_converts_without_z(tmp_path: Path) -> None:
 
 
 def test_the_fast_paths_take_the_cam_lines(monkeypatch: pytest.MonkeyPatch) -> None:
-    """Plain G1 runs, single G1 lines, G17 arcs (IJ or R), rapids and G1 lines with S (a
-    laser raster's) never need a block."""
+    """Plain G1 runs, single G1 lines, G17 arcs (IJ or R), rapids, G1 lines with S (a
+    laser raster's) and G0/G1 lines with rotary or UVW words (moving them or not) never
+    need a block."""
     from subtraj.gcode.machine import Machine
 
     head = ["G21 G90 G17", "G0 X0 Y0 Z0", "G1 F600"]
     moves = [*(f"X{i * 0.1:.3f} Y{i % 3 * 0.01:.3f}" for i in range(1, 30)),
              "G2 X3.9 Y-0.98 I0 J-1 (arc)", "N7 G3 X4.9 Y0.02 R1", "G1 X5.4 F300",
              "G1 X5.9 Y0.2 F600", "G01 Z-0.1", "x6.5 y0.3 ; tail", "G0 Z2", "X7 Y1",
-             "G1 Z-0.1 S0", "X7.5 S120", "G1 X8 Y1.5 S255 F900", "G0 X9 S0"]
+             "G1 Z-0.1 S0", "X7.5 S120", "G1 X8 Y1.5 S255 F900", "G0 X9 S0",
+             "G0 X9 A0", *(f"G1 X{9 + i * 0.1:.1f} A0" for i in range(1, 12)), "X10.5 A7",
+             "X10.6 A7 B0", "G91 X0.1 A0", "X0.1 A1", "G90"]
     general = Machine.step
     stepped: list[int] = []
 
@@ -210,5 +216,7 @@ def test_the_fast_paths_take_the_cam_lines(monkeypatch: pytest.MonkeyPatch) -> N
 
     monkeypatch.setattr(Machine, "step", step)
     list(interpret_batched([*head, *moves], name="b.nc"))
-    assert stepped == [1, 3]
+    assert stepped == [1, 3, len(head) + len(moves) - 2, len(head) + len(moves)]  # G91, G90
     _assert_same_events([*head, *moves])
+    events = list(interpret_batched([*head, *moves], name="b.nc"))
+    assert any(isinstance(e, FeedLines) and "A0" in e.texts[0] for e in events)

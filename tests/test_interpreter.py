@@ -548,10 +548,33 @@ def test_random_programs_agree_with_rs274(tmp_path: Path, lines: list[str]) -> N
         assert_agrees(event, moves[event.line], 2e-4)
 
 
-def test_feed_has_no_post_init_for_the_fast_factory_to_skip() -> None:
-    from subtraj.gcode.events import Feed
+def test_events_have_no_post_init_for_the_fast_factory_to_skip() -> None:
+    from subtraj.gcode.events import Feed, Passthrough
 
-    assert not hasattr(Feed, "__post_init__")
+    assert not hasattr(Feed, "__post_init__") and not hasattr(Passthrough, "__post_init__")
+
+
+def test_a_maker_makes_what_the_dataclass_makes() -> None:
+    from subtraj.core.toolpath import Maker, Move, Verbatim
+
+    move = Maker(Move)(kind="line", start_mm=(0.0, 1.0, 2.0), end_mm=(1.0, 1.0, 2.0),
+                       feed_mm_min=600.0)
+    assert move == Move("line", (0.0, 1.0, 2.0), (1.0, 1.0, 2.0), feed_mm_min=600.0)
+    made = Maker(Verbatim)(text="G0 X1", line=3, moves=True, move=move)
+    assert made == Verbatim("G0 X1", 3, True, move=move) and made.reason == ""
+    assert hash(made) == hash(Verbatim("G0 X1", 3, True, move=move))
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        made.line = 4  # type: ignore[misc]
+
+    @dataclasses.dataclass(frozen=True)
+    class Checked:
+        value: int
+
+        def __post_init__(self) -> None:
+            assert self.value > 0
+
+    with pytest.raises(AssertionError, match="__post_init__"):
+        Maker(Checked)
 
 
 def test_a_dialect_extended_with_a_code_dispatches_it_to_its_handler() -> None:

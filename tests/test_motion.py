@@ -354,6 +354,23 @@ def test_a_rounded_right_angle_has_the_band_s_radius() -> None:
     assert rounded.cut_mm == pytest.approx(rounded.radius_mm, rel=1e-6)  # t = R tan 45
 
 
+def test_a_corner_held_slow_gets_the_radius_its_speed_needs() -> None:
+    """A corner held to 1.667 mm/s (F100) at 1000 mm/s^2 needs R = v^2 / A = 2.78 um, not
+    the band's 22.9 um: the arc is that much shorter, nearer the corner, and proven."""
+    tail = np.column_stack([np.linspace(-5.0, 0.0, 11), np.zeros(11)])
+    head = np.column_stack([np.zeros(11), np.linspace(0.0, 5.0, 11)])
+    reference = np.vstack([tail, head[1:]])
+    wide = round_corner(tail, head, reference, 0.01, sagitta_mm=1e-7)
+    speed = 100.0 / 60.0
+    held = round_corner(tail, head, reference, 0.01, sagitta_mm=1e-7,
+                        max_radius_mm=speed ** 2 / 1000.0)
+    assert wide is not None and held is not None
+    assert held.radius_mm == pytest.approx(speed ** 2 / 1000.0, rel=1e-6)
+    assert held.cut_mm == pytest.approx(held.radius_mm, rel=1e-6)
+    assert held.bound_mm < wide.bound_mm <= 0.01
+    assert len(held.tail_mm) > 2
+
+
 # -- properties -----------------------------------------------------------------------------
 
 LIMIT = st.floats(min_value=5.0, max_value=300.0)

@@ -4,13 +4,17 @@ checks, decimals that fit."""
 from __future__ import annotations
 
 import re
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
+import yaml
 
 from subtraj.core.budget import run_decimals
 from subtraj.core.errors import InputError, UsageError
 from subtraj.gcode.gcode_writer import GCODE
+from subtraj.gcode.profile_cache import CACHE_SUFFIX, cache_text, cached_data
 from subtraj.gcode.profile_keys import KEYS
 from subtraj.gcode.profiles import (
     DEFAULT_PROFILE,
@@ -41,6 +45,46 @@ def test_builtin_profiles_load(name: str) -> None:
     assert profile.name == name
     writing = profile.writing
     assert writing.accepts("G1") and writing.accepts("G90") and writing.accepts("G91")
+
+
+@pytest.mark.parametrize("name", ["linuxcnc", "grbl", "generic"])
+def test_the_build_writes_each_shipped_profile_parsed(name: str) -> None:
+    """The installed package has the JSON copy of each shipped profile's YAML, and the
+    profile read from it is the one its YAML gives."""
+    path = Path(PROFILE_DIR) / f"{name}.yaml"
+    text = path.read_text(encoding="utf-8")
+    assert cached_data(str(path) + CACHE_SUFFIX, text) == yaml.safe_load(text)
+    assert load_profile(name) == parse_profile(text, source=f"{name}.yaml")
+
+
+def test_a_copy_not_of_the_yaml_beside_it_is_ignored(tmp_path: Path) -> None:
+    text = "name: mine\nperiod: 2ms\n"
+    copy = tmp_path / "mine.yaml.json"
+    copy.write_text(cache_text(text, yaml.safe_load(text)), encoding="utf-8")
+    assert cached_data(str(copy), text) == {"name": "mine", "period": "2ms"}
+    assert cached_data(str(copy), text + "max_feed: 100\n") is None  # the YAML changed
+    copy.write_text("{not json", encoding="utf-8")
+    assert cached_data(str(copy), text) is None
+    assert cached_data(str(tmp_path / "absent.json"), text) is None
+
+
+def test_a_conversion_imports_no_yaml_parser(tmp_path: Path) -> None:
+    """A shipped profile is read from its parsed copy: converting a program imports neither
+    PyYAML nor multiprocessing (nor numpy.ma, where numpy does not import it itself), which
+    cost a short conversion its start-up."""
+    program = tmp_path / "p.ngc"
+    program.write_text("G21 G90\nG1 X1 Y1 F100\nG1 X2 Y1\nM2\n", encoding="ascii")
+    probe = ("import sys\nimport numpy\n"
+             "eager = set(sys.modules)  # numpy 1.x imports numpy.ma itself\n"
+             "from subtraj.cli.main import main\n"
+             f"sys.argv = ['subtraj', 'convert', {str(program)!r}, '-o', "
+             f"{str(tmp_path / 'o.ngc')!r}]\n"
+             "try:\n    main()\nexcept SystemExit as done:\n    assert not done.code\n"
+             "print(sorted(m for m in ('yaml', 'multiprocessing', 'numpy.ma') "
+             "if m in sys.modules and m not in eager))\n")
+    done = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True,
+                          check=True, env={"SUBTRAJ_WORKERS": "0", "PATH": ""})
+    assert done.stdout.strip() == "[]"
 
 
 def test_every_key_is_declared_once_and_documented() -> None:

@@ -208,6 +208,41 @@ def test_the_moves_of_a_sub_called_from_a_loop_each_time_they_run() -> None:
     assert rows[:, 1].max() == pytest.approx(20.0)
 
 
+PLUNGE_THEN_FEED = """G21 G90 G17
+G0 X0 Y0 Z1
+G1 Z-0.05 F100
+F300
+G1 X1
+G1 X1 Y1
+G0 Z1
+M2
+"""
+
+
+def test_a_line_that_only_sets_the_feed_is_no_stop() -> None:
+    """The plunge goes on into the cut moving through ``F300`` (its corner rounded): the
+    event sits on the last row of the plunge's line before the cut's rows, in order; no
+    row is faster than its line's feed, and the rows keep the limits."""
+    limits = dict(tolerance_mm=0.01, period_s=0.001, max_velocity_mm_s=100.0,
+                  max_accel_mm_s2=1000.0)
+    rows, events = _table(PLUNGE_THEN_FEED, **limits)
+    stopped, _ = _table(PLUNGE_THEN_FEED.replace("F300", "M8"), **limits)
+    assert len(rows) < len(stopped) - 3
+    at = [k for k, event in enumerate(events) if event == "F300"]
+    assert len(at) == 1
+    row = at[0]
+    assert rows[row, 8] == 3 and rows[row + 1, 8] == 5  # the plunge's line, then the cut's
+    steps = np.linalg.norm(np.diff(rows[:, 1:4], axis=0), axis=1) / 0.001
+    assert steps[row - 1] > 0.5 and steps[row] > 0.5  # moving through it (mm/s)
+    feed = {3: 100.0, 5: 300.0, 6: 300.0}
+    for k, step in enumerate(steps):
+        line = int(rows[k + 1, 8])
+        if line in feed:
+            assert step * 60.0 <= feed[line] + 0.1, (k, line, step)
+    assert limit_ratios(rows[:, 1:4], 0.001, axis_limits(100.0, 1000.0, axes=3)).within
+    assert abs(rows[row, 3] + 0.05) < 0.01 and abs(rows[row, 1]) < 0.01  # at the corner
+
+
 def test_g_code_output_of_blocks_and_cycles_is_written_back_as_it_was() -> None:
     """A G-code output writes O-word blocks and canned cycles back exactly as they are."""
     out = convert_text(SUB_IN_A_LOOP + TWO_HOLES.replace("M2\n", ""), kind="gcode")

@@ -163,12 +163,28 @@ def _grown_stack(stack: np.ndarray, need: int) -> np.ndarray:
     return bigger
 
 
+def _adaptive_room(room: int, dim: int) -> tuple[
+        np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray,
+        np.ndarray, np.ndarray, np.ndarray]:
+    """The outputs of :func:`~subtraj.core.curves.adaptive_kernel.adaptive_loop` with room
+    for ``room`` intervals of ``dim`` coordinates (reused from try to try)."""
+    return (np.empty(room + 7), np.empty((room + 3, dim)), np.empty(room, dtype=np.int64),
+            np.empty(room, dtype=np.int64), np.empty(room, dtype=np.int64),
+            np.empty(room + 1, dtype=np.uint8), np.empty(room), np.empty(room),
+            np.empty((room + 1, dim)), np.empty(room + 1))
+
+
 def _fit(pts: np.ndarray, lo: int, count: int, rule_chord: float, fit_mm: float,
-         max_level: int, max_vertices: int, repeat: float) -> tuple[
-             int, np.ndarray, np.ndarray, np.ndarray, int, int]:
+         max_level: int, max_vertices: int, repeat: float, knots_out: np.ndarray,
+         control_out: np.ndarray, level: np.ndarray, paper: np.ndarray, tol: np.ndarray,
+         data: np.ndarray, segment: np.ndarray, bound: np.ndarray, walked: np.ndarray,
+         arc: np.ndarray) -> tuple[int, np.ndarray, np.ndarray, np.ndarray, int, int]:
     """The adaptive curve (:func:`subtraj.core.curves.build_curve`) through the ``count``
-    points from ``pts[lo]``: (0 or -1 where the per-window path must do it, vertices (V, D),
-    arc lengths (V,), data_index (count,), lowest and highest level)."""
+    points from ``pts[lo]``: (0, -1 where the per-window path must do it, or I > 0 where the
+    outputs of the adaptive loop (:func:`_adaptive_room`) need room for I intervals (nothing
+    done: call again with that room); vertices (V, D), arc lengths (V,), data_index (count,),
+    lowest and highest level).  The vertices and arc lengths are views of ``walked`` and
+    ``arc``."""
     dim = pts.shape[1]
     none2 = np.empty((0, dim))
     none1 = np.empty(0)
@@ -190,24 +206,12 @@ def _fit(pts: np.ndarray, lo: int, count: int, rule_chord: float, fit_mm: float,
         knots[count + 3 + k] = u[count - 1]
     for k in range(count):
         knots[3 + k] = u[k]
-    room = capacity(count - 1)
-    while True:
-        knots_out = np.empty(room + 7)
-        control_out = np.empty((room + 3, dim))
-        level = np.empty(room, dtype=np.int64)
-        paper = np.empty(room, dtype=np.int64)
-        tol = np.empty(room, dtype=np.int64)
-        data = np.empty(room + 1, dtype=np.uint8)
-        segment = np.empty(room)
-        bound = np.empty(room)
-        walked = np.empty((room + 1, dim))
-        arc = np.empty(room + 1)
-        intervals, capped = adaptive_loop(knots, control, False, rule_chord, fit_mm, max_level,
-                                          max_vertices, knots_out, control_out, level, paper,
-                                          tol, data, segment, bound, walked, arc)
-        if intervals >= 0:
-            break
-        room = -intervals
+    # the loop's result does not depend on its room: too little only asks for more
+    intervals, capped = adaptive_loop(knots, control, False, rule_chord, fit_mm, max_level,
+                                      max_vertices, knots_out, control_out, level, paper,
+                                      tol, data, segment, bound, walked, arc)
+    if intervals < 0:
+        return -intervals, none2, none1, none_i, 0, 0
     if capped:
         return -1, none2, none1, none_i, 0, 0  # the per-window path says why
     index = np.empty(count, dtype=np.int64)
@@ -440,6 +444,8 @@ def certify_windows(points: np.ndarray, starts: np.ndarray, own: np.ndarray,
     windows = starts.shape[0] - 1
     stack = np.empty((16, 5), dtype=np.int64)  # (arena start, count, a, b, rounds)
     arena = np.empty((64, dim))
+    knots_out, control_out, level_out, paper_out, tol_out, data_out, segment_out, \
+        bound_out, walked_out, arc_out = _adaptive_room(capacity(64), dim)
     for w in range(first, windows):
         if status[w] == FALLBACK:  # left to the per-window path from the start
             continue
@@ -493,9 +499,15 @@ def certify_windows(points: np.ndarray, starts: np.ndarray, own: np.ndarray,
                 if not (chord > 0.0 and math.isfinite(chord)) or not params[w, P_FIT] > 0.0:
                     outcome = FALLBACK
                     break
-                got, vertices, arc, index, low, high = _fit(
-                    arena, at, n, params[w, P_RULE_CHORD], params[w, P_FIT], max_level,
-                    max_vertices, repeat)
+                while True:
+                    got, vertices, arc, index, low, high = _fit(
+                        arena, at, n, params[w, P_RULE_CHORD], params[w, P_FIT], max_level,
+                        max_vertices, repeat, knots_out, control_out, level_out, paper_out,
+                        tol_out, data_out, segment_out, bound_out, walked_out, arc_out)
+                    if got <= 0:
+                        break
+                    knots_out, control_out, level_out, paper_out, tol_out, data_out, \
+                        segment_out, bound_out, walked_out, arc_out = _adaptive_room(got, dim)
                 if got < 0:
                     outcome = FALLBACK
                     break

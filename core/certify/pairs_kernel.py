@@ -16,6 +16,42 @@ __all__ = ["pair_bound", "BACKTRACK"]
 BACKTRACK = 1e-9
 
 
+def _before(a: float, b: float) -> bool:
+    """Whether ``a`` sorts before ``b`` in numpy's order of floats (NaN after every number)."""
+    return a < b or (b != b and a == a)
+
+
+def _merged(values: np.ndarray, split: int) -> np.ndarray:
+    """``np.argsort(values, kind="mergesort")``: where ``values[:split]`` and
+    ``values[split:]`` are each in order (the pairs' usual case), their merge, taking the
+    first run's on ties (the stable order, which is unique); else the sort itself."""
+    total = values.shape[0]
+    for k in range(1, total):
+        if k != split and _before(values[k], values[k - 1]):
+            return np.argsort(values, kind="mergesort")
+    order = np.empty(total, dtype=np.int64)
+    i = 0
+    j = split
+    for k in range(total):
+        if j < total and (i >= split or _before(values[j], values[i])):
+            order[k] = j
+            j += 1
+        else:
+            order[k] = i
+            i += 1
+    return order
+
+
+def _stable_order(values: np.ndarray, by: np.ndarray) -> np.ndarray:
+    """``np.argsort(values[by], kind="mergesort")``: the identity where ``values[by]`` is
+    already in order (the stable order of an ordered array), else the sort itself."""
+    total = by.shape[0]
+    for k in range(1, total):
+        if _before(values[by[k]], values[by[k - 1]]):
+            return np.argsort(values[by], kind="mergesort")
+    return np.arange(total)
+
+
 def pair_bound(d_out: np.ndarray, u_out: np.ndarray, d_ref: np.ndarray, v_ref: np.ndarray,
                per_interval: np.ndarray) -> float:
     """Output vertex j is paired with reference parameter u_out[j] at distance d_out[j],
@@ -38,8 +74,8 @@ def pair_bound(d_out: np.ndarray, u_out: np.ndarray, d_ref: np.ndarray, v_ref: n
         along_out[m + i] = v_ref[i]
         along_ref[m + i] = float(i)
         dist[m + i] = d_ref[i]
-    by_ref = np.argsort(along_ref, kind="mergesort")
-    by_out = np.argsort(along_out[by_ref], kind="mergesort")
+    by_ref = _merged(along_ref, m)
+    by_out = _stable_order(along_out, by_ref)
     for i in range(n - 1):
         per_interval[i] = 0.0
     largest = -np.inf

@@ -11,7 +11,7 @@ import math
 
 import numpy as np
 
-from .blossom_kernel import blossom_row
+from .blossom_kernel import blossom_weights, knot_after, knot_after_from, ordered
 
 __all__ = ["adaptive_loop", "capacity"]
 
@@ -48,6 +48,7 @@ def adaptive_loop(knots: np.ndarray, control: np.ndarray, closed: bool, min_chor
     tol = np.zeros(count, dtype=np.int64)
     data = np.ones(count + 1, dtype=np.uint8)
     capped = 0
+    ahead_before = np.empty(dim)
     while True:
         points = count + 1
         centres = count if closed else count + 1
@@ -90,7 +91,9 @@ def adaptive_loop(knots: np.ndarray, control: np.ndarray, closed: bool, min_chor
             total = 0.0
             for j in range(dim):
                 ahead = (c[inx, j] - c[ic, j]) / ahead_den
-                behind = (c[ic, j] - c[ip, j]) / behind_den
+                # the centre before's ahead: the same difference over the same sum
+                behind = ahead_before[j] if i > 0 else (c[ic, j] - c[ip, j]) / behind_den
+                ahead_before[j] = ahead
                 value = scale * (ahead - behind)
                 total = value * value if j == 0 else total + value * value
             curvature[i] = math.sqrt(total)
@@ -172,18 +175,21 @@ def adaptive_loop(knots: np.ndarray, control: np.ndarray, closed: bool, min_chor
         last = ext.shape[0] - 5
         out = np.empty((m_new, dim))
         w = np.empty(4)
-        fresh = np.empty(4)
-        args = np.empty(3)
+        in_order = ordered(ext)
+        after = 0
         for r in range(m_new):
             if closed:
-                args[0] = new[r - 1] if r > 0 else new[m_new - 1] - new_period
-                args[1] = new[r]
-                args[2] = new[r + 1]
+                x1 = new[r - 1] if r > 0 else new[m_new - 1] - new_period
+                x2 = new[r]
+                x3 = new[r + 1]
             else:
-                args[0] = new[r + 1]
-                args[1] = new[r + 2]
-                args[2] = new[r + 3]
-            mu = blossom_row(ext, args[0], args[1], args[2], 3, last, w, fresh)
+                x1 = new[r + 1]
+                x2 = new[r + 2]
+                x3 = new[r + 3]
+            # blossom_row, its piece found from the last row's where the knots are in order
+            after = knot_after_from(ext, x2, after) if in_order else knot_after(ext, x2)
+            mu = min(max(after - 1, 3), last)
+            blossom_weights(ext, mu, x1, x2, x3, w)
             for i in range(4):
                 col = mu - 3 + i
                 if closed:

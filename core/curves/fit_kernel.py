@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 
 from .band_kernel import eliminate_within
-from .blossom_kernel import blossom_row
+from .blossom_kernel import blossom_weights, knot_after, knot_after_from, ordered
 
 __all__ = ["fit_open", "FIT_SOLVED", "FIT_SINGULAR", "FIT_WIDE"]
 
@@ -41,9 +41,13 @@ def fit_open(u: np.ndarray, q: np.ndarray, control: np.ndarray) -> int:
     e_vals = np.empty(capacity)
     count = 0
     w = np.empty(4)
-    fresh = np.empty(4)
+    in_order = ordered(t)
+    after = 0
     for i in range(n):  # row i: the curve at u_i, b(u_i, u_i, u_i)
-        mu = blossom_row(t, u[i], u[i], u[i], 3, last, w, fresh)
+        x = u[i]
+        after = knot_after_from(t, x, after) if in_order else knot_after(t, x)
+        mu = min(max(after - 1, 3), last)  # blossom_row's piece
+        blossom_weights(t, mu, x, x, x, w)
         place = 0 if i == 0 else (m - 1 if i == n - 1 else i + 1)
         for k in range(4):
             e_rows[count] = place

@@ -7,7 +7,8 @@ corner itself decides: it lies ``R (1 / cos(phi / 2) - 1)`` from the arc's middl
 largest radius is ``R = delta cos(phi / 2) / (1 - cos(phi / 2))`` (the arc's middle is then
 ``delta cos(phi / 2)`` from the segments).  The radius is lowered where a segment is too short
 for the arc's tangent points, ``R tan(phi / 2)`` from the corner.  The machine can then take
-the corner at up to ``sqrt(A R)`` instead of stopping.
+the corner at up to ``sqrt(A R)`` instead of stopping; where a feed holds it to a speed ``v``
+below that, the arc of ``R = v^2 / A`` takes it at ``v`` on a shorter way.
 """
 
 from __future__ import annotations
@@ -130,8 +131,8 @@ BACK_SPACING = 0.02
 
 
 def round_corner(tail_mm: FloatArray, head_mm: FloatArray, reference_mm: FloatArray,
-                 band_mm: float, *, sagitta_mm: float, clear_mm: float = 0.0
-                 ) -> RoundedCorner | None:
+                 band_mm: float, *, sagitta_mm: float, clear_mm: float = 0.0,
+                 max_radius_mm: float = math.inf) -> RoundedCorner | None:
     """Round the corner where ``tail_mm`` (P, D) ends and ``head_mm`` (Q, D) starts (the same
     point) with a :func:`corner_arc` proven within ``band_mm`` of ``reference_mm`` (K, D, the
     path the polylines follow around the corner, through it) both ways: every vertex of the
@@ -140,7 +141,9 @@ def round_corner(tail_mm: FloatArray, head_mm: FloatArray, reference_mm: FloatAr
     The band is halved until that holds (:data:`TRIES` times); None where the corner is
     straight, nearly a reversal, or cannot be proven.  The two polylines returned meet at
     least ``clear_mm`` past the arc's end, never on a vertex of the head (so that a stream
-    of each one sees every turn: its ends have none)."""
+    of each one sees every turn: its ends have none).  ``max_radius_mm`` caps the arc's
+    radius: a corner held slower (by a feed) needs no wider arc than ``v^2 / A``, and a
+    wider one is only longer at that speed."""
     tail = np.asarray(tail_mm, dtype=np.float64)
     head = np.asarray(head_mm, dtype=np.float64)
     reference = np.asarray(reference_mm, dtype=np.float64)
@@ -159,7 +162,8 @@ def round_corner(tail_mm: FloatArray, head_mm: FloatArray, reference_mm: FloatAr
                      _at(head, s_head, guess) - corner)
         if turn is None or turn > MAX_TURN_RAD:
             return None
-        cut = min(reach, fillet_radius_mm(turn, delta) * math.tan(0.5 * turn))
+        cut = min(reach, min(fillet_radius_mm(turn, delta), max_radius_mm)
+                  * math.tan(0.5 * turn))
         start, end = _at(tail, s_tail, s_tail[-1] - cut), _at(head, s_head, cut)
         arc = corner_arc(start, corner, end, delta, sagitta_mm=sagitta_mm)
         if arc is None:

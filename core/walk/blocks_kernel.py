@@ -106,11 +106,15 @@ def _chord_at(x: np.ndarray, p: np.ndarray, u: float, q: np.ndarray,
 def _within(x: np.ndarray, p: np.ndarray, j: int, u: float, delta: float,
             limit: np.ndarray, q: np.ndarray) -> bool:
     """Whether every vertex strictly between position up (on segment j) and u lies within
-    ``delta`` of the chord from ``p`` to ``q`` (the point at u), or, where ``limit`` (P,) is
-    given (not empty), instead within the smallest of it over the vertices the chord spans."""
+    ``delta`` of the chord from ``p`` to the point at u (written into ``q``), or, where
+    ``limit`` (P,) is given (not empty), instead within the smallest of it over the vertices
+    the chord spans."""
     dim = x.shape[1]
     k = int(u)
-    inside = k + 1 if u - k > 0.0 else k  # vertices j + 1 .. inside - 1 lie inside
+    f = u - k
+    for d in range(dim):  # the point at u, as _chord_at places it
+        q[d] = x[k, d] + f * (x[k + 1, d] - x[k, d]) if f > 0.0 else x[k, d]
+    inside = k + 1 if f > 0.0 else k  # vertices j + 1 .. inside - 1 lie inside
     if limit.shape[0] > 0:
         delta = limit[j]
         for i in range(j + 1, min(k + 2, limit.shape[0])):
@@ -133,19 +137,12 @@ def _within(x: np.ndarray, p: np.ndarray, j: int, u: float, delta: float,
     return True
 
 
-def _farthest(x: np.ndarray, p: np.ndarray, j: int, up: float, v1: int, delta: float,
-              limit: np.ndarray, least_cos: np.ndarray, noise: float, ruled: bool,
-              prev: np.ndarray,
-              prev_length: float, q: np.ndarray, chord: np.ndarray,
-              tangent: np.ndarray) -> float:
-    """The farthest position u (up < u <= v1) at which a block from ``p`` (at position
-    ``up`` on segment j) may end with every vertex inside within ``delta`` (or ``limit``, see
-    :func:`_within`) of its chord: by
-    doubling from the next vertex, bisection over whole vertices, then END_STEPS halvings into
-    the segment after the last vertex that fits.  If ``ruled``, the farthest of that end and
-    the vertices before it that keeps to the junction rule (``prev``: the block before,
-    ``prev_length`` long, zeros for none; ``noise``: see :func:`_misses`), or, if none does,
-    the one that misses it least.  ``q``, ``chord``, ``tangent`` are scratch."""
+def _farthest(x: np.ndarray, p: np.ndarray, j: int, v1: int, delta: float,
+              limit: np.ndarray, q: np.ndarray) -> float:
+    """The farthest position u (j < u <= v1) at which a block from ``p`` (on segment j) may
+    end with every vertex inside within ``delta`` (or ``limit``, see :func:`_within`) of its
+    chord: by doubling from the next vertex, bisection over whole vertices, then END_STEPS
+    halvings into the segment after the last vertex that fits.  ``q`` is scratch."""
     lo = float(j + 1)  # fits: no vertex inside
     hi = float(v1 + 1)  # fails (none known yet)
     halvings = 0
@@ -161,13 +158,21 @@ def _farthest(x: np.ndarray, p: np.ndarray, j: int, up: float, v1: int, delta: f
             halvings += 1
         else:
             break
-        _chord_at(x, p, u, q, chord)
         if _within(x, p, j, u, delta, limit, q):
             lo = u
         else:
             hi = u
-    if not ruled:
-        return lo
+    return lo
+
+
+def _ruled(x: np.ndarray, p: np.ndarray, j: int, up: float, lo: float,
+           least_cos: np.ndarray, noise: float, prev: np.ndarray, prev_length: float,
+           q: np.ndarray, chord: np.ndarray, tangent: np.ndarray) -> float:
+    """Of the end ``lo`` (:func:`_farthest`) of a block from ``p`` (at position ``up`` on
+    segment j) and the vertices before it, the farthest that keeps to the junction rule
+    (``prev``: the block before, ``prev_length`` long, zeros for none; ``noise``: see
+    :func:`_misses`), or, if none does, the one that misses it least.  ``q``, ``chord``,
+    ``tangent`` are scratch."""
     best = lo
     worst = math.inf
     u = lo
@@ -232,8 +237,10 @@ def plan_blocks(x: np.ndarray, s: np.ndarray, v0: int, v1: int, delta: float,
     out_arc[0] = s[v0]
     n = 1
     while j < v1:
-        lo = _farthest(x, p, j, up, v1, delta, limit, least_cos, noise, ruled, prev,
-                       prev_length, q, chord, tangent)
+        lo = _farthest(x, p, j, v1, delta, limit, q)
+        if ruled:
+            lo = _ruled(x, p, j, up, lo, least_cos, noise, prev, prev_length, q, chord,
+                        tangent)
         if n >= out_p.shape[0]:
             return -1
         k = int(lo)
