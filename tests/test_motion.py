@@ -371,6 +371,26 @@ def test_a_corner_held_slow_gets_the_radius_its_speed_needs() -> None:
     assert len(held.tail_mm) > 2
 
 
+
+def test_a_corner_into_a_ring_is_not_held_by_the_ring_s_closing_edge() -> None:
+    """A plunge into a closed 24-gon of r 0.6 mm: the ring's last edge comes back to the
+    corner, but it is not on the way through it (its own stretch proves it), so the corner
+    gets the band's radius rather than a quarter of it; the rule that says so is also the one
+    that finds the ring's closing edge far from the joined path."""
+    plunge = np.column_stack([np.zeros(11), np.zeros(11), np.linspace(0.5, 0.0, 11)])
+    angles = np.linspace(0.0, 2.0 * np.pi, 25)
+    ring = np.column_stack([0.6 * np.cos(angles) - 0.6, 0.6 * np.sin(angles),
+                            np.zeros(25)])
+    ring[0] = ring[-1] = 0.0
+    reference = np.vstack([plunge, ring[1:]])
+    rounded = round_corner(plunge, ring, reference, 0.01, sagitta_mm=1e-7, corner_at=10)
+    assert rounded is not None
+    assert rounded.radius_mm == pytest.approx(fillet_radius_mm(math.pi / 2, 0.0095), rel=1e-3)
+    assert rounded.bound_mm <= 0.01
+    nearest = round_corner(plunge, ring, reference, 0.01, sagitta_mm=1e-7)
+    assert nearest is not None and nearest.radius_mm == rounded.radius_mm  # found the same
+
+
 # -- properties -----------------------------------------------------------------------------
 
 LIMIT = st.floats(min_value=5.0, max_value=300.0)

@@ -132,7 +132,8 @@ BACK_SPACING = 0.02
 
 def round_corner(tail_mm: FloatArray, head_mm: FloatArray, reference_mm: FloatArray,
                  band_mm: float, *, sagitta_mm: float, clear_mm: float = 0.0,
-                 max_radius_mm: float = math.inf) -> RoundedCorner | None:
+                 max_radius_mm: float = math.inf, corner_at: int | None = None
+                 ) -> RoundedCorner | None:
     """Round the corner where ``tail_mm`` (P, D) ends and ``head_mm`` (Q, D) starts (the same
     point) with a :func:`corner_arc` proven within ``band_mm`` of ``reference_mm`` (K, D, the
     path the polylines follow around the corner, through it) both ways: every vertex of the
@@ -143,7 +144,8 @@ def round_corner(tail_mm: FloatArray, head_mm: FloatArray, reference_mm: FloatAr
     least ``clear_mm`` past the arc's end, never on a vertex of the head (so that a stream
     of each one sees every turn: its ends have none).  ``max_radius_mm`` caps the arc's
     radius: a corner held slower (by a feed) needs no wider arc than ``v^2 / A``, and a
-    wider one is only longer at that speed."""
+    wider one is only longer at that speed.  ``corner_at``: the corner's vertex in
+    ``reference`` (None: the vertex nearest it)."""
     tail = np.asarray(tail_mm, dtype=np.float64)
     head = np.asarray(head_mm, dtype=np.float64)
     reference = np.asarray(reference_mm, dtype=np.float64)
@@ -154,6 +156,8 @@ def round_corner(tail_mm: FloatArray, head_mm: FloatArray, reference_mm: FloatAr
     reach = REACH_SHARE * min(float(s_tail[-1]), float(s_head[-1]))
     if not reach > 0.0:
         return None
+    at = int(np.linalg.norm(reference - corner, axis=1).argmin()) if corner_at is None \
+        else corner_at
     delta = band_mm
     for _ in range(TRIES):
         delta *= FIRST_SHARE if delta == band_mm else 0.5
@@ -175,7 +179,8 @@ def round_corner(tail_mm: FloatArray, head_mm: FloatArray, reference_mm: FloatAr
             return None
         kept_tail = tail[s_tail < s_tail[-1] - cut]
         kept_head = head[s_head > cut]
-        bound = _both_ways(rounded, kept_tail, kept_head, reference, corner, cut, delta)
+        bound = _both_ways(rounded, kept_tail, kept_head, reference, corner, cut, delta,
+                           at)
         if bound <= band_mm:
             # where they meet, the stream sees no turn (an open end has none): past the
             # arc's end (a kink where the head curves) by ``clear_mm``, inside a segment
@@ -233,10 +238,29 @@ def _at(x: FloatArray, s: FloatArray, where: float) -> FloatArray:
     return np.asarray(x[seg] + u * (x[seg + 1] - x[seg]))
 
 
+def _around(reference: FloatArray, corner: FloatArray, corner_at: int, near: float
+            ) -> list[tuple[FloatArray, FloatArray]]:
+    """The segments of ``reference`` (K, D) on its way through its vertex ``corner_at``
+    while they stay within ``near`` of ``corner``, back and on from there (not a part of
+    the way that only comes near again: a ring closing on its start)."""
+    found = []
+    for step in (-1, 1):
+        seg = corner_at - 1 if step < 0 else corner_at
+        while 0 <= seg < len(reference) - 1:
+            a, b = reference[seg], reference[seg + 1]
+            if float(point_segment_distance(corner, a, b)[0]) > near:
+                break
+            found.append((a, b))
+            seg += step
+    return found
+
+
 def _both_ways(rounded: FloatArray, kept_tail: FloatArray, kept_head: FloatArray,
-               reference: FloatArray, corner: FloatArray, cut: float, delta: float) -> float:
-    """The largest distance of the rounded polyline from the reference, and of the reference
-    near the corner (within the cut and twice the band of it) from the joined path.
+               reference: FloatArray, corner: FloatArray, cut: float, delta: float,
+               corner_at: int) -> float:
+    """The largest distance of the rounded polyline from the reference, and of the
+    reference near the corner (within the cut and twice the band of it, on its way through
+    its vertex ``corner_at``) from the joined path.
 
     Away: a point's distance from one segment is convex along a chord, so a chord is within
     the least over the reference's segments of its two ends' larger distance.  Back: the
@@ -250,9 +274,9 @@ def _both_ways(rounded: FloatArray, kept_tail: FloatArray, kept_head: FloatArray
                         _near_end(kept_head, corner, 2.0 * near)])
     spacing = max(BACK_SPACING * delta, 1e-8)
     samples = []
-    for a, b in zip(reference[:-1], reference[1:], strict=True):
+    for a, b in _around(reference, corner, corner_at, near):
         length = float(np.linalg.norm(b - a))
-        if length == 0.0 or float(point_segment_distance(corner, a, b)[0]) > near:
+        if length == 0.0:
             continue
         u = np.linspace(0.0, 1.0, max(2, math.ceil(length / spacing) + 1))[:, None]
         line = a + u * (b - a)
