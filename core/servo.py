@@ -18,7 +18,6 @@ from __future__ import annotations
 
 import collections
 import math
-import re
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, replace
 
@@ -56,11 +55,6 @@ JOIN_ROWS = 4
 #: (sqrt(A R) Ts <= R / ARC_ROWS: R >= ARC_ROWS^2 A Ts^2); a tighter one stays a stop (it
 #: would be no faster, and the rows would jump it).
 ARC_ROWS = 1.0
-#: A block that only sets the feed (an F word, and a line number): the machine need not stop
-#: for it, so a stream of every motion goes on through it moving.
-_FEED_ONLY = re.compile(r"\s*(?:N\s*\d+\s*)?F\s*[-+]?(?:\d+\.?\d*|\.\d+)\s*", re.IGNORECASE)
-
-
 def streams_servo(job: Job) -> bool:
     """The job's output is one point per servo period for a machine whose axis limits are
     known: the runs are streamed here (without them: the paper's fixed-chord walk)."""
@@ -224,9 +218,9 @@ class ServoRuns:
     def before(self, block: Verbatim) -> Iterator[Output]:
         """The rows still waiting, to rest, where ``block`` does not go on from them moving
         (an event, a dwell, a move the stream cannot join); then ``block`` itself.  A block
-        that only sets the feed (:data:`_FEED_ONLY`) waits with the rows: the stream goes
-        on through it, and it is given out on the row where the next move begins (the
-        middle of the corner's arc, where that is rounded)."""
+        that only sets the feed (:func:`_feed_only`) waits with the rows: the stream goes
+        on through it, and it is given out on the row where the next move's line begins
+        (on the corner's arc, where that is rounded)."""
         if self.job.output.whole_motion and self._pending and _feed_only(block):
             self._then(block)
             return
@@ -652,10 +646,9 @@ class ServoRuns:
 
 
 def _feed_only(block: Verbatim) -> bool:
-    """``block`` does nothing but set the feed (:data:`_FEED_ONLY`; no comment, no code)."""
-    return (block.acts and not block.moves and block.dwell_s == 0.0 and block.path is None
-            and block.codes is not None and not block.codes
-            and _FEED_ONLY.fullmatch(block.text) is not None)
+    """``block`` does nothing but set the feed (:attr:`Verbatim.feed_only`, as the reader
+    found it), and runs."""
+    return block.feed_only and block.acts and not block.moves
 
 
 def _programmed_ends(window: Window, most: int = 64) -> tuple[FloatArray, FloatArray]:

@@ -99,7 +99,9 @@ class Verbatim:
     acts : the block acts on the machine (False: an O-word line, a line that only assigns
     parameters, a line that does not run), so a table gives it no event.  again : a line of
     an O-word block run again (a loop's next turn, a sub's call), for an output that streams
-    every motion (its motion and its event); never written back.
+    every motion (its motion and its event); never written back.  feed_only : the block
+    does nothing but set the feed (an F word, perhaps an N word: no code, no other word, no
+    comment), so a stream of every motion goes on through it moving.
     """
 
     text: str
@@ -113,6 +115,7 @@ class Verbatim:
     path: tuple[Move, ...] | None = None
     acts: bool = True
     again: bool = False
+    feed_only: bool = False
 
 
 @dataclass(frozen=True)

@@ -124,6 +124,8 @@ class Passthrough:
     parameters, a line that does not run: a false branch, a sub where it is defined).
     again : a line of an O-word block run again from the kept lines (a loop's next turn, a
     sub's call), given only to an output that streams every motion: never written back.
+    feed_only : the line sets the feed and does nothing else (an F word, perhaps an N word:
+    no code, no other word, no comment).
     """
 
     line: int
@@ -141,6 +143,7 @@ class Passthrough:
     why: str = ""
     acts: bool = True
     again: bool = False
+    feed_only: bool = False
 
 
 @dataclass(frozen=True)

@@ -157,11 +157,13 @@ class Machine:
             code_name("M", code) for code in block.m)
         code = self._motion_code if motion else None
         arc = self._arc if code in (20, 30) else None
+        feed_only = (not codes and len(block.words) == 1 and "F" in block.words
+                     and not block.comments and not block.block_delete)
         return Passthrough(block.line, block.text, self.position(), self.modal, motion,
                            codes=codes, reason=reason, motion_code=code, arc=arc,
                            dwell_s=self._dwell_s, via_mm=self._via if motion else None,
                            steps=self._steps if motion else None,
-                           why=self._why if motion else "")
+                           why=self._why if motion else "", feed_only=feed_only)
 
     def forget(self, *, motion: bool = False, retract: bool = False) -> None:
         """From here the controller decides where the tool is (and, with ``motion``, the

@@ -271,7 +271,7 @@ def runs_of(events: Iterable[BatchedEvent], *, name: str = "<input>") -> Iterato
             yield _verbatim(text=event.text, line=event.line, moves=event.motion,
                             codes=event.codes, reason=event.reason, position_mm=(x, y, z),
                             move=move, dwell_s=event.dwell_s, path=path, acts=event.acts,
-                            again=event.again)
+                            again=event.again, feed_only=event.feed_only)
             at = _machine(event.position_mm, event.modal)
             continue
         else:

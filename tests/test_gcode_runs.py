@@ -203,3 +203,19 @@ def test_runs_cover_every_move_and_pin_every_corner(
         cos = d0 @ d1 / (np.linalg.norm(d0) * np.linalg.norm(d1))
         if cos < math.cos(math.radians(corner)) - 1e-9:
             assert tuple(ends[i]) in boundaries
+
+
+@pytest.mark.parametrize(("line", "only"), [
+    ("F300", True), ("N20 F300", True), ("f 300.0", True), ("#1=250\nF#1", True),
+    ("F300 (slower)", False), ("F300 S100", False), ("G1 F300", False), ("F300 M8", False),
+    ("S100", False), ("(F300)", False),
+])
+def test_a_line_that_only_sets_the_feed_is_told_apart(line: str, only: bool) -> None:
+    """The reader marks a block that does nothing but set the feed (a stream of every
+    motion goes on through it moving); a comment, another word or a code makes it a block
+    like any other."""
+    text = f"G21 G90\nG1 X1 F100\n{line}\nG1 X2\nM2\n"
+    blocks = [item for item in items(text) if isinstance(item, Block)
+              and item.line == 2 + line.count("\n") + 1]
+    assert len(blocks) == 1
+    assert blocks[0].feed_only is only
