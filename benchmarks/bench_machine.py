@@ -39,6 +39,8 @@ sys.path.insert(0, str(ROOT / "benchmarks" / "machine"))
 import lcnc_analysis  # noqa: E402
 import lcnc_client  # noqa: E402
 
+from subtraj.core.errors import SubtrajError  # noqa: E402
+
 SUFFIXES = (".nc", ".ngc", ".tap")
 VARIANTS = ("G64", "G64 P", "subtraj")
 
@@ -120,10 +122,18 @@ def main() -> int:
         work.mkdir(parents=True, exist_ok=True)
         rows: list[dict[str, object]] = []
         queue: list[Path] = []
+        paths: dict[str, lcnc_analysis.FeedPath] = {}
         for index, program in enumerate(programs):
             sub = work / f"{index:02d}-{program.stem}"
             sub.mkdir(exist_ok=True)
-            files, skipped = prepare(program, sub, args.band)
+            files: dict[str, Path] = {}
+            skipped: str | None
+            try:  # before the session: a path the deviation cannot be measured from is said
+                paths[program.name] = lcnc_analysis.program_path(program)
+            except SubtrajError as err:
+                skipped = f"its path is not modelled ({err})"
+            else:
+                files, skipped = prepare(program, sub, args.band)
             row: dict[str, object] = {"program": program.name, "path": str(program),
                                       "band_mm": args.band}
             if skipped:
@@ -138,7 +148,7 @@ def main() -> int:
         for row in rows:
             if "skipped" in row:
                 continue
-            path = lcnc_analysis.program_path(Path(str(row["path"])))
+            path = paths[str(row["program"])]
             row["path_unmodelled_lines"] = path.unmodelled
             runs = {}
             for variant in VARIANTS:

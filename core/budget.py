@@ -31,6 +31,8 @@ ARC_SHARE = 0.125
 FIT_SHARE = 0.25
 #: Share of a point list's tolerance automatic decimals may take by rounding.
 ROUNDING_SHARE = 0.125
+#: A run's end segment is a block of its own from this many bands (:meth:`Budget.end_block_mm`).
+END_BLOCK_BANDS = 4.0
 
 
 @dataclass(frozen=True)
@@ -56,6 +58,23 @@ class Budget:
     controller: Controller
     total_mm: float = 0.0
     merge_short: bool = False
+
+    def end_block_mm(self, feed_mm_min: float) -> float:
+        """How long a run's first (last) programmed segment must be to be a block of its own
+        (inf: never): for a planner that blends joins, which rounds one by the smaller
+        tolerance of its two blocks and by at most a quarter of either, at least
+        :data:`END_BLOCK_BANDS` bands, so that the run's corner is rounded by all the band
+        leaves (a block on the programmed segment is off it by nothing); and at least the
+        way the feed ``feed_mm_min`` (mm/min) needs from rest at the controller's
+        acceleration at half of it (``v^2 / A``), which the planner uses along a block its
+        blends take whole (360-gons at F1200, their first chord 2.6 to 8.7 periods long,
+        ran 0.1-0.3 % slower with it a block of its own; small pads at F300-F600 ran
+        faster)."""
+        accel = self.controller.accel_mm_s2
+        if not self.blends or not accel:
+            return math.inf
+        speed = feed_mm_min / 60.0
+        return max(END_BLOCK_BANDS * self.band_mm, speed * speed / accel)
 
     @property
     def blends(self) -> bool:

@@ -95,3 +95,37 @@ def test_compiled_and_python_kernels_agree() -> None:
     for delta in (1e-4, 1e-3, 1e-2):
         for mine, theirs in zip(blocks(x, delta, kernel=fast), blocks(x, delta), strict=True):
             np.testing.assert_array_equal(mine, theirs)
+
+
+def test_parts_end_blocks_on_their_cuts_and_equal_one_plan_without_them() -> None:
+    """plan_parts gives plan_blocks' blocks where there is no cut, and ends a block on
+    each cut vertex, each part planned within delta as a whole plan is."""
+    from subtraj.core.walk.blocks_kernel import plan_parts
+
+    angles = np.linspace(0.0, np.pi, 200)
+    x = np.column_stack([np.cos(angles), np.sin(angles)])
+    s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(x, axis=0), axis=1))])
+
+    def parts(cut0: int, cut1: int, kernel=plan_parts):  # type: ignore[no-untyped-def]
+        size = len(x) + 4
+        out_p, out_seg = np.empty((size, 2)), np.empty(size, np.int64)
+        out_arc, at = np.empty(size), np.empty(2, np.int64)
+        count = kernel(x, s, 0, len(x) - 1, cut0, cut1, 1e-3, np.zeros(0),
+                       np.full(len(x), NO_RULE), 0.0, out_p, out_seg, out_arc, at)
+        return out_p[:count], out_seg[:count], out_arc[:count], at
+
+    whole = blocks(x, 1e-3)
+    p, seg, arc, at = parts(-1, -1)
+    for mine, theirs in zip((p, seg, arc), whole, strict=True):
+        np.testing.assert_array_equal(mine, theirs)
+    assert list(at) == [-1, -1]
+    p, seg, arc, at = parts(3, 197)
+    assert at[0] == 1 and at[1] == len(p) - 2  # the first and the last block: one segment each
+    np.testing.assert_array_equal(p[1], x[3])
+    np.testing.assert_array_equal(p[-2], x[197])
+    assert len(whole[0]) <= len(p) <= len(whole[0]) + 4  # a cut costs a block or two
+    check_blocks(x, 1e-3, p, seg)
+    fast = compiled(plan_parts)
+    assert fast is not None
+    for mine, theirs in zip(parts(3, 197, kernel=fast), parts(3, 197), strict=True):
+        np.testing.assert_array_equal(mine, theirs)

@@ -64,16 +64,21 @@ def test_g91_program_gets_absolute_blocks_wrapped(
     assert run_main(["convert", str(src), "-o", str(out)]) == 0
     lines = out.read_text().splitlines()
     start = lines.index("G91")
-    # the absolute wrap, the piece's path mode (what the proven bound leaves of the band for
-    # the planner's blending, less the rounding), the blocks; then back to incremental
+    # the absolute wrap; the run's first block, on its first programmed segment (the long
+    # move's first point of its own), with a path mode of all the band leaves after the
+    # rounding; the piece's path mode (what the proven bound leaves of the band for the
+    # planner's blending, less the rounding), the blocks; then back to incremental
     assert lines[start + 1] == "G90"
-    mode = re.fullmatch(r"G64 P(0\.\d+) Q0", lines[start + 2])
+    end_mode = re.fullmatch(r"G64 P(0\.\d+) Q0", lines[start + 2])
+    assert end_mode is not None and float(end_mode.group(1)) == pytest.approx(5e-3, abs=1e-5)
+    assert lines[start + 3] == "G1 X0.25000 Y0.02500 F600.0"
+    mode = re.fullmatch(r"G64 P(0\.\d+) Q0", lines[start + 4])
     assert mode is not None
     within = re.search(r"within ([0-9.]+) um", capsys.readouterr().err)
     assert within is not None
     bound_mm = float(within.group(1)) * 1e-3
     assert 5e-3 - bound_mm - 2e-5 <= float(mode.group(1)) <= 5e-3 - bound_mm + 1e-5
-    assert lines[start + 3].startswith("G1 X")
+    assert lines[start + 5].startswith("G1 X")
     assert lines[-3:] == ["G91", "G90", "M2"]
     assert lines[-4] == "G1 X2.00000 Y0.30000"  # the last step lands on the end
 
@@ -231,3 +236,31 @@ def test_path_mode_line(blend_mm: float, unit_mm: float, line: str) -> None:
     from subtraj.gcode.gcode_writer import path_mode_line
 
     assert path_mode_line("G64 P{band} Q0", blend_mm, unit_mm) == line
+
+
+def _pad(segments: int, radius: float) -> str:
+    import math
+
+    lines = ["G21 G90 G17", f"G0 X{radius:.4f} Y0 Z1", "G1 Z-0.05 F100", "F300"]
+    lines += [f"G1 X{radius * math.cos(a):.4f} Y{radius * math.sin(a):.4f}"
+              for a in (2 * math.pi * k / segments for k in range(1, segments + 1))]
+    return "\n".join([*lines, "G0 Z1", "M2"]) + "\n"
+
+
+def test_a_run_s_first_and_last_programmed_segments_are_blocks_of_their_own() -> None:
+    """For LinuxCNC's planner (it rounds a join by the smaller path tolerance of its two
+    blocks) a run's first and last programmed segment, at least four bands long, are blocks
+    of their own with a path mode of all the band leaves after the rounding: the corners into
+    and out of the run are rounded as widely as the original's; a shorter one is not split
+    off (a quarter of it would hold the planner's rounding)."""
+    from subtraj.gcode.program import convert_text
+
+    out = convert_text(_pad(64, 1.2), name="pad.ngc", tolerance_mm=0.01).splitlines()
+    start = out.index("F300")
+    assert out[start + 1:start + 3] == ["G64 P0.009999 Q0", "G1 X1.194200 Y0.117600 F300.0"]
+    assert re.fullmatch(r"G64 P0\.00[0-8]\d* Q0", out[start + 3])  # the piece's own
+    end = len(out) - 1 - out[::-1].index("G1 X1.200000 Y0.000000")  # the run's last block
+    assert out[end - 2:end] == ["G1 X1.194200 Y-0.117600", "G64 P0.009999 Q0"]
+    short = convert_text(_pad(720, 1.2), name="pad.ngc", tolerance_mm=0.01).splitlines()
+    start = short.index("F300")
+    assert short[start + 1] != "G64 P0.009999 Q0"  # 0.010 mm segments: no block of their own

@@ -17,6 +17,7 @@ from subtraj.core.batch.certify_kernel import (
     P_BAND,
     P_BLENDS,
     P_CHORD,
+    P_END_BLOCK,
     P_FIT,
     P_REFERENCE,
     P_ROUNDING,
@@ -112,6 +113,7 @@ def window_budgets(job: Job, runs: list[Run], feeds: list[float | None], window_
         line[P_UNIT] = budget.unit_mm
         line[P_STEP] = 10.0 ** (-budget.decimals)
         line[P_BLENDS] = 1.0 if budget.blends else 0.0
+        line[P_END_BLOCK] = budget.end_block_mm(feed)
         row_decimals[row] = budget.decimals
     inverse = inverse.ravel()
     params[chosen] = rows[inverse]

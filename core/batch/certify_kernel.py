@@ -37,11 +37,12 @@ from ..certify.pairs_kernel import pair_bound
 from ..curves.adaptive_kernel import adaptive_loop, capacity
 from ..curves.fit_kernel import FIT_SOLVED, fit_open
 from ..nearest_kernel import chord_deviation_loop, nearest_loop
-from ..walk.blocks_kernel import NO_RULE, plan_blocks
+from ..walk.blocks_kernel import NO_RULE, end_segment, plan_parts
 
 __all__ = ["certify_windows", "PARAMS", "LIMITS", "RECORD", "VALUES", "DONE", "FALLBACK",
            "P_CHORD", "P_RULE_CHORD", "P_FIT", "P_BAND", "P_TOTAL", "P_REFERENCE",
-           "P_ROUNDING", "P_UNIT", "P_STEP", "P_BLENDS", "L_MAX_LEVEL", "L_MAX_VERTICES",
+           "P_ROUNDING", "P_UNIT", "P_STEP", "P_BLENDS", "P_END_BLOCK", "L_MAX_LEVEL",
+           "L_MAX_VERTICES",
            "L_BLOCK_SAFETY", "L_BACKTRACK", "L_DENSIFY_ROUNDS", "L_REPEAT", "L_STRAIGHT",
            "L_DENSE", "L_KEEP_STEPS", "R_START", "R_WINDOW", "R_LOW", "R_HIGH", "V_BOUND",
            "V_BLEND", "V_END_FIRST", "V_END_LAST"]
@@ -49,10 +50,12 @@ __all__ = ["certify_windows", "PARAMS", "LIMITS", "RECORD", "VALUES", "DONE", "F
 # the columns of ``params``, one row a window: the chord build_curve checks, the chord of the
 # paper's level rule (inf: none), the budget's fit, band, total tolerance, the window's
 # reference error, the rounding of its decimals, its unit (mm), one output step (10^-d
-# units) and whether the planner blends (1.0: a blend is worked out for every piece)
+# units), whether the planner blends (1.0: a blend is worked out for every piece) and how
+# long a run's first or last programmed segment must be to be a block of its own (inf: never;
+# ``Budget.end_block_mm``)
 P_CHORD, P_RULE_CHORD, P_FIT, P_BAND, P_TOTAL, P_REFERENCE, P_ROUNDING, P_UNIT, P_STEP, \
-    P_BLENDS = range(10)
-PARAMS = 10
+    P_BLENDS, P_END_BLOCK = range(11)
+PARAMS = 11
 # the entries of ``limits``: MAX_LEVEL, MAX_VERTICES, BLOCK_SAFETY, BACKTRACK,
 # DENSIFY_ROUNDS, REPEAT_MM, the straightness tolerance, the shortest interval densified,
 # KEEP_STEPS (a longer piece's ends get no blend of their own)
@@ -470,6 +473,7 @@ def certify_windows(points: np.ndarray, starts: np.ndarray, own: np.ndarray,
         unit = params[w, P_UNIT]
         step = params[w, P_STEP]
         blends = params[w, P_BLENDS] > 0.0
+        end_block = params[w, P_END_BLOCK]
         outcome = DONE
         full = False
         while depth > 0:
@@ -520,14 +524,23 @@ def certify_windows(points: np.ndarray, starts: np.ndarray, own: np.ndarray,
                         break
                     v0 = index[a]
                     v1 = index[b]
-                    size = v1 - v0 + 2
+                    # check._end_cuts: a run's first and last programmed segment, blocks
+                    cut0 = -1
+                    cut1 = -1
+                    if blends and b - a >= 3:
+                        if a == 0 and end_segment(arena, at + a, at + a + 1, end_block):
+                            cut0 = index[a + 1]
+                        if b == n - 1 and end_segment(arena, at + b, at + b - 1, end_block):
+                            cut1 = index[b - 1]
+                    size = v1 - v0 + 4
                     rule = np.full(vertices.shape[0], NO_RULE)
+                    cut_at = np.empty(2, dtype=np.int64)
                     while True:
                         plan = np.empty((size, dim))
                         segment = np.empty(size, dtype=np.int64)
                         block_arc = np.empty(size)
-                        made = plan_blocks(vertices, arc, v0, v1, delta, no_limit, rule, 0.0,
-                                           plan, segment, block_arc)
+                        made = plan_parts(vertices, arc, v0, v1, cut0, cut1, delta, no_limit,
+                                          rule, 0.0, plan, segment, block_arc, cut_at)
                         if made >= 0:
                             break
                         size *= 2
@@ -535,6 +548,10 @@ def certify_windows(points: np.ndarray, starts: np.ndarray, own: np.ndarray,
                     for d in range(dim):
                         plan[0, d] = arena[at + a, d]
                         plan[made - 1, d] = arena[at + b, d]
+                        if cut_at[0] >= 0:
+                            plan[cut_at[0], d] = arena[at + a + 1, d]
+                        if cut_at[1] >= 0:
+                            plan[cut_at[1], d] = arena[at + b - 1, d]
                     for k in range(made):
                         segment[k] = min(segment[k], last_seg)
                     blocks = plan[:made]
@@ -550,6 +567,10 @@ def certify_windows(points: np.ndarray, starts: np.ndarray, own: np.ndarray,
                             end_first = dev[0] + _span(near, segment[0], segment[1] + 1)
                             end_last = dev[made - 2] + _span(near, segment[made - 2],
                                                              segment[made - 1] + 1)
+                            if made > 2 and cut_at[0] == 1:  # the programmed segment
+                                end_first = 0.0
+                            if made > 2 and cut_at[1] == made - 2:
+                                end_last = 0.0
                             ends = True
             if certified:
                 records = used[1]

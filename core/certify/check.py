@@ -43,6 +43,7 @@ from subtraj.core.stream import Piece, Stream
 from subtraj.core.toolpath import FloatArray, IntArray
 from subtraj.core.units import plain
 from subtraj.core.walk import blocks
+from subtraj.core.walk.blocks_kernel import end_segment
 from subtraj.core.walk.junctions import QUANTIZATION, junction_rule
 from subtraj.core.walk.sampler import chord_per_vertex, walk_until
 
@@ -135,8 +136,12 @@ def certify(window: Window, stream: Stream, budget: Budget) -> Verdict:
                                   block_rate=controller.block_rate)
             stream = replace(stream, chord_mm=chords)
 
+    cuts = _end_cuts(window, stream, budget) if (
+        blocks_mm is not None and rule is None and budget.blends and stream.profile is None) \
+        else None
+
     def output() -> Iterator[_Output]:
-        return _owned(window, stream, merge_short, blocks_mm, rule)
+        return _owned(window, stream, merge_short, blocks_mm, rule, cuts)
 
     kept, worst, per_interval = _chord_check(window, stream, output(), budget, polyline,
                                              intervals, local)
@@ -147,20 +152,47 @@ def certify(window: Window, stream: Stream, budget: Budget) -> Verdict:
     ends = None
     if blocks_mm is not None and intervals is not None and kept is not None and \
             len(kept) == 1 and budget.blends:
-        ends = _end_bounds(window, stream, kept[0], intervals, local)
+        ends = _end_bounds(window, stream, kept[0], intervals, local, cuts)
     return Verdict(_pieces(source, stream, budget, bound, window.reference_error_mm, ends),
                    bound, per_interval)
 
 
 def _end_bounds(window: Window, stream: Stream, chunk: _Output, intervals: FloatArray,
-                local: FloatArray | None) -> tuple[float, float]:
+                local: FloatArray | None, cuts: tuple[int, int] | None = None
+                ) -> tuple[float, float]:
     """The proven distance of the first and of the last block of a piece from the programmed
     moves: its chord's distance from the polyline plus the polyline's bound near it (see
-    :func:`_local_polyline`)."""
+    :func:`_local_polyline`); nothing for a block that is the run's first or last programmed
+    segment itself (``cuts``, :func:`_end_cuts`)."""
     near = local if local is not None else _local_polyline(window, stream, intervals)
     dev = _chord_deviation(stream.curve.vertices_mm, chunk)
     step = dev + _span_max(near, chunk.segment[:-1], chunk.segment[1:] + 1)
-    return float(step[0]), float(step[-1])
+    first, last = float(step[0]), float(step[-1])
+    if cuts is not None and len(chunk.points) > 2:
+        a, b = window.own
+        if cuts[0] >= 0 and np.array_equal(chunk.points[1], window.points_mm[a + 1]):
+            first = 0.0
+        if cuts[1] >= 0 and np.array_equal(chunk.points[-2], window.points_mm[b - 1]):
+            last = 0.0
+    return first, last
+
+
+def _end_cuts(window: Window, stream: Stream, budget: Budget) -> tuple[int, int]:
+    """The curve's vertices on which a run's first and last block end, for a planner that
+    blends joins: its first (last) programmed segment is a block of its own where the
+    window starts (ends) the run and the segment is long enough
+    (:meth:`~subtraj.core.budget.Budget.end_block_mm`), so that the run's corners may be
+    rounded by all the band leaves; -1: none."""
+    a, b = window.own
+    points = window.points_mm
+    if window.closed or b - a < 3:
+        return -1, -1
+    index = stream.curve.data_index
+    least = budget.end_block_mm(float(stream.feed_mm_min_v[0]))
+    first = int(index[a + 1]) if (a == 0 and end_segment(points, a, a + 1, least)) else -1
+    last = int(index[b - 1]) if (b == len(points) - 1
+                                 and end_segment(points, b, b - 1, least)) else -1
+    return first, last
 
 
 def _pieces(chunks: Iterable[_Output], stream: Stream, budget: Budget, bound: float,
@@ -224,8 +256,8 @@ def curve_check(window: Window, stream: Stream) -> BandCheck:
 
 def _owned(window: Window, stream: Stream, merge_short: bool,
            blocks_mm: float | None = None,
-           rule: tuple[FloatArray, float, FloatArray | None] | None = None
-           ) -> Iterator[_Output]:
+           rule: tuple[FloatArray, float, FloatArray | None] | None = None,
+           cuts: tuple[int, int] | None = None) -> Iterator[_Output]:
     """The window's owned output, chunk by chunk, from data point ``own[0]`` exactly to data
     point ``own[1]`` exactly (a closed window: around the whole curve), the walk's points in
     between; each chunk starts with the point the previous one ended on.
@@ -235,7 +267,8 @@ def _owned(window: Window, stream: Stream, merge_short: bool,
     blocks_mm : instead of the walk, the longest blocks whose chords keep the polyline within
     this distance (:func:`~subtraj.core.walk.blocks.plan`), in one chunk; ``rule`` their
     junction rule and noise (:func:`_junction_rule`) and the distance per vertex (None: the
-    same everywhere), or None."""
+    same everywhere), or None; ``cuts`` the vertices a block must end on too
+    (:func:`_end_cuts`; None: none)."""
     curve = stream.curve
     if stream.nurbs is not None:  # the baseline's walk, whole
         samples = stream.samples
@@ -258,8 +291,16 @@ def _owned(window: Window, stream: Stream, merge_short: bool,
         return
     if blocks_mm is not None:
         least_cos, noise, limit = rule if rule is not None else (None, 0.0, None)
-        points, segment, arc = blocks.plan(curve, v0, v1, blocks_mm, least_cos=least_cos,
-                                           noise_mm=noise, limit_mm=limit)
+        if cuts is not None and cuts != (-1, -1):
+            points, segment, arc, at = blocks.plan_cut(curve, v0, v1, blocks_mm, *cuts)
+            a, b = window.own
+            if at[0] >= 0:
+                points[at[0]] = stream.data_mm[a + 1]
+            if at[1] >= 0:
+                points[at[1]] = stream.data_mm[b - 1]
+        else:
+            points, segment, arc = blocks.plan(curve, v0, v1, blocks_mm, least_cos=least_cos,
+                                               noise_mm=noise, limit_mm=limit)
         points[0], points[-1] = first_point, last_point  # the data points, exactly
         yield _with_feeds(points, np.minimum(segment, last_seg), arc, stream)
         return

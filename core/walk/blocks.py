@@ -23,10 +23,10 @@ import numpy as np
 
 from subtraj.core.curves.polyline import SubdividedCurve
 from subtraj.core.toolpath import FloatArray, IntArray
-from subtraj.core.walk.blocks_kernel import END_STEPS, NO_RULE, plan_blocks
+from subtraj.core.walk.blocks_kernel import END_STEPS, NO_RULE, plan_blocks, plan_parts
 from subtraj.core.walk.jit import compiled, use_compiled
 
-__all__ = ["plan", "plan_blocks", "END_STEPS", "NO_RULE"]
+__all__ = ["plan", "plan_cut", "plan_blocks", "END_STEPS", "NO_RULE"]
 
 
 def plan(curve: SubdividedCurve, v0: int, v1: int, delta_mm: float, *,
@@ -56,4 +56,29 @@ def plan(curve: SubdividedCurve, v0: int, v1: int, delta_mm: float, *,
         count = kernel(x, s, v0, v1, delta_mm, limit, rule, noise_mm, out_p, out_seg, out_arc)
         if count >= 0:
             return out_p[:count], out_seg[:count], out_arc[:count]
+        size *= 2
+
+
+def plan_cut(curve: SubdividedCurve, v0: int, v1: int, delta_mm: float, cut0: int, cut1: int
+             ) -> tuple[FloatArray, IntArray, FloatArray, IntArray]:
+    """:func:`plan` (no junction rule) with a block end on vertex ``cut0`` and on ``cut1``
+    too (-1: none; :func:`~subtraj.core.walk.blocks_kernel.plan_parts`): the blocks, and
+    (2,) where each cut is among them (-1: none)."""
+    if not (delta_mm > 0.0 and math.isfinite(delta_mm)):
+        raise ValueError(f"the block tolerance must be greater than zero, got {delta_mm}")
+    x, s = curve.vertices_mm, curve.arc_mm
+    rule = np.full(len(x), NO_RULE)
+    kernel = plan_parts
+    if use_compiled(v1 - v0):
+        kernel = compiled(plan_parts) or plan_parts
+    size = v1 - v0 + 4
+    cut = np.empty(2, dtype=np.int64)
+    while True:
+        out_p = np.empty((size, x.shape[1]))
+        out_seg = np.empty(size, dtype=np.int64)
+        out_arc = np.empty(size)
+        count = kernel(x, s, v0, v1, cut0, cut1, delta_mm, np.zeros(0), rule, 0.0, out_p,
+                       out_seg, out_arc, cut)
+        if count >= 0:
+            return out_p[:count], out_seg[:count], out_arc[:count], cut
         size *= 2

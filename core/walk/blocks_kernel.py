@@ -8,7 +8,7 @@ import math
 
 import numpy as np
 
-__all__ = ["plan_blocks", "END_STEPS", "NO_RULE"]
+__all__ = ["plan_blocks", "plan_parts", "end_segment", "END_STEPS", "NO_RULE"]
 
 #: Bisection steps that place a block's end inside the segment after its last vertex.
 END_STEPS = 12
@@ -259,3 +259,52 @@ def plan_blocks(x: np.ndarray, s: np.ndarray, v0: int, v1: int, delta: float,
         j = k
         up = lo
     return n
+
+
+def end_segment(points: np.ndarray, end: int, inner: int, least: float) -> bool:
+    """Whether the programmed segment from ``points[end]`` (a run's end) to ``points[inner]``
+    ((N, D) mm) is at least ``least`` mm long (:meth:`~subtraj.core.budget.Budget.end_block_mm`:
+    then it is a block of its own)."""
+    length = 0.0
+    for d in range(points.shape[1]):
+        u = points[inner, d] - points[end, d]
+        length += u * u
+    return math.sqrt(length) >= least
+
+
+def plan_parts(x: np.ndarray, s: np.ndarray, v0: int, v1: int, cut0: int, cut1: int,
+               delta: float, limit: np.ndarray, least_cos: np.ndarray, noise: float,
+               out_p: np.ndarray, out_seg: np.ndarray, out_arc: np.ndarray,
+               out_cut: np.ndarray) -> int:
+    """:func:`plan_blocks` from vertex ``v0`` to ``v1`` with a block end on vertex ``cut0``
+    and on ``cut1`` as well (v0 < cut0 < cut1 < v1; -1: none), each part planned on its own;
+    ``out_cut`` (2,) gets the index of each cut's point in the output (-1: none).  Returns
+    how many ends, or -1 if the output is too small."""
+    cuts = np.empty(4, dtype=np.int64)
+    count = 0
+    cuts[count] = v0
+    count += 1
+    out_cut[0] = -1
+    out_cut[1] = -1
+    if cut0 > v0:
+        cuts[count] = cut0
+        count += 1
+    if cut1 > cuts[count - 1] and cut1 < v1:
+        cuts[count] = cut1
+        count += 1
+    cuts[count] = v1
+    count += 1
+    made = 0
+    for part in range(count - 1):
+        start = made - 1 if part > 0 else 0  # each part starts on the last one's end
+        got = plan_blocks(x, s, cuts[part], cuts[part + 1], delta, limit, least_cos, noise,
+                          out_p[start:], out_seg[start:], out_arc[start:])
+        if got < 0:
+            return -1
+        made = start + got
+        if part + 1 < count - 1:
+            if cuts[part + 1] == cut0:
+                out_cut[0] = made - 1
+            else:
+                out_cut[1] = made - 1
+    return made
