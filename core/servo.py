@@ -55,6 +55,8 @@ JOIN_ROWS = 4
 #: (sqrt(A R) Ts <= R / ARC_ROWS: R >= ARC_ROWS^2 A Ts^2); a tighter one stays a stop (it
 #: would be no faster, and the rows would jump it).
 ARC_ROWS = 1.0
+
+
 def streams_servo(job: Job) -> bool:
     """The job's output is one point per servo period for a machine whose axis limits are
     known: the runs are streamed here (without them: the paper's fixed-chord walk)."""
@@ -432,12 +434,8 @@ class ServoRuns:
             at = len(tail.vertices_mm) - 1
         # they meet a few rows past the arc, so that no row near the join sees its turns;
         # the arc no wider than the speed the corner is held to needs (R = v^2 / A)
-        # between two runs' feed moves the arc goes at the faster of their feeds, as
-        # LinuxCNC's planner blends (its blendmath takes the larger requested speed): the
-        # arc's rows carry the faster move's line
-        blend = not (tail.moves or head.moves)
-        ends = (float(tail.cap_mm_s[-1]), float(head.cap_mm_s[0]))
-        speed = min(max(ends) if blend else min(ends), float(limits.velocity_mm_s.max()))
+        speed = min(float(tail.cap_mm_s[-1]), float(head.cap_mm_s[0]),
+                    float(limits.velocity_mm_s.max()))
         clear = JOIN_ROWS * speed * self.job.period_s
         rounded = round_corner(tail.vertices_mm, head.vertices_mm, reference, band,
                                sagitta_mm=sagitta, clear_mm=clear,
@@ -461,25 +459,14 @@ class ServoRuns:
         # ends; from its middle on (the head's line) at a run's own cap, but into a verbatim
         # move (a rapid) at that speed up to where they meet (rows of a rapid sped up there
         # were no faster: pcb2gcode_iso at 2 um took 20 ms longer)
-        caps = (float(np.interp(end, tail.arc_mm, tail.cap_mm_s)),
-                float(np.interp(rounded.cut_mm, head.arc_mm, head.cap_mm_s)))
-        corner_cap = min(caps)
+        corner_cap = min(float(np.interp(end, tail.arc_mm, tail.cap_mm_s)),
+                         float(np.interp(rounded.cut_mm, head.arc_mm, head.cap_mm_s)))
         tail_cap = np.interp(np.minimum(tail_s, end), tail.arc_mm, tail.cap_mm_s)
-        if blend and caps[0] != caps[1]:
-            # the arc at the faster cap, on the faster move's line; past the arc the head's
-            turn = 2.0 * math.atan2(rounded.cut_mm, rounded.radius_mm)
-            arc_end = end + rounded.radius_mm * turn
-            on_head = np.maximum(tail_s - (float(tail_s[-1]) - cut), rounded.cut_mm)
-            tail_cap = np.where(tail_s > end, max(caps), tail_cap)
-            tail_cap = np.where(tail_s > arc_end,
-                                np.interp(on_head, head.arc_mm, head.cap_mm_s), tail_cap)
-            middle = end if caps[1] > caps[0] else min(arc_end, float(tail_s[-1]))
-        elif head.moves:
-            tail_cap = np.where(tail_s > end, np.minimum(tail_cap, corner_cap), tail_cap)
+        tail_cap = np.where(tail_s > end, np.minimum(tail_cap, corner_cap), tail_cap)
+        if head.moves:
             tail_cap = np.where(tail_s > end, np.minimum(
                 tail_cap, float(np.interp(cut, head.arc_mm, head.cap_mm_s))), tail_cap)
         else:
-            tail_cap = np.where(tail_s > end, np.minimum(tail_cap, corner_cap), tail_cap)
             on_head = np.maximum(tail_s - (float(tail_s[-1]) - cut), rounded.cut_mm)
             tail_cap = np.where(tail_s > middle,
                                 np.interp(on_head, head.arc_mm, head.cap_mm_s), tail_cap)

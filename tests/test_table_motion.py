@@ -222,10 +222,7 @@ M2
 def test_a_line_that_only_sets_the_feed_is_no_stop() -> None:
     """The plunge goes on into the cut moving through ``F300`` (its corner rounded): the
     event sits on the last row of the plunge's line before the cut's rows, in order; no
-    row is faster than its line's feed, and the rows keep the limits.  The corner's arc
-    goes at the cut's faster feed on the cut's line (as LinuxCNC's planner blends), so the
-    event is where the arc begins: on the plunge, at most the arc's cut above the bottom
-    (R tan 45 deg for a band of 10 um: 24 um)."""
+    row is faster than its line's feed, and the rows keep the limits."""
     limits = dict(tolerance_mm=0.01, period_s=0.001, max_velocity_mm_s=100.0,
                   max_accel_mm_s2=1000.0)
     rows, events = _table(PLUNGE_THEN_FEED, **limits)
@@ -243,8 +240,7 @@ def test_a_line_that_only_sets_the_feed_is_no_stop() -> None:
         if line in feed:
             assert step * 60.0 <= feed[line] + 0.1, (k, line, step)
     assert limit_ratios(rows[:, 1:4], 0.001, axis_limits(100.0, 1000.0, axes=3)).within
-    assert 0.0 < rows[row, 3] + 0.05 < 0.025 and abs(rows[row, 1]) < 1e-6  # the arc's start
-    assert rows[row + 1, 1] > 0.0  # the next row on the arc, at the cut's feed
+    assert abs(rows[row, 3] + 0.05) < 0.01 and abs(rows[row, 1]) < 0.01  # at the corner
 
 
 def test_g_code_output_of_blocks_and_cycles_is_written_back_as_it_was() -> None:
